@@ -1,0 +1,35 @@
+#pragma once
+// The seam between the bench and an autonomy stack: messages in, DriveCommand out.
+// The simulator calls it in lockstep with simulated time; an implementation must not read
+// the wall clock or any ground truth.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "robot/messages.hpp"
+#include "robot/time.hpp"
+
+namespace crossbench::robot {
+
+// What the operator tells the robot: waypoints in the odometry frame, visited in order.
+// The odometry frame starts at the robot's start pose in the world (the operator knows where
+// the robot was put down), so goals given in world coordinates are valid in it at t = 0.
+struct MissionGoal {
+  std::vector<Eigen::Vector2d> waypoints;
+  double tolerance = 0.5;  // [m], planar distance to the last waypoint
+};
+
+class Autonomy {
+ public:
+  virtual ~Autonomy() = default;
+  virtual std::string name() const = 0;
+  virtual void start(const MissionGoal& goal) = 0;
+  virtual void on_laser_scan(const LaserScan&) {}
+  virtual void on_odometry(const Odometry&) {}
+  virtual void on_imu(const Imu&) {}
+  virtual void on_sensor_status(const SensorStatus&) {}
+  // Called at the autonomy rate; returns the command held until the next call.
+  virtual DriveCommand command(TimeNs now) = 0;
+};
+
+}  // namespace crossbench::robot

@@ -1,0 +1,171 @@
+#include "sim/simulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace crossbench::sim {
+namespace {
+
+robot::TimeNs period_ns(double rate_hz) { return robot::from_seconds(1.0 / rate_hz); }
+
+double planar_yaw(const Eigen::Isometry3d& T) { return std::atan2(T.linear()(1, 0), T.linear()(0, 0)); }
+
+}  // namespace
+
+struct Simulator::Impl {
+  Impl(const World& w, const robot::RobotModel& r, const SimulatorConfig& c)
+      : world(w),
+        robot(r),
+        config(c),
+        physics(w, r, c.start_xy_yaw, c.physics),
+        imu(c.imu, r.T_base_link(c.imu.frame == "base" ? r.base().name : c.imu.frame).value_or(Eigen::Isometry3d::Identity()),
+            c.seed, c.physics.gravity_mps2),
+        verdicts(c.mission, c.verdicts),
+        state(physics.vehicle_state()),
+        odometry(r, c.odometry, c.start_xy_yaw, state.T_world_base.translation().z()) {
+    previous_imu_velocity = imu_point_velocity();
+  }
+
+  Eigen::Vector3d imu_point_velocity() const {
+    const Eigen::Vector3d r_world = state.T_world_base.linear() * imu.T_base_imu().translation();
+    return state.linear_velocity_world + state.angular_velocity_world.cross(r_world);
+  }
+
+  const World& world;
+  const robot::RobotModel& robot;
+  SimulatorConfig config;
+  PhysicsWorld physics;
+  ImuModel imu;
+  VerdictMonitor verdicts;
+  VehicleState state;
+  WheelOdometry odometry;
+  robot::Odometry last_odometry;
+  robot::DriveCommand command;
+  robot::TimeNs now = 0;
+  robot::TimeNs next_autonomy = 0, next_imu = 0, next_odometry = 0, next_sample = 0;
+  Eigen::Vector3d previous_imu_velocity = Eigen::Vector3d::Zero();
+  bool started = false;
+  EndReason reason = EndReason::kNone;
+  RunMetrics metrics;
+  Eigen::Vector2d last_position = Eigen::Vector2d::Zero();
+};
+
+Simulator::Simulator(const World& world, const robot::RobotModel& robot, const SimulatorConfig& config)
+    : impl_(std::make_unique<Impl>(world, robot, config)) {
+  impl_->last_position = impl_->state.T_world_base.translation().head<2>();
+  impl_->last_odometry = impl_->odometry.update(0, impl_->state.wheel_angles);
+}
+
+Simulator::~Simulator() = default;
+
+robot::TimeNs Simulator::now() const { return impl_->now; }
+const VehicleState& Simulator::state() const { return impl_->state; }
+const robot::Odometry& Simulator::odometry() const { return impl_->last_odometry; }
+
+std::vector<double> Simulator::wheel_rates_for(const robot::DriveCommand& command) const {
+  const robot::RobotModel& robot = impl_->robot;
+  const double half_track = 0.5 * robot.track_width() * impl_->config.drive_track_scale;
+  std::vector<double> rates(robot.wheels.size());
+  double scale = 1.0;
+  for (std::size_t i = 0; i < rates.size(); ++i) {
+    const robot::Wheel& w = robot.wheels[i];
+    const double speed = command.linear + (w.left ? -1.0 : 1.0) * command.angular * half_track;
+    rates[i] = speed / (w.radius * w.forward_sign);
+    if (std::abs(rates[i]) > w.velocity_limit) scale = std::min(scale, w.velocity_limit / std::abs(rates[i]));
+  }
+  // One scale for all wheels keeps the commanded curvature when a motor saturates.
+  for (double& r : rates) r *= scale;
+  return rates;
+}
+
+EndReason Simulator::step(robot::Autonomy& autonomy) {
+  Impl& s = *impl_;
+  if (s.reason != EndReason::kNone) return s.reason;
+  if (!s.started) {
+    autonomy.start(robot::MissionGoal{s.config.mission.waypoints, s.config.mission.tolerance_m});
+    autonomy.on_odometry(s.last_odometry);
+    s.next_odometry = period_ns(s.config.odometry.rate_hz);
+    s.started = true;
+  }
+  if (s.now >= s.next_autonomy) {
+    s.command = autonomy.command(s.now);
+    s.command.stamp = s.now;
+    s.physics.set_wheel_rates(wheel_rates_for(s.command));
+    s.next_autonomy += period_ns(s.config.autonomy_rate_hz);
+  }
+  const robot::TimeNs dt = s.physics.step_ns();
+  s.physics.step(s.now + dt);
+  s.now += dt;
+  s.state = s.physics.vehicle_state();
+
+  const Eigen::Vector3d imu_velocity = s.imu_point_velocity();
+  const Eigen::Vector3d imu_acceleration = (imu_velocity - s.previous_imu_velocity) / robot::to_seconds(dt);
+  s.previous_imu_velocity = imu_velocity;
+  if (s.now >= s.next_imu) {
+    const robot::Imu sample = s.imu.sample(s.now, s.state.T_world_base, s.state.angular_velocity_world, imu_acceleration);
+    s.odometry.add_gyro(sample, s.imu.T_base_imu().linear());
+    autonomy.on_imu(sample);
+    s.next_imu += period_ns(s.config.imu.rate_hz);
+  }
+  if (s.now >= s.next_odometry) {
+    s.last_odometry = s.odometry.update(s.now, s.state.wheel_angles);
+    autonomy.on_odometry(s.last_odometry);
+    s.next_odometry += period_ns(s.config.odometry.rate_hz);
+  }
+
+  const Eigen::Vector2d p = s.state.T_world_base.translation().head<2>();
+  s.metrics.distance_m += (p - s.last_position).norm();
+  s.last_position = p;
+  s.metrics.max_tilt_rad = std::max(s.metrics.max_tilt_rad, std::acos(std::clamp(s.state.T_world_base.linear()(2, 2), -1.0, 1.0)));
+  s.reason = s.verdicts.update(s.now, s.state.T_world_base, s.command, s.physics.chassis_contacts());
+  return s.reason;
+}
+
+RunOutcome Simulator::outcome() const {
+  const Impl& s = *impl_;
+  RunOutcome out;
+  out.reason = s.reason;
+  out.sim_time = s.now;
+  out.waypoints_reached = s.verdicts.waypoints_reached();
+  out.collided_object = s.verdicts.collided_object();
+  out.metrics = s.metrics;
+  const Eigen::Vector2d gt = s.state.T_world_base.translation().head<2>();
+  out.metrics.odometry_error_m = (s.last_odometry.T_odom_base.translation().head<2>() - gt).norm();
+  out.metrics.odometry_drift = s.metrics.distance_m > 0.0 ? out.metrics.odometry_error_m / s.metrics.distance_m : 0.0;
+  out.metrics.mean_speed_mps = s.now > 0 ? s.metrics.distance_m / robot::to_seconds(s.now) : 0.0;
+  if (!s.config.mission.waypoints.empty()) {
+    out.metrics.final_goal_distance_m = (s.config.mission.waypoints.back() - gt).norm();
+  }
+  return out;
+}
+
+RunOutcome Simulator::run(robot::Autonomy& autonomy, SimulatorObserver* observer, const std::atomic<bool>* stop) {
+  Impl& s = *impl_;
+  const auto record = [&] {
+    if (observer == nullptr) return;
+    TrajectorySample sample;
+    sample.stamp = s.now;
+    sample.T_world_base = s.state.T_world_base;
+    sample.T_odom_base = s.last_odometry.T_odom_base;
+    sample.velocity_world = s.state.linear_velocity_world;
+    sample.command = s.command;
+    observer->on_sample(sample);
+  };
+  record();
+  s.next_sample = period_ns(s.config.trajectory_rate_hz);
+  while (step(autonomy) == EndReason::kNone) {
+    if (s.now >= s.next_sample) {
+      record();
+      s.next_sample += period_ns(s.config.trajectory_rate_hz);
+    }
+    if (stop != nullptr && stop->load(std::memory_order_relaxed)) {
+      s.reason = EndReason::kInterrupted;
+      break;
+    }
+  }
+  record();  // the final state, whatever ended the run
+  (void)planar_yaw;
+  return outcome();
+}
+
+}  // namespace crossbench::sim

@@ -1,0 +1,91 @@
+#pragma once
+// The simulator loop (MuJoCo's "data" side): one clock of integer nanoseconds; physics at a
+// fixed rate; IMU, odometry and the autonomy stack called in lockstep at their own rates.
+// Nothing here reads the wall clock, so a scenario and seed give the same run every time.
+#include <Eigen/Geometry>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+
+#include "robot/autonomy.hpp"
+#include "robot/robot_model.hpp"
+#include "sim/imu_model.hpp"
+#include "sim/physics_world.hpp"
+#include "sim/verdicts.hpp"
+#include "sim/wheel_odometry.hpp"
+#include "sim/world.hpp"
+
+namespace crossbench::sim {
+
+struct SimulatorConfig {
+  std::uint64_t seed = 1;
+  int threads = 1;  // worker threads for sensors; results never depend on it
+  Eigen::Vector3d start_xy_yaw = Eigen::Vector3d::Zero();
+  PhysicsConfig physics;
+  ImuConfig imu;
+  OdometryConfig odometry;
+  VerdictConfig verdicts;
+  MissionConfig mission;
+  double autonomy_rate_hz = 25.0;
+  // The base controller turns (v, w) into wheel rates with this times the geometric track:
+  // a skid-steer vehicle needs more differential speed than a differential drive to turn.
+  double drive_track_scale = 1.0;
+  double trajectory_rate_hz = 50.0;
+};
+
+struct TrajectorySample {
+  robot::TimeNs stamp = 0;
+  Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();  // ground truth
+  Eigen::Isometry3d T_odom_base = Eigen::Isometry3d::Identity();   // the robot's estimate
+  Eigen::Vector3d velocity_world = Eigen::Vector3d::Zero();
+  robot::DriveCommand command;
+};
+
+struct RunMetrics {
+  double distance_m = 0.0;          // planar path length of the ground truth
+  double odometry_error_m = 0.0;    // planar odometry error at the end
+  double odometry_drift = 0.0;      // that error over the distance
+  double max_tilt_rad = 0.0;        // largest angle between base z and world z
+  double mean_speed_mps = 0.0;
+  double final_goal_distance_m = 0.0;
+};
+
+struct RunOutcome {
+  EndReason reason = EndReason::kNone;
+  robot::TimeNs sim_time = 0;
+  std::size_t waypoints_reached = 0;
+  int collided_object = -1;
+  RunMetrics metrics;
+};
+
+class SimulatorObserver {
+ public:
+  virtual ~SimulatorObserver() = default;
+  virtual void on_sample(const TrajectorySample&) {}
+};
+
+class Simulator {
+ public:
+  Simulator(const World& world, const robot::RobotModel& robot, const SimulatorConfig& config);
+  ~Simulator();
+
+  // One physics step, with every sensor and autonomy call that falls due. Returns the end
+  // reason, kNone while the run goes on.
+  EndReason step(robot::Autonomy& autonomy);
+  // Steps until an end reason or until `stop` becomes true (then kInterrupted).
+  RunOutcome run(robot::Autonomy& autonomy, SimulatorObserver* observer = nullptr,
+                 const std::atomic<bool>* stop = nullptr);
+
+  robot::TimeNs now() const;
+  const VehicleState& state() const;
+  const robot::Odometry& odometry() const;
+  RunOutcome outcome() const;
+  // Wheel rate targets for a body-frame command, scaled to respect every motor's limit.
+  std::vector<double> wheel_rates_for(const robot::DriveCommand& command) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace crossbench::sim

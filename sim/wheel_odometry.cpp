@@ -1,0 +1,71 @@
+#include "sim/wheel_odometry.hpp"
+
+#include <cmath>
+
+namespace crossbench::sim {
+
+WheelOdometry::WheelOdometry(const robot::RobotModel& robot, const OdometryConfig& config,
+                             const Eigen::Vector3d& start_xy_yaw, double start_z)
+    : robot_(robot),
+      config_(config),
+      x_(start_xy_yaw.x()),
+      y_(start_xy_yaw.y()),
+      yaw_(start_xy_yaw.z()),
+      z_(start_z),
+      track_(robot.track_width() * config.track_scale) {}
+
+void WheelOdometry::add_gyro(const robot::Imu& imu, const Eigen::Matrix3d& R_base_imu) {
+  const double rate = (R_base_imu * imu.angular_velocity).z();
+  // Holds each rate until the next sample (what a driver loop integrating callbacks does).
+  if (last_gyro_stamp_ >= 0) gyro_yaw_ += rate * robot::to_seconds(imu.stamp - last_gyro_stamp_);
+  last_gyro_stamp_ = imu.stamp;
+}
+
+robot::Odometry WheelOdometry::update(robot::TimeNs stamp, const std::vector<double>& wheel_angles) {
+  if (last_angles_.empty()) last_angles_ = wheel_angles;
+  double left = 0.0, right = 0.0;
+  int n_left = 0, n_right = 0;
+  for (std::size_t i = 0; i < robot_.wheels.size(); ++i) {
+    const robot::Wheel& w = robot_.wheels[i];
+    const double travel = (wheel_angles[i] - last_angles_[i]) * w.forward_sign * w.radius;
+    if (w.left) {
+      left += travel;
+      ++n_left;
+    } else {
+      right += travel;
+      ++n_right;
+    }
+  }
+  left /= std::max(n_left, 1);
+  right /= std::max(n_right, 1);
+  const double ds = 0.5 * (left + right);
+  const double dyaw = config_.heading == OdometryConfig::Heading::kGyro ? gyro_yaw_ : (right - left) / track_;
+  gyro_yaw_ = 0.0;
+  // Midpoint heading: exact for arcs of constant curvature.
+  const double mid = yaw_ + 0.5 * dyaw;
+  x_ += ds * std::cos(mid);
+  y_ += ds * std::sin(mid);
+  yaw_ += dyaw;
+  distance_ += std::abs(ds);
+  turned_ += std::abs(dyaw);
+  const double dt = robot::to_seconds(stamp - last_stamp_);
+  last_angles_ = wheel_angles;
+
+  robot::Odometry odom;
+  odom.stamp = stamp;
+  odom.T_odom_base = Eigen::Translation3d(x_, y_, z_) * Eigen::AngleAxisd(yaw_, Eigen::Vector3d::UnitZ());
+  const double s_xy = config_.translation_sigma_per_m * distance_;
+  const double s_yaw = config_.heading == OdometryConfig::Heading::kGyro
+                           ? config_.yaw_sigma_per_s * robot::to_seconds(stamp)
+                           : config_.yaw_sigma_per_rad * turned_;
+  odom.pose_covariance.diagonal() << s_xy * s_xy, s_xy * s_xy, 1e-6, 1e-6, 1e-6, s_yaw * s_yaw + 1e-9;
+  if (dt > 0.0) {
+    odom.linear_velocity_base = Eigen::Vector3d(ds / dt, 0.0, 0.0);
+    odom.angular_velocity_base = Eigen::Vector3d(0.0, 0.0, dyaw / dt);
+  }
+  odom.twist_covariance.diagonal() << 0.01, 1e-4, 1e-4, 1e-4, 1e-4, 0.01;
+  last_stamp_ = stamp;
+  return odom;
+}
+
+}  // namespace crossbench::sim

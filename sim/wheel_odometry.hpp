@@ -1,0 +1,47 @@
+#pragma once
+// Planar dead reckoning as a rover's base controller does it: distance from the wheel joint
+// angles (so wheel slip becomes drift), heading from the gyro or from the wheels.
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "robot/messages.hpp"
+#include "robot/robot_model.hpp"
+
+namespace crossbench::sim {
+
+struct OdometryConfig {
+  double rate_hz = 50.0;
+  // Skid-steer wheels slip sideways in every turn, so the wheel-derived yaw is poor; real
+  // skid-steer rovers take heading from the gyro. `wheels` uses the effective track below.
+  enum class Heading { kGyro, kWheels };
+  Heading heading = Heading::kGyro;
+  double track_scale = 1.0;               // effective track / geometric track, for kWheels
+  double translation_sigma_per_m = 0.02;  // growth of the reported position std-dev
+  double yaw_sigma_per_rad = 0.02;        // growth of the reported yaw std-dev per rad turned
+  double yaw_sigma_per_s = 5e-5;          // gyro bias residual [rad/s]
+};
+
+class WheelOdometry {
+ public:
+  // The odometry frame is the world frame at t = 0: the pose starts at the start pose, flat.
+  WheelOdometry(const robot::RobotModel& robot, const OdometryConfig& config, const Eigen::Vector3d& start_xy_yaw,
+                double start_z);
+
+  // Integrates the gyro's yaw rate (IMU frame z, turned into the base frame) since the last call.
+  void add_gyro(const robot::Imu& imu, const Eigen::Matrix3d& R_base_imu);
+  // Advances with the wheel joint angles measured at `stamp` and returns the message.
+  robot::Odometry update(robot::TimeNs stamp, const std::vector<double>& wheel_angles);
+
+ private:
+  const robot::RobotModel& robot_;
+  OdometryConfig config_;
+  double x_, y_, yaw_, z_;
+  std::vector<double> last_angles_;
+  robot::TimeNs last_stamp_ = 0;
+  robot::TimeNs last_gyro_stamp_ = -1;
+  double gyro_yaw_ = 0.0;  // accumulated since the last update
+  double distance_ = 0.0, turned_ = 0.0;
+  double track_ = 0.0;
+};
+
+}  // namespace crossbench::sim
