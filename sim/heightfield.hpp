@@ -26,6 +26,8 @@ class Heightfield {
   float& at(int ix, int iy) { return heights_[static_cast<std::size_t>(iy) * nx_ + ix]; }
   float at(int ix, int iy) const { return heights_[static_cast<std::size_t>(iy) * nx_ + ix]; }
 
+  const std::vector<float>& data() const { return heights_; }  // row-major, x fastest
+
   // Height of the triangulated surface (see to_mesh) at (x, y), clamped to the grid.
   double height(double x, double y) const;
   // Upward unit normal of the triangle under (x, y).

@@ -2,6 +2,7 @@
 
 #include <btBulletDynamicsCommon.h>
 #include <BulletCollision/CollisionDispatch/btInternalEdgeUtility.h>
+#include <BulletCollision/CollisionShapes/btHeightfieldTerrainShape.h>
 #include <BulletCollision/CollisionShapes/btTriangleIndexVertexArray.h>
 
 #include <algorithm>
@@ -20,6 +21,11 @@ enum ObjectTag : int { kTagStatic = 1, kTagWheel = 2, kTagChassis = 3, kTagMovin
 // world's user pointer (the callback is a global function without context of its own).
 struct SurfaceTable {
   const std::vector<std::uint16_t>* triangle_material = nullptr;
+  // How Bullet's (part, index) of a touched triangle maps to World::static_mesh(): for the
+  // heightfield, part is the row and index 2 x + k; for the object mesh, an offset.
+  bool heightfield = false;
+  int columns = 0;  // cells per row of the heightfield
+  std::size_t offset = 0;
   std::vector<double> friction;
   std::vector<double> rolling_resistance;
   double wheel_friction = 1.0;
@@ -58,10 +64,13 @@ bool on_contact_added(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, i
   if (mesh->getCollisionObject()->getUserIndex() != kTagStatic) return false;
   btAdjustInternalEdgeContacts(cp, mesh, other, part, triangle);
   const auto* table = static_cast<const SurfaceTable*>(mesh->getCollisionObject()->getUserPointer());
-  if (table == nullptr || triangle < 0 || triangle >= static_cast<int>(table->triangle_material->size())) {
-    return true;
-  }
-  const int material = (*table->triangle_material)[triangle];
+  if (table == nullptr || triangle < 0) return true;
+  // With flipped quad edges Bullet's first triangle of a cell is our second, (00, 11, 01).
+  const std::size_t global =
+      table->heightfield ? 2 * (static_cast<std::size_t>(part) * table->columns + triangle / 2) + (triangle % 2 == 0 ? 1 : 0)
+                         : table->offset + static_cast<std::size_t>(triangle);
+  if (global >= table->triangle_material->size()) return true;
+  const int material = (*table->triangle_material)[global];
   const int tag = other->getCollisionObject()->getUserIndex();
   if (tag == kTagWheel) {
     cp.m_combinedFriction = static_cast<btScalar>(table->friction[material] * table->wheel_friction);
@@ -109,9 +118,10 @@ struct PhysicsWorld::Impl {
   std::vector<std::unique_ptr<btDefaultMotionState>> motion_states;
   std::vector<std::unique_ptr<btTypedConstraint>> constraints;
 
-  std::unique_ptr<btTriangleIndexVertexArray> static_triangles;
-  std::unique_ptr<btTriangleInfoMap> triangle_info;
-  SurfaceTable surfaces;
+  std::unique_ptr<btTriangleIndexVertexArray> object_triangles;
+  std::unique_ptr<btTriangleInfoMap> terrain_info, object_info;
+  SurfaceTable terrain_surface, object_surface;
+  std::vector<btRigidBody*> static_bodies;  // terrain, then static objects if any
   std::vector<WheelInfo> wheel_infos;
 
   const World* world = nullptr;
@@ -125,6 +135,9 @@ struct PhysicsWorld::Impl {
   std::vector<btHingeAccumulatedAngleConstraint*> hinges;
   std::vector<btRigidBody*> moving;  // per World::moving_objects()
   std::vector<double> rate_targets;
+  // Joint angle each braked wheel holds (NaN while it turns).
+  std::vector<double> hold_angles;
+  std::vector<double> initial_angles;
 
   // Principal axes at the com; returns T_body_com and the principal moments.
   static Eigen::Isometry3d principal_frame(const robot::Body& body, Eigen::Vector3d& moments) {
@@ -159,30 +172,57 @@ struct PhysicsWorld::Impl {
     return compound;
   }
 
+  // The terrain as Bullet's heightfield over the very same grid and diagonals as
+  // Heightfield::to_mesh() (flipped quad edges), so physics and laser see one surface; it
+  // skips the BVH walk that a 10^6-triangle mesh costs on every contact query. Static
+  // objects go into a triangle mesh of their own. Both get internal-edge info.
   void build_static_world() {
+    for (const auto& m : world->materials()) {
+      terrain_surface.friction.push_back(m.friction);
+      terrain_surface.rolling_resistance.push_back(m.rolling_resistance);
+    }
+    terrain_surface.triangle_material = &world->triangle_material();
+    terrain_surface.wheel_friction = config.wheel_friction;
+    terrain_surface.chassis_friction = config.chassis_friction;
+    object_surface = terrain_surface;
+    terrain_surface.heightfield = true;
+    terrain_surface.columns = world->terrain().nx() - 1;
+    object_surface.offset = world->terrain_triangle_count();
+
+    const Heightfield& hf = world->terrain();
+    const auto [lo, hi] = std::minmax_element(hf.data().begin(), hf.data().end());
+    auto terrain = std::make_unique<btHeightfieldTerrainShape>(hf.nx(), hf.ny(), hf.data().data(), *lo, *hi, 2, true);
+    terrain->setLocalScaling(btVector3(static_cast<btScalar>(hf.resolution()), static_cast<btScalar>(hf.resolution()), 1));
+    terrain_info = std::make_unique<btTriangleInfoMap>();
+    btGenerateInternalEdgeInfo(terrain.get(), terrain_info.get());
+    // Bullet centres a heightfield on its bounding box.
+    const Eigen::Vector2d centre = 0.5 * (hf.origin() + hf.max_corner());
+    btTransform T_world_terrain = btTransform::getIdentity();
+    T_world_terrain.setOrigin(btVector3(centre.x(), centre.y(), 0.5 * (*lo + *hi)));
+    add_static(std::move(terrain), T_world_terrain, terrain_surface);
+
     const robot::TriangleMesh& mesh = world->static_mesh();
-    static_triangles = std::make_unique<btTriangleIndexVertexArray>(
-        static_cast<int>(mesh.triangles.size()), const_cast<int*>(mesh.triangles.front().data()),
+    const std::size_t first = world->terrain_triangle_count();
+    if (mesh.triangles.size() == first) return;
+    object_triangles = std::make_unique<btTriangleIndexVertexArray>(
+        static_cast<int>(mesh.triangles.size() - first), const_cast<int*>(mesh.triangles[first].data()),
         static_cast<int>(sizeof(Eigen::Vector3i)), static_cast<int>(mesh.vertices.size()),
         const_cast<btScalar*>(reinterpret_cast<const btScalar*>(mesh.vertices.front().data())),
         static_cast<int>(sizeof(Eigen::Vector3f)));
     static_assert(sizeof(btScalar) == sizeof(float), "the shared triangle buffer is float");
-    auto shape = std::make_unique<btBvhTriangleMeshShape>(static_triangles.get(), true);
-    triangle_info = std::make_unique<btTriangleInfoMap>();
-    btGenerateInternalEdgeInfo(shape.get(), triangle_info.get());
-    surfaces.triangle_material = &world->triangle_material();
-    for (const auto& m : world->materials()) {
-      surfaces.friction.push_back(m.friction);
-      surfaces.rolling_resistance.push_back(m.rolling_resistance);
-    }
-    surfaces.wheel_friction = config.wheel_friction;
-    surfaces.chassis_friction = config.chassis_friction;
-    btRigidBody* body = add_body(std::move(shape), 0.0, btVector3(0, 0, 0), btTransform::getIdentity());
+    auto objects = std::make_unique<btBvhTriangleMeshShape>(object_triangles.get(), true);
+    object_info = std::make_unique<btTriangleInfoMap>();
+    btGenerateInternalEdgeInfo(objects.get(), object_info.get());
+    add_static(std::move(objects), btTransform::getIdentity(), object_surface);
+  }
+
+  void add_static(std::unique_ptr<btCollisionShape> shape, const btTransform& T, SurfaceTable& surface) {
+    btRigidBody* body = add_body(std::move(shape), 0.0, btVector3(0, 0, 0), T);
     body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
     body->setUserIndex(kTagStatic);
-    body->setUserPointer(&surfaces);
-    body->setFriction(static_cast<btScalar>(world->materials().front().friction));
+    body->setUserPointer(&surface);
     dynamics->addRigidBody(body);
+    static_bodies.push_back(body);
   }
 
   void build_moving_objects() {
@@ -242,6 +282,9 @@ struct PhysicsWorld::Impl {
       btRigidBody* wheel = add_body(body_shape(body, T_body_com), body.mass, bt(wm),
                                     bt(T_world_base * body.T_parent_body * T_body_com));
       wheel_infos[i].radius = w.radius;
+      // Friction anchors keep a resting contact where it is: without them an iterative
+      // solver lets a parked rover creep down a slope it should hold on.
+      wheel->setCollisionFlags(wheel->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
       wheel->setUserIndex(kTagWheel);
       wheel->setUserPointer(&wheel_infos[i]);
       wheel->setActivationState(DISABLE_DEACTIVATION);
@@ -260,16 +303,31 @@ struct PhysicsWorld::Impl {
       constraints.push_back(std::move(hinge));
     }
     rate_targets.assign(wheels.size(), 0.0);
+    hold_angles.assign(wheels.size(), std::nan(""));
+    // The hinge's zero is wherever Bullet put its reference axes; the encoders start at 0.
+    for (std::size_t i = 0; i < hinges.size(); ++i) initial_angles.push_back(joint_angle(i));
     apply_motors();
   }
 
+  // Bullet measures the hinge as A (chassis) relative to B (wheel), the reverse of the
+  // URDF's child-relative-to-parent joint: hence the minus signs.
+  double joint_angle(std::size_t i) const { return -hinges[i]->getAccumulatedHingeAngle(); }
+
   void apply_motors() {
+    // A zero rate is a brake: a velocity loop alone would let a parked rover creep down a
+    // slope, so a braked wheel servoes back to the angle where it stopped, as a drive's
+    // position loop does.
+    constexpr double kHoldGain = 20.0;  // [1/s]: settles in about 50 ms, well below the step rate
     for (std::size_t i = 0; i < hinges.size(); ++i) {
       const robot::Wheel& w = robot->wheels[i];
-      // Bullet's hinge motor drives the rate of A relative to B about the axis, the reverse
-      // of the URDF's child-relative-to-parent joint rate: hence the minus sign.
-      hinges[i]->enableAngularMotor(true, static_cast<btScalar>(-rate_targets[i]),
-                                    static_cast<btScalar>(w.effort_limit * dt));
+      double target = rate_targets[i];
+      if (target == 0.0) {
+        if (std::isnan(hold_angles[i])) hold_angles[i] = joint_angle(i);
+        target = -kHoldGain * (joint_angle(i) - hold_angles[i]);
+      } else {
+        hold_angles[i] = std::nan("");
+      }
+      hinges[i]->enableAngularMotor(true, static_cast<btScalar>(-target), static_cast<btScalar>(w.effort_limit * dt));
     }
   }
 };
@@ -305,7 +363,6 @@ void PhysicsWorld::set_wheel_rates(const std::vector<double>& rates) {
     const double limit = s.robot->wheels[i].velocity_limit;
     s.rate_targets[i] = std::clamp(rates[i], -limit, limit);
   }
-  s.apply_motors();
 }
 
 void PhysicsWorld::step(robot::TimeNs t_after) {
@@ -314,6 +371,7 @@ void PhysicsWorld::step(robot::TimeNs t_after) {
     s.moving[i]->getMotionState()->setWorldTransform(
         bt(s.world->moving_objects()[i].T_world_object(t_after, s.world->terrain())));
   }
+  s.apply_motors();  // the brakes' hold loop runs at the physics rate
   // One internal step of exactly dt: maxSubSteps = 0 turns off Bullet's own accumulator.
   s.dynamics->stepSimulation(static_cast<btScalar>(s.dt), 0, static_cast<btScalar>(s.dt));
 }
@@ -328,8 +386,7 @@ VehicleState PhysicsWorld::vehicle_state() const {
   state.linear_velocity_world =
       eig(s.chassis->getLinearVelocity()) + w.cross(state.T_world_base.translation() - T_world_com.translation());
   for (std::size_t i = 0; i < s.hinges.size(); ++i) {
-    // Same sign flip as the motor: Bullet measures A relative to B.
-    state.wheel_angles.push_back(-s.hinges[i]->getAccumulatedHingeAngle());
+    state.wheel_angles.push_back(s.joint_angle(i) - s.initial_angles[i]);
     const Eigen::Vector3d axis_world =
         state.T_world_base.linear() * s.robot->bodies[s.robot->wheels[i].body].T_parent_body.linear() *
         s.robot->bodies[s.robot->wheels[i].body].axis_body;
@@ -353,11 +410,10 @@ std::vector<int> PhysicsWorld::chassis_contacts() const {
       int object = -1;
       if (other->getUserIndex() == kTagMoving) {
         object = other->getUserIndex2();
-      } else if (other->getUserIndex() == kTagStatic) {
+      } else if (other == s.static_bodies.back() && s.static_bodies.size() == 2) {
         const int triangle = chassis0 ? cp.m_index1 : cp.m_index0;
-        if (triangle >= 0 && triangle < static_cast<int>(s.world->triangle_object().size())) {
-          object = s.world->triangle_object()[triangle];
-        }
+        const std::size_t global = s.object_surface.offset + static_cast<std::size_t>(std::max(triangle, 0));
+        if (global < s.world->triangle_object().size()) object = s.world->triangle_object()[global];
       }
       if (object >= 0 && std::find(objects.begin(), objects.end(), object) == objects.end()) {
         objects.push_back(object);

@@ -13,7 +13,7 @@
 namespace crossbench::sim {
 
 struct PhysicsConfig {
-  double rate_hz = 250.0;      // fixed step; the clock needs a whole number of ns per step
+  double rate_hz = 200.0;  // fixed step (a whole number of ns); stable for 2.5 kg wheels at 40 N m
   int solver_iterations = 10;
   double gravity_mps2 = 9.81;
   double wheel_friction = 1.0;    // the tyre's side of the friction product

@@ -1,1 +1,34 @@
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
+execute_process(COMMAND git describe --always --dirty --tags
+                WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE CROSSBENCH_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT CROSSBENCH_GIT_COMMIT)
+  set(CROSSBENCH_GIT_COMMIT "unknown")
+endif()
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _build_type_upper)
+set(CROSSBENCH_BUILD_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_build_type_upper}}")
+string(STRIP "${CROSSBENCH_BUILD_FLAGS}" CROSSBENCH_BUILD_FLAGS)
+configure_file(build_info.hpp.in ${PROJECT_BINARY_DIR}/generated/tools/build_info.hpp @ONLY)
+
+# Everything the CLI does, as a library so that tests drive the same code.
+add_library(crossbench_tools
+  go_to_goal.cpp
+  progress.cpp
+  provenance.cpp
+  run_command.cpp
+  run_record.cpp
+  scenario/overrides.cpp
+  scenario/scenario.cpp
+  scenario/yaml_reader.cpp
+)
+target_include_directories(crossbench_tools PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${PROJECT_BINARY_DIR}/generated)
+target_link_libraries(crossbench_tools
+  PUBLIC crossbench_sim yaml-cpp
+  PRIVATE crossbench_warnings nlohmann_json::nlohmann_json)
+
+add_executable(crossbench cli/main.cpp)
+target_link_libraries(crossbench PRIVATE crossbench_tools crossbench_warnings)
+
+add_subdirectory(bench)

@@ -4,13 +4,13 @@
 <robot name="field_rover">
   <link name="base_link">
     <inertial>
-      <origin xyz="0 0 0.08"/>
+      <origin xyz="0 0 0.13"/>
       <mass value="36.0"/>
       <!-- solid box 0.8 x 0.6 x 0.25: I = m/12 (b^2 + c^2) -->
       <inertia ixx="1.2675" ixy="0" ixz="0" iyy="2.1075" iyz="0" izz="3.0"/>
     </inertial>
-    <visual><origin xyz="0 0 0.08"/><geometry><box size="0.8 0.6 0.25"/></geometry></visual>
-    <collision><origin xyz="0 0 0.08"/><geometry><box size="0.8 0.6 0.25"/></geometry></collision>
+    <visual><origin xyz="0 0 0.13"/><geometry><box size="0.8 0.6 0.2"/></geometry></visual>
+    <collision><origin xyz="0 0 0.13"/><geometry><box size="0.8 0.6 0.2"/></geometry></collision>
   </link>
 
   <link name="mast_link">

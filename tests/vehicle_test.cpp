@@ -1,0 +1,103 @@
+// The Bullet vehicle against what a real skid-steer rover does on flat ground and slopes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "tests/test_support.hpp"
+
+namespace crossbench::test {
+namespace {
+
+using robot::DriveCommand;
+using robot::TimeNs;
+using robot::from_seconds;
+
+sim::SimulatorConfig config_for(double time_limit_s) {
+  sim::SimulatorConfig config;
+  config.mission.time_limit_s = time_limit_s;
+  config.verdicts.stuck_time_s = 1e9;  // these tests judge the motion themselves
+  return config;
+}
+
+TEST(Vehicle, DrivesFiveMetresAtHalfMetrePerSecondForTenSeconds) {
+  const robot::RobotModel rover = load_rover();
+  const sim::World world = sim::World::build(world_with(sim::FlatTerrain{}), 1);
+  sim::Simulator sim(world, rover, config_for(12.0));
+  ScriptedDriver driver([](TimeNs t, const robot::Odometry&) {
+    return DriveCommand{0, t < from_seconds(10.0) ? 0.5 : 0.0, 0.0};
+  });
+  const Eigen::Isometry3d start = sim.state().T_world_base;
+  const sim::RunOutcome out = sim.run(driver);
+  EXPECT_EQ(out.reason, sim::EndReason::kTimeLimit);
+  const Eigen::Vector3d moved = start.inverse() * sim.state().T_world_base.translation();
+  // The motors reach 0.5 m/s in well under 0.1 s and stop as fast, so the lag at the start
+  // and the run-on at the end each cost under 2.5 cm; the tyre sinks a few mm into the
+  // ground, shortening the rolling radius by under 1 %. 10 cm (2 %) covers both.
+  EXPECT_NEAR(moved.x(), 5.0, 0.10);
+  EXPECT_NEAR(moved.y(), 0.0, 0.05);  // symmetric vehicle: no reason to drift sideways
+  EXPECT_NEAR(yaw_of(start.inverse() * sim.state().T_world_base), 0.0, 0.02);
+}
+
+TEST(Vehicle, TurnsOneRevolutionInPlaceAndEndsWhereItStarted) {
+  const robot::RobotModel rover = load_rover();
+  const sim::World world = sim::World::build(world_with(sim::FlatTerrain{}), 1);
+  sim::Simulator sim(world, rover, config_for(40.0));
+  // Closed loop on the robot's own (gyro) heading, as an operator's "turn 360" would be.
+  double turned = 0.0, last_yaw = 0.0;
+  bool done = false;
+  ScriptedDriver driver([&](TimeNs, const robot::Odometry& odom) {
+    const double yaw = yaw_of(odom.T_odom_base);
+    turned += std::remainder(yaw - last_yaw, 2.0 * std::numbers::pi);
+    last_yaw = yaw;
+    const double left = 2.0 * std::numbers::pi - turned;
+    if (left < 0.002) done = true;
+    return DriveCommand{0, 0.0, done ? 0.0 : std::clamp(2.0 * left, 0.05, 0.8)};
+  });
+  const Eigen::Isometry3d start = sim.state().T_world_base;
+  double true_turn = 0.0, last_true = yaw_of(start);
+  while (sim.step(driver) == sim::EndReason::kNone && sim.now() < from_seconds(30.0)) {
+    const double yaw = yaw_of(sim.state().T_world_base);
+    true_turn += std::remainder(yaw - last_true, 2.0 * std::numbers::pi);
+    last_true = yaw;
+  }
+  ASSERT_TRUE(done);
+  // The gyro's residual bias (5e-5 rad/s) and noise over ~15 s give well under 0.01 rad;
+  // the stop after the last command adds a few mrad of run-on.
+  EXPECT_NEAR(true_turn, 2.0 * std::numbers::pi, 0.02);
+  const Eigen::Isometry3d rel = start.inverse() * sim.state().T_world_base;
+  // A symmetric skid-steer turn pivots about the centre; contacts scrub a little, so the
+  // centre wanders by a small fraction of the wheelbase (0.56 m).
+  EXPECT_LT(rel.translation().head<2>().norm(), 0.05);
+  EXPECT_NEAR(yaw_of(rel), 0.0, 0.02);
+}
+
+// Parks the rover across... along the fall line of a plane of the given slope and friction,
+// motors holding the wheels, and returns how far it moved downhill in 5 s.
+double slide_on_slope(double slope_deg, double friction) {
+  const robot::RobotModel rover = load_rover();
+  sim::WorldConfig config = world_with(sim::PlaneTerrain{slope_deg * std::numbers::pi / 180.0, 0.0, 0.0}, 20.0);
+  config.materials[0].friction = friction;
+  const sim::World world = sim::World::build(config, 1);
+  sim::SimulatorConfig sim_config = config_for(5.0);
+  sim_config.verdicts.tip_over_limit = 1.5;
+  sim::Simulator sim(world, rover, sim_config);
+  ScriptedDriver driver([](TimeNs, const robot::Odometry&) { return DriveCommand{}; });
+  const Eigen::Vector3d start = sim.state().T_world_base.translation();
+  sim.run(driver);
+  return start.x() - sim.state().T_world_base.translation().x();  // uphill is +x
+}
+
+TEST(Vehicle, HoldsOnAGentleSlopeAndSlidesOnOneSteeperThanFrictionAllows) {
+  // Coulomb: a braked body holds while tan(slope) < mu. With mu = 0.5 the limit is 26.6 deg.
+  const double gentle = slide_on_slope(15.0, 0.5);
+  const double steep = slide_on_slope(35.0, 0.5);
+  // Holding: only the settling of the contacts, millimetres.
+  EXPECT_LT(std::abs(gentle), 0.02);
+  // Sliding: the net acceleration g (sin 35 - 0.5 cos 35) = 1.6 m/s^2 gives 20 m in 5 s
+  // unhindered; the plane is 20 m long, so ask only for clearly more than a hold.
+  EXPECT_GT(steep, 1.0);
+}
+
+}  // namespace
+}  // namespace crossbench::test

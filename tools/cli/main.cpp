@@ -1,0 +1,93 @@
+// crossbench: the command-line entry point.
+#include <cstdio>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <string>
+
+#include "tools/provenance.hpp"
+#include "tools/run_command.hpp"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: crossbench run SCENARIO [--out DIR] [--seed N] [--threads N] [--set PATH=VALUE]... [--quiet]\n"
+    "       crossbench version\n"
+    "\n"
+    "run      runs the closed-loop mission of SCENARIO (a YAML file, see worlds/README.md) and\n"
+    "         writes summary.json, scenario.resolved.yaml, trajectory_gt.tum and odometry.tum\n"
+    "         into DIR (default runs/<scenario>-<time>/). Exit 0 success, 1 failure, 2 error.\n"
+    "--set    overrides one scenario value: dots for keys, [i] for list items, e.g.\n"
+    "         --set mission.time_limit_s=60 --set world.objects[2].pose.x=4\n";
+
+int usage_error(const std::string& message) {
+  std::fprintf(stderr, "crossbench: %s\n\n%s", message.c_str(), kUsage);
+  return 2;
+}
+
+bool parse_integer(const char* text, long long lo, long long hi, long long& out) {
+  char* end = nullptr;
+  errno = 0;
+  const long long v = std::strtoll(text, &end, 10);
+  if (errno != 0 || end == text || *end != '\0' || v < lo || v > hi) return false;
+  out = v;
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using crossbench::tools::RunOptions;
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "help")) {
+    std::fputs(kUsage, argc < 2 ? stderr : stdout);
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string command = argv[1];
+  if (command == "version") {
+    const auto p = crossbench::tools::provenance();
+    std::printf("crossbench %s (%s, %s, %s)\n", p.version.c_str(), p.commit.c_str(), p.build_type.c_str(), p.compiler.c_str());
+    return 0;
+  }
+  if (command != "run") return usage_error("unknown command '" + command + "'");
+  RunOptions options;
+  for (int i = 2; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const auto value = [&](const char* name) -> const char* {
+      if (i + 1 >= argc) return nullptr;
+      (void)name;
+      return argv[++i];
+    };
+    if (arg == "--out") {
+      const char* v = value("--out");
+      if (!v) return usage_error("--out needs a directory");
+      options.out = v;
+    } else if (arg == "--seed") {
+      const char* v = value("--seed");
+      long long seed;
+      if (!v || !parse_integer(v, 0, std::numeric_limits<long long>::max(), seed)) return usage_error("--seed needs a whole number >= 0");
+      options.seed = static_cast<std::uint64_t>(seed);
+    } else if (arg == "--threads") {
+      const char* v = value("--threads");
+      long long threads;
+      if (!v || !parse_integer(v, 1, 256, threads)) return usage_error("--threads needs a whole number from 1 to 256");
+      options.threads = static_cast<int>(threads);
+    } else if (arg == "--set") {
+      const char* v = value("--set");
+      if (!v || !std::strchr(v, '=')) return usage_error("--set needs PATH=VALUE");
+      options.overrides.push_back(v);
+    } else if (arg.rfind("--set=", 0) == 0) {
+      options.overrides.push_back(arg.substr(6));
+    } else if (arg == "--quiet") {
+      options.quiet = true;
+    } else if (!arg.empty() && arg[0] == '-') {
+      return usage_error("unknown option '" + arg + "'");
+    } else if (options.scenario.empty()) {
+      options.scenario = arg;
+    } else {
+      return usage_error("more than one scenario given ('" + arg + "')");
+    }
+  }
+  if (options.scenario.empty()) return usage_error("run needs a scenario file");
+  return crossbench::tools::run_command(options);
+}

@@ -1,0 +1,120 @@
+#include "tools/run_command.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <ctime>
+
+#include "robot/input_error.hpp"
+#include "sim/world.hpp"
+#include "tools/go_to_goal.hpp"
+#include "tools/progress.hpp"
+#include "tools/run_record.hpp"
+#include "tools/scenario/scenario.hpp"
+
+namespace crossbench::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::atomic<bool> g_interrupted{false};
+
+extern "C" void on_interrupt(int) { g_interrupted.store(true); }
+
+fs::path default_run_dir(const fs::path& scenario) {
+  const std::time_t now = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+  return fs::path("runs") / (scenario.stem().string() + "-" + stamp);
+}
+
+class ProgressObserver : public sim::SimulatorObserver {
+ public:
+  ProgressObserver(TrajectoryRecorder& recorder, Progress* progress) : recorder_(recorder), progress_(progress) {}
+  void on_sample(const sim::TrajectorySample& sample) override {
+    recorder_.on_sample(sample);
+    if (progress_ != nullptr) progress_->update(sample.stamp);
+  }
+
+ private:
+  TrajectoryRecorder& recorder_;
+  Progress* progress_;
+};
+
+int report_invalid(const fs::path& dir, const RunOptions& options, const robot::InputError& error) {
+  std::fprintf(stderr, "crossbench: invalid input:\n");
+  for (const auto& p : error.problems()) std::fprintf(stderr, "  %s\n", p.to_string().c_str());
+  RunSummary summary;
+  summary.scenario = options.scenario.string();
+  summary.seed = options.seed.value_or(0);
+  summary.result = "error";
+  summary.reason = "invalid_input";
+  summary.problems = error.problems();
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (!ec) write_summary(dir, summary);
+  return 2;
+}
+
+}  // namespace
+
+int run_command(const RunOptions& options) {
+  const fs::path dir = options.out.value_or(default_run_dir(options.scenario));
+  std::vector<std::string> overrides = options.overrides;
+  if (options.seed) overrides.push_back("seed=" + std::to_string(*options.seed));
+
+  Scenario scenario;
+  std::optional<sim::World> world;
+  try {
+    scenario = load_scenario(options.scenario, overrides);
+    world.emplace(sim::World::build(scenario.world, scenario.seed));
+  } catch (const robot::InputError& e) {
+    return report_invalid(dir, options, e);
+  }
+  for (const auto& w : scenario.robot.warnings) std::fprintf(stderr, "crossbench: warning: %s\n", w.c_str());
+
+  fs::create_directories(dir);
+  write_text(dir / "scenario.resolved.yaml", scenario.resolved_yaml);
+  scenario.simulation.threads = options.threads;
+
+  sim::Simulator simulator(*world, scenario.robot, scenario.simulation);
+  GoToGoal autonomy(scenario.controller);
+  TrajectoryRecorder recorder(dir);
+  Progress progress(scenario.simulation.mission.time_limit_s, stderr);
+  ProgressObserver observer(recorder, options.quiet ? nullptr : &progress);
+
+  g_interrupted.store(false);
+  const auto previous = std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
+  const auto start = std::chrono::steady_clock::now();
+  const sim::RunOutcome outcome = simulator.run(autonomy, &observer, &g_interrupted);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::signal(SIGINT, previous);
+  std::signal(SIGTERM, SIG_DFL);
+  recorder.close();
+  if (!options.quiet) progress.finish(outcome.sim_time);
+
+  RunSummary summary;
+  summary.scenario = scenario.name;
+  summary.seed = scenario.seed;
+  summary.reason = sim::to_string(outcome.reason);
+  summary.result = outcome.reason == sim::EndReason::kInterrupted ? "error"
+                   : sim::is_success(outcome.reason)              ? "success"
+                                                                  : "failure";
+  summary.autonomy = autonomy.name();
+  summary.sim_time_s = robot::to_seconds(outcome.sim_time);
+  summary.wall_time_s = wall_s;
+  summary.threads = options.threads;
+  summary.outcome = outcome;
+  write_summary(dir, summary);
+
+  std::printf("%s: %s (%s) after %.1f s simulated in %.2f s wall (%.0fx real time)\n", scenario.name.c_str(),
+              summary.result.c_str(), summary.reason.c_str(), summary.sim_time_s, wall_s,
+              wall_s > 0 ? summary.sim_time_s / wall_s : 0.0);
+  std::printf("results: %s\n", dir.string().c_str());
+  if (summary.result == "success") return 0;
+  return summary.result == "failure" ? 1 : 2;
+}
+
+}  // namespace crossbench::tools

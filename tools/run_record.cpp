@@ -1,0 +1,85 @@
+#include "tools/run_record.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <iomanip>
+#include <sstream>
+
+#include "tools/provenance.hpp"
+
+namespace crossbench::tools {
+
+std::string tum_line(robot::TimeNs stamp, const Eigen::Isometry3d& T) {
+  const Eigen::Quaterniond q(T.linear());
+  const Eigen::Vector3d p = T.translation();
+  char line[256];
+  // Fixed precision keeps the files byte-comparable between runs of one build.
+  std::snprintf(line, sizeof line, "%.9f %.6f %.6f %.6f %.7f %.7f %.7f %.7f\n", robot::to_seconds(stamp), p.x(),
+                p.y(), p.z(), q.x(), q.y(), q.z(), q.w());
+  return line;
+}
+
+TrajectoryRecorder::TrajectoryRecorder(const std::filesystem::path& dir)
+    : gt_(dir / "trajectory_gt.tum"), odom_(dir / "odometry.tum") {
+  if (!gt_ || !odom_) throw std::runtime_error("cannot write trajectories into " + dir.string());
+  gt_ << "# ground truth of the base frame in the world: t x y z qx qy qz qw\n";
+  odom_ << "# wheel odometry of the base frame (odometry frame = world at t = 0): t x y z qx qy qz qw\n";
+}
+
+void TrajectoryRecorder::on_sample(const sim::TrajectorySample& sample) {
+  gt_ << tum_line(sample.stamp, sample.T_world_base);
+  odom_ << tum_line(sample.stamp, sample.T_odom_base);
+}
+
+void TrajectoryRecorder::close() {
+  gt_.close();
+  odom_.close();
+}
+
+void write_text(const std::filesystem::path& file, const std::string& text) {
+  std::ofstream out(file);
+  out << text;
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+}
+
+void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
+  using nlohmann::json;
+  const Provenance p = provenance();
+  const sim::RunMetrics& m = s.outcome.metrics;
+  json j;
+  j["scenario"] = s.scenario;
+  j["seed"] = s.seed;
+  j["result"] = s.result;
+  j["reason"] = s.reason;
+  j["autonomy"] = s.autonomy;
+  j["sim_time_s"] = s.sim_time_s;
+  j["wall_time_s"] = s.wall_time_s;
+  j["real_time_factor"] = s.wall_time_s > 0.0 ? s.sim_time_s / s.wall_time_s : 0.0;
+  j["threads"] = s.threads;
+  j["metrics"] = {
+      {"distance_m", m.distance_m},
+      {"odometry_error_m", m.odometry_error_m},
+      {"odometry_drift", m.odometry_drift},
+      {"max_tilt_deg", m.max_tilt_rad * 180.0 / M_PI},
+      {"mean_speed_mps", m.mean_speed_mps},
+      {"final_goal_distance_m", m.final_goal_distance_m},
+      {"waypoints_reached", s.outcome.waypoints_reached},
+  };
+  if (s.outcome.collided_object >= 0) j["metrics"]["collided_object"] = s.outcome.collided_object;
+  if (!s.problems.empty()) {
+    json problems = json::array();
+    for (const auto& pr : s.problems) {
+      problems.push_back({{"file", pr.file}, {"line", pr.line}, {"column", pr.column}, {"key", pr.key}, {"message", pr.message}});
+    }
+    j["problems"] = problems;
+  }
+  j["provenance"] = {{"version", p.version}, {"commit", p.commit},   {"build_type", p.build_type},
+                     {"compiler", p.compiler}, {"flags", p.flags},   {"cpu", p.cpu}};
+  // Written beside and renamed over, so a reader never sees half a summary.
+  const auto tmp = dir / "summary.json.tmp";
+  write_text(tmp, j.dump(2) + "\n");
+  std::filesystem::rename(tmp, dir / "summary.json");
+}
+
+}  // namespace crossbench::tools

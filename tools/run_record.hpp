@@ -1,0 +1,45 @@
+#pragma once
+// The files of a run directory: summary.json, scenario.resolved.yaml, trajectory_gt.tum and
+// odometry.tum. Trajectories stream to disk as the run goes, and the summary is written
+// whatever ends the run, so an interrupted run still leaves a complete, marked record.
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "robot/input_error.hpp"
+#include "sim/simulator.hpp"
+
+namespace crossbench::tools {
+
+struct RunSummary {
+  std::string scenario;
+  std::uint64_t seed = 0;
+  std::string result;  // success, failure or error
+  std::string reason;  // goal_reached, time_limit, tip_over, collision, stuck, interrupted, invalid_input
+  std::string autonomy;
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  int threads = 1;
+  sim::RunOutcome outcome;
+  std::vector<robot::InputProblem> problems;  // for invalid_input
+};
+
+class TrajectoryRecorder : public sim::SimulatorObserver {
+ public:
+  explicit TrajectoryRecorder(const std::filesystem::path& dir);
+  void on_sample(const sim::TrajectorySample& sample) override;
+  void close();
+
+ private:
+  std::ofstream gt_;
+  std::ofstream odom_;
+};
+
+// TUM format: "t x y z qx qy qz qw", seconds and metres.
+std::string tum_line(robot::TimeNs stamp, const Eigen::Isometry3d& T);
+
+void write_summary(const std::filesystem::path& dir, const RunSummary& summary);
+void write_text(const std::filesystem::path& file, const std::string& text);
+
+}  // namespace crossbench::tools

@@ -1,0 +1,89 @@
+#include "tools/scenario/overrides.hpp"
+
+#include <cctype>
+#include <variant>
+#include <vector>
+
+namespace crossbench::tools {
+namespace {
+
+using Step = std::variant<std::string, std::size_t>;
+
+// "a.b[2].c" -> {"a", "b", 2, "c"}; nullopt-like empty result on bad syntax.
+bool parse_path(const std::string& path, std::vector<Step>& steps) {
+  std::size_t i = 0;
+  while (i < path.size()) {
+    if (path[i] == '[') {
+      const std::size_t close = path.find(']', i);
+      if (close == std::string::npos || close == i + 1) return false;
+      const std::string digits = path.substr(i + 1, close - i - 1);
+      for (char c : digits) {
+        if (!std::isdigit(static_cast<unsigned char>(c))) return false;
+      }
+      steps.emplace_back(static_cast<std::size_t>(std::stoul(digits)));
+      i = close + 1;
+      if (i < path.size() && path[i] == '.') ++i;
+      continue;
+    }
+    const std::size_t end = path.find_first_of(".[", i);
+    const std::string key = path.substr(i, end - i);
+    if (key.empty()) return false;
+    steps.emplace_back(key);
+    i = end == std::string::npos ? path.size() : end;
+    if (i < path.size() && path[i] == '.') ++i;
+  }
+  return !steps.empty();
+}
+
+}  // namespace
+
+void apply_override(YAML::Node& root, const std::string& assignment, Diagnostics& diagnostics) {
+  const std::size_t eq = assignment.find('=');
+  std::vector<Step> steps;
+  const std::string path = eq == std::string::npos ? assignment : assignment.substr(0, eq);
+  const auto fail = [&](const std::string& message) {
+    diagnostics.error(YAML::Node(), path, message + " (in --set " + assignment + ")");
+  };
+  if (eq == std::string::npos || !parse_path(path, steps)) {
+    fail("expected --set PATH=VALUE, PATH made of keys joined by dots and [i] list indices");
+    return;
+  }
+  YAML::Node value;
+  try {
+    value = YAML::Load(assignment.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    fail("value is not valid YAML: " + e.msg);
+    return;
+  }
+  // yaml-cpp nodes are handles: walking with copies edits the document in place.
+  YAML::Node node = root;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const bool last = i + 1 == steps.size();
+    if (const auto* key = std::get_if<std::string>(&steps[i])) {
+      if (node.IsDefined() && !node.IsNull() && !node.IsMap()) {
+        fail("'" + *key + "' is a key, but what it indexes is not a map");
+        return;
+      }
+      if (last) {
+        node[*key] = value;
+      } else {
+        node.reset(node[*key]);  // reset rebinds the handle; = would overwrite the node
+      }
+    } else {
+      const std::size_t index = std::get<std::size_t>(steps[i]);
+      if (!node.IsSequence() || index >= node.size()) {
+        fail("index [" + std::to_string(index) + "] is past the end of the list (" +
+             std::to_string(node.IsSequence() ? node.size() : 0) + " items)");
+        return;
+      }
+      if (last) {
+        node[index] = value;
+      } else {
+        node.reset(node[index]);
+      }
+    }
+  }
+  diagnostics.add_override(path, assignment);
+}
+
+}  // namespace crossbench::tools

@@ -1,0 +1,365 @@
+#include "tools/scenario/scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "robot/input_error.hpp"
+#include "tools/scenario/overrides.hpp"
+#include "tools/scenario/yaml_reader.hpp"
+
+namespace crossbench::tools {
+namespace {
+
+namespace fs = std::filesystem;
+using robot::InputError;
+using robot::InputProblem;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+class ScenarioParser {
+ public:
+  ScenarioParser(const fs::path& file, Diagnostics& diagnostics) : dir_(file.parent_path()), d_(diagnostics) {}
+
+  void read(MapReader root, Scenario& s) {
+    s.name = root.text("name", s.file.stem().string());
+    s.seed = root.unsigned_integer("seed", 1);
+    s.simulation.seed = s.seed;
+    read_world(root.map("world"), s.world);
+    read_robot(root.map("robot"), s);
+    read_mission(root.map("mission"), s.simulation.mission);
+    read_verdicts(root.map("verdicts"), s.simulation.verdicts);
+    read_simulation(root.map("simulation"), s.simulation);
+    read_controller(root.map("controller"), s.controller);
+    root.finish();
+  }
+
+ private:
+  fs::path relative(const std::string& path) const {
+    const fs::path p(path);
+    return p.is_absolute() ? p : dir_ / p;
+  }
+
+  void read_world(MapReader w, sim::WorldConfig& world) {
+    world.materials.clear();
+    for (MapReader m : w.maps("materials")) {
+      sim::Material mat;
+      mat.name = m.text("name", "");
+      if (mat.name.empty()) m.error("name", "every material needs a name");
+      mat.friction = m.number("friction", mat.friction, Range::non_negative());
+      mat.rolling_resistance = m.number("rolling_resistance", mat.rolling_resistance, Range::between(0.0, 1.0));
+      mat.reflectivity = m.number("reflectivity", mat.reflectivity, Range::between(0.0, 1.0));
+      mat.critical_incidence = m.angle_deg("critical_incidence_deg", 80.0, Range::between(0.0, 90.0));
+      m.finish();
+      world.materials.push_back(mat);
+    }
+    if (world.materials.empty()) world.materials.push_back(sim::Material{});
+    read_terrain(w.map("terrain"), world.terrain);
+    const auto objects = w.maps("objects");
+    for (std::size_t i = 0; i < objects.size(); ++i) world.objects.push_back(read_object(objects[i], i));
+    w.finish();
+    const auto known = [&](const std::string& name) {
+      for (const auto& m : world.materials) {
+        if (m.name == name) return true;
+      }
+      return false;
+    };
+    if (!known(world.terrain.material)) material_errors_.push_back({"world.terrain.material", world.terrain.material});
+    for (std::size_t i = 0; i < world.objects.size(); ++i) {
+      if (!known(world.objects[i].material)) {
+        material_errors_.push_back({"world.objects[" + std::to_string(i) + "].material", world.objects[i].material});
+      }
+    }
+  }
+
+  void read_terrain(MapReader t, sim::TerrainConfig& terrain) {
+    terrain.size_x_m = t.number("size_x_m", terrain.size_x_m, Range::positive());
+    terrain.size_y_m = t.number("size_y_m", terrain.size_y_m, Range::positive());
+    terrain.resolution_m = t.number("resolution_m", terrain.resolution_m, Range::between(0.01, 10.0));
+    terrain.material = t.text("material", world_default_material());
+    constexpr double kMaxNodes = 25e6;  // 100 MB of heights: beyond that, a typo rather than a plan
+    if ((terrain.size_x_m / terrain.resolution_m) * (terrain.size_y_m / terrain.resolution_m) > kMaxNodes) {
+      t.error("resolution_m", "terrain grid would exceed 25 million nodes; use a coarser resolution");
+    }
+    for (MapReader z : t.maps("clear_zones")) {
+      sim::ClearZone zone;
+      const double x = z.number("x", 0.0);
+      zone.centre = Eigen::Vector2d(x, z.number("y", 0.0));
+      zone.radius_m = z.number("radius_m", 2.0, Range::positive());
+      z.finish();
+      terrain.clear_zones.push_back(zone);
+    }
+    for (MapReader g : t.maps("generators")) {
+      const std::string type = g.choice("type", "", {"flat", "plane", "fractal", "craters", "rocks", "step", "ramp", "heightmap"});
+      if (!g.has("type")) g.error("type", "every generator needs a type");
+      if (type == "flat") {
+        terrain.generators.push_back(sim::FlatTerrain{g.number("height_m", 0.0)});
+      } else if (type == "plane") {
+        sim::PlaneTerrain p;
+        p.slope = g.angle_deg("slope_deg", 0.0, Range::between(-80.0, 80.0));
+        p.uphill_direction = g.angle_deg("uphill_deg", 0.0);
+        p.offset_m = g.number("offset_m", 0.0);
+        terrain.generators.push_back(p);
+      } else if (type == "fractal") {
+        sim::FractalTerrain f;
+        f.rms_height_m = g.number("rms_height_m", f.rms_height_m, Range::non_negative());
+        f.hurst = g.number("hurst", f.hurst, Range::between(0.0, 1.0));
+        f.min_wavelength_m = g.number("min_wavelength_m", f.min_wavelength_m, Range::positive());
+        f.max_wavelength_m = g.number("max_wavelength_m", f.max_wavelength_m, Range::positive());
+        if (f.max_wavelength_m < f.min_wavelength_m) g.error("max_wavelength_m", "must be at least min_wavelength_m");
+        terrain.generators.push_back(f);
+      } else if (type == "craters") {
+        sim::CraterTerrain c;
+        c.count = g.integer("count", 5, Range::between(0, 10000));
+        c.min_radius_m = g.number("min_radius_m", c.min_radius_m, Range::positive());
+        c.max_radius_m = g.number("max_radius_m", c.max_radius_m, Range::positive());
+        c.depth_ratio = g.number("depth_ratio", c.depth_ratio, Range::between(0.0, 2.0));
+        c.rim_ratio = g.number("rim_ratio", c.rim_ratio, Range::between(0.0, 1.0));
+        if (c.max_radius_m < c.min_radius_m) g.error("max_radius_m", "must be at least min_radius_m");
+        terrain.generators.push_back(c);
+      } else if (type == "rocks") {
+        sim::RockTerrain r;
+        r.count = g.integer("count", 20, Range::between(0, 100000));
+        r.min_radius_m = g.number("min_radius_m", r.min_radius_m, Range::positive());
+        r.max_radius_m = g.number("max_radius_m", r.max_radius_m, Range::positive());
+        r.height_ratio = g.number("height_ratio", r.height_ratio, Range::between(0.0, 5.0));
+        if (r.max_radius_m < r.min_radius_m) g.error("max_radius_m", "must be at least min_radius_m");
+        terrain.generators.push_back(r);
+      } else if (type == "step") {
+        sim::StepTerrain st;
+        st.direction = g.angle_deg("direction_deg", 0.0);
+        st.at_m = g.number("at_m", 0.0);
+        st.height_m = g.number("height_m", st.height_m);
+        terrain.generators.push_back(st);
+      } else if (type == "ramp") {
+        sim::RampTerrain r;
+        r.direction = g.angle_deg("direction_deg", 0.0);
+        r.from_m = g.number("from_m", r.from_m);
+        r.to_m = g.number("to_m", r.to_m);
+        r.height_m = g.number("height_m", r.height_m);
+        if (!(r.to_m > r.from_m)) g.error("to_m", "must be greater than from_m");
+        terrain.generators.push_back(r);
+      } else if (type == "heightmap") {
+        sim::HeightmapTerrain h;
+        const std::string file = g.text("file", "");
+        if (file.empty()) g.error("file", "a heightmap needs a PNG file");
+        h.file = relative(file);
+        if (!file.empty() && !fs::is_regular_file(h.file)) g.error("file", "file not found: " + h.file.string());
+        h.metres_per_pixel = g.number("metres_per_pixel", h.metres_per_pixel, Range::positive());
+        h.height_scale_m = g.number("height_scale_m", h.height_scale_m);
+        h.offset_m = g.number("offset_m", h.offset_m);
+        terrain.generators.push_back(h);
+      }
+      g.finish();
+    }
+    t.finish();
+  }
+
+  static std::string world_default_material() { return "default"; }
+
+  sim::ObjectConfig read_object(MapReader o, std::size_t index) {
+    sim::ObjectConfig obj;
+    obj.name = o.text("name", "object" + std::to_string(index));
+    const std::string shape = o.choice("shape", "box", {"box", "cylinder", "mesh"});
+    if (shape == "box") {
+      obj.kind = sim::ObjectConfig::Kind::kBox;
+      if (auto size = o.vector("size_m", 3, Range::positive())) obj.box_size = *size;
+    } else if (shape == "cylinder") {
+      obj.kind = sim::ObjectConfig::Kind::kCylinder;
+      obj.radius_m = o.number("radius_m", obj.radius_m, Range::positive());
+      obj.length_m = o.number("length_m", obj.length_m, Range::positive());
+    } else {
+      obj.kind = sim::ObjectConfig::Kind::kMesh;
+      const std::string file = o.text("file", "");
+      obj.mesh_file = relative(file);
+      if (file.empty() || !fs::is_regular_file(obj.mesh_file)) o.error("file", "mesh file not found: '" + file + "'");
+      if (auto scale = o.vector("scale", 3, Range::positive())) obj.mesh_scale = *scale;
+    }
+    MapReader pose = o.map("pose");
+    obj.position = Eigen::Vector3d(pose.number("x", 0.0), pose.number("y", 0.0), 0.0);
+    obj.z = pose.optional_number("z");
+    obj.rpy = Eigen::Vector3d(pose.angle_deg("roll_deg", 0.0), pose.angle_deg("pitch_deg", 0.0), pose.angle_deg("yaw_deg", 0.0));
+    pose.finish();
+    obj.material = o.text("material", world_default_material());
+    MapReader path = o.map("path");
+    for (MapReader p : path.maps("waypoints")) {
+      obj.path.emplace_back(p.number("x", 0.0), p.number("y", 0.0));
+      p.finish();
+    }
+    obj.speed_mps = path.number("speed_mps", obj.speed_mps, Range::positive());
+    obj.loop = path.boolean("loop", obj.loop);
+    path.finish();
+    o.finish();
+    return obj;
+  }
+
+  void read_robot(MapReader r, Scenario& s) {
+    const std::string urdf = r.text("urdf", "");
+    if (urdf.empty()) r.error("urdf", "the robot needs a URDF file");
+    s.urdf = urdf.empty() ? fs::path() : relative(urdf);
+    if (!urdf.empty() && !fs::is_regular_file(s.urdf)) r.error("urdf", "file not found: " + s.urdf.string());
+    urdf_key_ = r.key_path("urdf");
+    MapReader start = r.map("start");
+    s.simulation.start_xy_yaw = Eigen::Vector3d(start.number("x", 0.0), start.number("y", 0.0), start.angle_deg("yaw_deg", 0.0));
+    start.finish();
+    s.laser_mount = r.text("laser_mount", "laser_mount");
+    laser_node_ = r.at("laser_mount");
+    MapReader limits = r.map("joint_defaults");
+    s.robot_options.default_wheel_effort = limits.number("wheel_effort_nm", s.robot_options.default_wheel_effort, Range::positive());
+    s.robot_options.default_wheel_velocity = limits.number("wheel_velocity_radps", s.robot_options.default_wheel_velocity, Range::positive());
+    limits.finish();
+    MapReader drive = r.map("drive");
+    s.simulation.drive_track_scale = drive.number("track_scale", s.simulation.drive_track_scale, Range::between(0.5, 5.0));
+    drive.finish();
+    MapReader imu = r.map("imu");
+    sim::ImuConfig& ic = s.simulation.imu;
+    ic.rate_hz = imu.number("rate_hz", ic.rate_hz, Range::between(1.0, 2000.0));
+    ic.frame = imu.text("frame", ic.frame);
+    ic.gyro_noise_density = imu.number("gyro_noise_density", ic.gyro_noise_density, Range::non_negative());
+    ic.gyro_bias_sigma = imu.number("gyro_bias_sigma", ic.gyro_bias_sigma, Range::non_negative());
+    ic.accel_noise_density = imu.number("accel_noise_density", ic.accel_noise_density, Range::non_negative());
+    ic.accel_bias_sigma = imu.number("accel_bias_sigma", ic.accel_bias_sigma, Range::non_negative());
+    imu_node_ = imu.at("frame");
+    imu.finish();
+    MapReader odom = r.map("odometry");
+    sim::OdometryConfig& oc = s.simulation.odometry;
+    oc.rate_hz = odom.number("rate_hz", oc.rate_hz, Range::between(1.0, 1000.0));
+    oc.heading = odom.choice("heading", "gyro", {"gyro", "wheels"}) == "wheels" ? sim::OdometryConfig::Heading::kWheels
+                                                                               : sim::OdometryConfig::Heading::kGyro;
+    oc.track_scale = odom.number("track_scale", oc.track_scale, Range::between(0.5, 5.0));
+    odom.finish();
+    r.finish();
+  }
+
+  void read_mission(MapReader m, sim::MissionConfig& mission) {
+    if (m.has("goal")) {
+      MapReader goal = m.map("goal");
+      mission.waypoints.emplace_back(goal.number("x", 0.0), goal.number("y", 0.0));
+      goal.finish();
+    }
+    for (MapReader w : m.maps("waypoints")) {
+      mission.waypoints.emplace_back(w.number("x", 0.0), w.number("y", 0.0));
+      w.finish();
+    }
+    if (m.has("goal") && m.has("waypoints")) m.error("waypoints", "give either goal or waypoints, not both");
+    if (mission.waypoints.empty()) m.error("goal", "the mission needs a goal or waypoints");
+    mission.tolerance_m = m.number("tolerance_m", mission.tolerance_m, Range::positive());
+    mission.time_limit_s = m.number("time_limit_s", mission.time_limit_s, Range::between(0.1, 1e6));
+    m.finish();
+  }
+
+  void read_verdicts(MapReader v, sim::VerdictConfig& c) {
+    c.tip_over_limit = v.angle_deg("tip_over_deg", 60.0, Range::between(1.0, 180.0));
+    c.stuck_time_s = v.number("stuck_time_s", c.stuck_time_s, Range::positive());
+    c.stuck_progress_m = v.number("stuck_progress_m", c.stuck_progress_m, Range::positive());
+    c.collision_ends_run = v.boolean("collision_ends_run", c.collision_ends_run);
+    v.finish();
+  }
+
+  void read_simulation(MapReader m, sim::SimulatorConfig& c) {
+    const double rate = m.number("physics_rate_hz", c.physics.rate_hz, Range::between(50.0, 2000.0));
+    // The clock is integer nanoseconds: the step must be a whole number of them.
+    if (std::abs(1e9 / rate - std::round(1e9 / rate)) > 1e-6) m.error("physics_rate_hz", "1e9 / rate must be a whole number of nanoseconds");
+    c.physics.rate_hz = rate;
+    c.physics.solver_iterations = m.integer("solver_iterations", c.physics.solver_iterations, Range::between(1, 500));
+    c.autonomy_rate_hz = m.number("autonomy_rate_hz", c.autonomy_rate_hz, Range::between(0.1, 1000.0));
+    c.trajectory_rate_hz = m.number("trajectory_rate_hz", c.trajectory_rate_hz, Range::between(0.1, 1000.0));
+    m.finish();
+  }
+
+  void read_controller(MapReader m, GoToGoalConfig& c) {
+    c.max_speed_mps = m.number("max_speed_mps", c.max_speed_mps, Range::positive());
+    c.max_yaw_rate = m.number("max_yaw_rate_radps", c.max_yaw_rate, Range::positive());
+    c.heading_gain = m.number("heading_gain", c.heading_gain, Range::positive());
+    c.turn_in_place_above = m.angle_deg("turn_in_place_above_deg", c.turn_in_place_above / kDeg, Range::between(0.0, 180.0));
+    c.slow_down_distance_m = m.number("slow_down_distance_m", c.slow_down_distance_m, Range::positive());
+    m.finish();
+  }
+
+ public:
+  // Checks that need the whole document: material names, the URDF and frames it names.
+  void cross_check(const YAML::Node& root, Scenario& s) {
+    for (const auto& [key, name] : material_errors_) {
+      d_.error(find(root, key), key, "unknown material '" + name + "' (define it under world.materials)");
+    }
+    if (s.urdf.empty() || !fs::is_regular_file(s.urdf)) return;
+    try {
+      s.robot = robot::load_robot_model(s.urdf, s.robot_options);
+    } catch (const InputError& e) {
+      for (auto p : e.problems()) {
+        p.message += " (robot.urdf of " + d_.file() + ")";
+        robot_problems_.push_back(p);
+      }
+      return;
+    }
+    if (!s.robot.frames.count(s.laser_mount)) {
+      d_.error(laser_node_, "robot.laser_mount", "link '" + s.laser_mount + "' is not in " + s.urdf.string());
+    }
+    if (s.simulation.imu.frame != "base" && !s.robot.frames.count(s.simulation.imu.frame)) {
+      d_.error(imu_node_, "robot.imu.frame", "link '" + s.simulation.imu.frame + "' is not in " + s.urdf.string());
+    }
+  }
+
+  std::vector<InputProblem> robot_problems_;
+
+ private:
+  // The node at a dotted key path, for the line of a problem found after reading.
+  static YAML::Node find(const YAML::Node& root, const std::string& path) {
+    YAML::Node node = root;
+    std::stringstream parts(path);
+    std::string part;
+    while (std::getline(parts, part, '.')) {
+      const auto bracket = part.find('[');
+      const std::string key = part.substr(0, bracket);
+      if (!node.IsMap() || !node[key]) return node;
+      node.reset(node[key]);
+      if (bracket != std::string::npos) {
+        const std::size_t i = std::stoul(part.substr(bracket + 1));
+        if (!node.IsSequence() || i >= node.size()) return node;
+        node.reset(node[i]);
+      }
+    }
+    return node;
+  }
+
+  fs::path dir_;
+  Diagnostics& d_;
+  std::vector<std::pair<std::string, std::string>> material_errors_;
+  std::string urdf_key_;
+  YAML::Node laser_node_, imu_node_;
+};
+
+}  // namespace
+
+Scenario load_scenario(const fs::path& file, const std::vector<std::string>& overrides) {
+  Diagnostics diagnostics(file.string());
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file.string());
+  } catch (const YAML::BadFile&) {
+    throw InputError(InputProblem{file.string(), 0, 0, "", "cannot read scenario file"});
+  } catch (const YAML::ParserException& e) {
+    throw InputError(InputProblem{file.string(), e.mark.line + 1, e.mark.column + 1, "", "not valid YAML: " + e.msg});
+  }
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  for (const auto& assignment : overrides) apply_override(root, assignment, diagnostics);
+
+  Scenario s;
+  s.file = file;
+  YAML::Node resolved(YAML::NodeType::Map);
+  ScenarioParser parser(file, diagnostics);
+  parser.read(MapReader(diagnostics, root, resolved, ""), s);
+  parser.cross_check(root, s);
+  std::vector<InputProblem> problems = diagnostics.problems();
+  problems.insert(problems.end(), parser.robot_problems_.begin(), parser.robot_problems_.end());
+  if (!problems.empty()) throw InputError(problems);
+  YAML::Emitter out;
+  out.SetDoublePrecision(12);  // 0.7 stays 0.7, not 0.69999999999999996
+  out << resolved;
+  s.resolved_yaml = std::string(out.c_str()) + "\n";
+  return s;
+}
+
+}  // namespace crossbench::tools

@@ -1,0 +1,34 @@
+#pragma once
+// A scenario file read into each layer's plain config structs. This is the only place that
+// parses scenarios (DESIGN.md): the layers below see C++ structs, never YAML.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "robot/robot_model.hpp"
+#include "sim/simulator.hpp"
+#include "sim/world_config.hpp"
+#include "tools/go_to_goal.hpp"
+
+namespace crossbench::tools {
+
+struct Scenario {
+  std::filesystem::path file;
+  std::string name;
+  std::uint64_t seed = 1;
+  sim::WorldConfig world;
+  std::filesystem::path urdf;
+  robot::RobotModelOptions robot_options;
+  robot::RobotModel robot;
+  std::string laser_mount;
+  sim::SimulatorConfig simulation;
+  GoToGoalConfig controller;
+  std::string resolved_yaml;  // the scenario as run: overrides applied, defaults filled in
+};
+
+// Reads and checks the file with the overrides (`PATH=VALUE`) applied, then loads its URDF.
+// Throws robot::InputError listing every problem found, each with file, line, column, key.
+Scenario load_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
+
+}  // namespace crossbench::tools
