@@ -64,7 +64,8 @@ const robot::Odometry& Simulator::odometry() const { return impl_->last_odometry
 
 std::vector<double> Simulator::wheel_rates_for(const robot::DriveCommand& command) const {
   const robot::RobotModel& robot = impl_->robot;
-  const double half_track = 0.5 * robot.track_width() * impl_->config.drive_track_scale;
+  const double ratio = robot.wheelbase() / robot.track_width();
+  const double half_track = 0.5 * robot.track_width() * impl_->config.drive_track_scale.value_or(1.0 + ratio * ratio);
   std::vector<double> rates(robot.wheels.size());
   double scale = 1.0;
   for (std::size_t i = 0; i < rates.size(); ++i) {

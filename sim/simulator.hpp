@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 #include "robot/autonomy.hpp"
 #include "robot/robot_model.hpp"
@@ -28,8 +29,10 @@ struct SimulatorConfig {
   MissionConfig mission;
   double autonomy_rate_hz = 25.0;
   // The base controller turns (v, w) into wheel rates with this times the geometric track:
-  // a skid-steer vehicle needs more differential speed than a differential drive to turn.
-  double drive_track_scale = 1.0;
+  // a skid-steer vehicle needs more differential speed than a differential drive to turn,
+  // because its tyres scrub sideways. Unset: 1 + (wheelbase / track)^2, the usual estimate
+  // from the lateral friction of four equally loaded tyres.
+  std::optional<double> drive_track_scale;
   double trajectory_rate_hz = 50.0;
 };
 

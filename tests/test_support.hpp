@@ -1,12 +1,18 @@
 #pragma once
 // Shared fixtures of the tests: the shipped rover, small worlds, scripted drivers.
 #include <functional>
+#include <ostream>
 #include <string>
 
 #include "robot/autonomy.hpp"
 #include "robot/robot_model.hpp"
 #include "sim/simulator.hpp"
 #include "sim/world.hpp"
+
+namespace crossbench::sim {
+// Readable reasons in test failures.
+inline void PrintTo(EndReason reason, std::ostream* os) { *os << to_string(reason); }
+}  // namespace crossbench::sim
 
 namespace crossbench::test {
 

@@ -4,7 +4,7 @@
 <robot name="field_rover">
   <link name="base_link">
     <inertial>
-      <origin xyz="0 0 0.13"/>
+      <origin xyz="-0.0139 0 0.13"/>
       <mass value="36.0"/>
       <!-- solid box 0.8 x 0.6 x 0.25: I = m/12 (b^2 + c^2) -->
       <inertia ixx="1.2675" ixy="0" ixz="0" iyy="2.1075" iyz="0" izz="3.0"/>

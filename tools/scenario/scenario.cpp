@@ -211,7 +211,7 @@ class ScenarioParser {
     s.robot_options.default_wheel_velocity = limits.number("wheel_velocity_radps", s.robot_options.default_wheel_velocity, Range::positive());
     limits.finish();
     MapReader drive = r.map("drive");
-    s.simulation.drive_track_scale = drive.number("track_scale", s.simulation.drive_track_scale, Range::between(0.5, 5.0));
+    s.simulation.drive_track_scale = drive.optional_number("track_scale", Range::between(0.5, 5.0));
     drive.finish();
     MapReader imu = r.map("imu");
     sim::ImuConfig& ic = s.simulation.imu;

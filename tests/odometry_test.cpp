@@ -1,0 +1,49 @@
+// Wheel odometry drift on a square of four 5 m legs, driven by the go-to-goal controller on
+// the odometry itself, as a robot without any other localization would.
+#include <gtest/gtest.h>
+
+#include "tests/test_support.hpp"
+#include "tools/go_to_goal.hpp"
+
+namespace crossbench::test {
+namespace {
+
+sim::RunOutcome drive_square(const sim::WorldConfig& world_config) {
+  const robot::RobotModel rover = load_rover();
+  const sim::World world = sim::World::build(world_config, 5);
+  sim::SimulatorConfig config;
+  config.seed = 5;
+  config.mission.waypoints = {{5, 0}, {5, 5}, {0, 5}, {0, 0}};
+  config.mission.tolerance_m = 0.5;
+  config.mission.time_limit_s = 70.0;  // the square takes about 45 s
+  sim::Simulator sim(world, rover, config);
+  tools::GoToGoal controller(tools::GoToGoalConfig{});
+  return sim.run(controller);
+}
+
+TEST(Odometry, DriftOnFlatGroundIsUnderOnePercent) {
+  const sim::RunOutcome out = drive_square(world_with(sim::FlatTerrain{}, 16.0));
+  ASSERT_EQ(out.reason, sim::EndReason::kGoalReached);
+  EXPECT_GT(out.metrics.distance_m, 18.0);  // four legs of 5 m, minus the tolerance at the end
+  // On flat ground the tyres barely slip in straight lines and the gyro's heading error is
+  // ~1e-3 rad: what remains is the scrub of the skid-steer turns.
+  EXPECT_LT(out.metrics.odometry_drift, 0.01);
+}
+
+TEST(Odometry, DriftOnRoughGroundIsLargerButUnderTenPercent) {
+  sim::WorldConfig rough = world_with(sim::FractalTerrain{0.06, 0.7, 0.3, 8.0}, 16.0);
+  rough.terrain.generators.push_back(sim::RockTerrain{80, 0.08, 0.2, 0.6});
+  const sim::RunOutcome flat = drive_square(world_with(sim::FlatTerrain{}, 16.0));
+  const sim::RunOutcome out = drive_square(rough);
+  // The controller ends the square where its odometry says the start is; the true position
+  // may well be outside the goal tolerance, so the run may end on the time limit.
+  EXPECT_GT(out.metrics.distance_m, 18.0);
+  // Bumps make the wheels travel further than the planar path and slip on every climb:
+  // planar dead reckoning overestimates the distance.
+  EXPECT_GT(out.metrics.odometry_drift, 0.01);
+  EXPECT_GT(out.metrics.odometry_drift, flat.metrics.odometry_drift);
+  EXPECT_LT(out.metrics.odometry_drift, 0.10);
+}
+
+}  // namespace
+}  // namespace crossbench::test
