@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 function(crossbench_test name label)
   add_executable(${name} ${ARGN})
@@ -13,3 +14,7 @@ crossbench_test(vehicle_test unit vehicle_test.cpp)
 crossbench_test(robot_model_test unit robot_model_test.cpp)
 crossbench_test(terrain_test unit terrain_test.cpp)
 crossbench_test(odometry_test unit odometry_test.cpp)
+crossbench_test(scenario_test unit scenario_test.cpp)
+crossbench_test(cli_test closed_loop cli_test.cpp)
+target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(cli_test crossbench)

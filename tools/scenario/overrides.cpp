@@ -42,7 +42,7 @@ void apply_override(YAML::Node& root, const std::string& assignment, Diagnostics
   std::vector<Step> steps;
   const std::string path = eq == std::string::npos ? assignment : assignment.substr(0, eq);
   const auto fail = [&](const std::string& message) {
-    diagnostics.error(YAML::Node(), path, message + " (in --set " + assignment + ")");
+    diagnostics.add({"--set " + assignment, 0, 0, path, message});
   };
   if (eq == std::string::npos || !parse_path(path, steps)) {
     fail("expected --set PATH=VALUE, PATH made of keys joined by dots and [i] list indices");

@@ -23,6 +23,7 @@ class Diagnostics {
   void error(const YAML::Node& at, const std::string& key, const std::string& message);
   // Values set from the command line: their problems name the --set, not the file.
   void add_override(const std::string& key, const std::string& text) { overrides_[key] = text; }
+  void add(robot::InputProblem problem) { problems_.push_back(std::move(problem)); }
   const std::vector<robot::InputProblem>& problems() const { return problems_; }
   bool ok() const { return problems_.empty(); }
 

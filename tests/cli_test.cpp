@@ -1,0 +1,151 @@
+// `crossbench run` as a user runs it: exit codes, the run directory, determinism across
+// thread counts, and a clean end on Ctrl-C.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "tests/test_support.hpp"
+
+namespace crossbench::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kBinary = std::string(CROSSBENCH_BINARY_DIR) + "/bin/crossbench";
+const std::string kWorld = source_dir() + "/worlds/default.yaml";
+
+fs::path run_dir(const std::string& name) {
+  const fs::path dir = fs::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / "runs" / name;
+  fs::remove_all(dir);
+  return dir;
+}
+
+// Runs the CLI and returns its exit code.
+int run(const std::vector<std::string>& args) {
+  std::string command = kBinary;
+  for (const auto& a : args) command += " '" + a + "'";
+  command += " --quiet > /dev/null 2>&1";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string read(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+nlohmann::json summary(const fs::path& dir) { return nlohmann::json::parse(read(dir / "summary.json")); }
+
+TEST(Cli, DefaultMissionSucceedsAndWritesTheRunDirectory) {
+  const fs::path dir = run_dir("default");
+  ASSERT_EQ(run({"run", kWorld, "--out", dir.string()}), 0);
+  const auto s = summary(dir);
+  EXPECT_EQ(s["result"], "success");
+  EXPECT_EQ(s["reason"], "goal_reached");
+  EXPECT_EQ(s["scenario"], "planetary");
+  EXPECT_EQ(s["seed"], 1);
+  for (const char* key : {"sim_time_s", "wall_time_s", "real_time_factor", "metrics", "provenance"}) {
+    EXPECT_TRUE(s.contains(key)) << key;
+  }
+  EXPECT_TRUE(s["provenance"].contains("commit"));
+  EXPECT_TRUE(s["provenance"].contains("cpu"));
+  EXPECT_TRUE(fs::exists(dir / "scenario.resolved.yaml"));
+  // TUM lines: t x y z qx qy qz qw, the first at t = 0.
+  std::ifstream gt(dir / "trajectory_gt.tum");
+  std::string line;
+  std::getline(gt, line);  // comment
+  std::getline(gt, line);
+  double t, x, y, z, qx, qy, qz, qw;
+  ASSERT_EQ(std::sscanf(line.c_str(), "%lf %lf %lf %lf %lf %lf %lf %lf", &t, &x, &y, &z, &qx, &qy, &qz, &qw), 8) << line;
+  EXPECT_EQ(t, 0.0);
+  EXPECT_NEAR(x, -8.0, 1e-6);  // the scenario's start
+  EXPECT_NEAR(qx * qx + qy * qy + qz * qz + qw * qw, 1.0, 1e-5);
+  EXPECT_FALSE(read(dir / "odometry.tum").empty());
+}
+
+TEST(Cli, SameSeedGivesByteIdenticalTrajectoriesWithOneOrTwoThreads) {
+  const fs::path a = run_dir("det_a"), b = run_dir("det_b"), c = run_dir("det_c");
+  ASSERT_EQ(run({"run", kWorld, "--out", a.string(), "--threads", "1"}), 0);
+  ASSERT_EQ(run({"run", kWorld, "--out", b.string(), "--threads", "2"}), 0);
+  ASSERT_EQ(run({"run", kWorld, "--out", c.string(), "--threads", "1", "--seed", "2"}), 0);
+  const std::string ta = read(a / "trajectory_gt.tum");
+  EXPECT_GT(ta.size(), 1000u);
+  EXPECT_EQ(ta, read(b / "trajectory_gt.tum"));
+  EXPECT_EQ(read(a / "odometry.tum"), read(b / "odometry.tum"));
+  EXPECT_NE(ta, read(c / "trajectory_gt.tum"));  // another seed, another terrain and IMU
+}
+
+TEST(Cli, TimeLimitIsAFailureWithExitCodeOne) {
+  const fs::path dir = run_dir("time_limit");
+  EXPECT_EQ(run({"run", kWorld, "--out", dir.string(), "--set", "mission.time_limit_s=3"}), 1);
+  const auto s = summary(dir);
+  EXPECT_EQ(s["result"], "failure");
+  EXPECT_EQ(s["reason"], "time_limit");
+  EXPECT_NEAR(s["sim_time_s"].get<double>(), 3.0, 0.01);
+}
+
+TEST(Cli, InvalidInputIsAnErrorWithExitCodeTwoAndASummary) {
+  const fs::path dir = run_dir("invalid");
+  EXPECT_EQ(run({"run", kWorld, "--out", dir.string(), "--set", "mission.tolerance_m=-1"}), 2);
+  const auto s = summary(dir);
+  EXPECT_EQ(s["result"], "error");
+  EXPECT_EQ(s["reason"], "invalid_input");
+  ASSERT_EQ(s["problems"].size(), 1u);
+  EXPECT_EQ(s["problems"][0]["key"], "mission.tolerance_m");
+  EXPECT_EQ(run({"run", "/nonexistent.yaml", "--out", run_dir("missing").string()}), 2);
+  EXPECT_EQ(run({"run"}), 2);
+  EXPECT_EQ(run({"frobnicate"}), 2);
+  EXPECT_EQ(run({"run", kWorld, "--threads", "zero"}), 2);
+}
+
+TEST(Cli, InterruptEndsTheRunCleanlyWithItsFilesWritten) {
+  const fs::path dir = run_dir("interrupted");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    // A crawl that would take hours: only the interrupt can end it.
+    execl(kBinary.c_str(), kBinary.c_str(), "run", kWorld.c_str(), "--out", dir.c_str(), "--quiet", "--set",
+          "controller.max_speed_mps=0.001", "--set", "verdicts.stuck_time_s=100000", "--set",
+          "mission.time_limit_s=100000", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Wait until the run is under way (its trajectory file has data), at most 60 s.
+  for (int i = 0; i < 600 && !(fs::exists(dir / "trajectory_gt.tum") && fs::file_size(dir / "trajectory_gt.tum") > 0); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  const auto s = summary(dir);
+  EXPECT_EQ(s["result"], "error");
+  EXPECT_EQ(s["reason"], "interrupted");
+  // Every line complete: the file ends with a newline and each line has 8 fields.
+  const std::string gt = read(dir / "trajectory_gt.tum");
+  ASSERT_FALSE(gt.empty());
+  EXPECT_EQ(gt.back(), '\n');
+  std::istringstream lines(gt);
+  std::string line;
+  std::getline(lines, line);
+  while (std::getline(lines, line)) {
+    std::istringstream fields(line);
+    int n = 0;
+    std::string f;
+    while (fields >> f) ++n;
+    ASSERT_EQ(n, 8) << line;
+  }
+}
+
+}  // namespace
+}  // namespace crossbench::test

@@ -1,0 +1,156 @@
+// The scenario reader: every problem of a file at once with its line, column and key, and
+// command-line overrides with the one path syntax.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "robot/input_error.hpp"
+#include "tests/test_support.hpp"
+#include "tools/scenario/scenario.hpp"
+
+namespace crossbench::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path write_scenario(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / "scenarios";
+  fs::create_directories(dir);
+  std::ofstream(dir / name) << text;
+  return dir / name;
+}
+
+std::string robot_line() { return "robot:\n  urdf: " + rover_urdf() + "\n"; }
+
+std::vector<robot::InputProblem> problems_of(const fs::path& file, const std::vector<std::string>& sets = {}) {
+  try {
+    tools::load_scenario(file, sets);
+  } catch (const robot::InputError& e) {
+    return e.problems();
+  }
+  ADD_FAILURE() << "no error for " << file;
+  return {};
+}
+
+const robot::InputProblem* find(const std::vector<robot::InputProblem>& problems, const std::string& key) {
+  for (const auto& p : problems) {
+    if (p.key == key) return &p;
+  }
+  return nullptr;
+}
+
+TEST(Scenario, ValidFileLoadsWithDefaults) {
+  const auto file = write_scenario("ok.yaml", robot_line() + "mission:\n  goal: {x: 3, y: 1}\n");
+  const tools::Scenario s = tools::load_scenario(file);
+  EXPECT_EQ(s.name, "ok");
+  EXPECT_EQ(s.seed, 1u);
+  ASSERT_EQ(s.simulation.mission.waypoints.size(), 1u);
+  EXPECT_EQ(s.simulation.mission.waypoints[0], Eigen::Vector2d(3, 1));
+  EXPECT_EQ(s.robot.wheels.size(), 4u);
+  // The resolved copy holds the defaults that were used.
+  EXPECT_NE(s.resolved_yaml.find("time_limit_s: 120"), std::string::npos) << s.resolved_yaml;
+  EXPECT_NE(s.resolved_yaml.find("physics_rate_hz: 200"), std::string::npos);
+}
+
+TEST(Scenario, ReportsEveryProblemOfAFileWithItsLineAndColumn) {
+  const auto file = write_scenario("bad.yaml",
+                                   robot_line() +                     // lines 1-2
+                                       "mission:\n"                   // 3
+                                       "  goal: {x: 3, y: 1}\n"       // 4
+                                       "  time_limit_s: -5\n"         // 5: out of range
+                                       "  tolerence_m: 0.5\n"         // 6: unknown key (typo)
+                                       "world:\n"                     // 7
+                                       "  terrain:\n"                 // 8
+                                       "    resolution_m: fine\n"     // 9: wrong type
+                                       "    material: mud\n"          // 10: unknown material
+                                       "    generators:\n"            // 11
+                                       "      - {type: lava}\n");     // 12: unknown generator
+  const auto problems = problems_of(file);
+  EXPECT_EQ(problems.size(), 5u);
+  const auto* range = find(problems, "mission.time_limit_s");
+  ASSERT_NE(range, nullptr);
+  EXPECT_EQ(range->line, 5);
+  EXPECT_EQ(range->column, 17);
+  EXPECT_NE(range->message.find("between"), std::string::npos) << range->message;
+  const auto* unknown = find(problems, "mission.tolerence_m");
+  ASSERT_NE(unknown, nullptr);
+  EXPECT_EQ(unknown->line, 6);
+  EXPECT_EQ(unknown->column, 3);
+  EXPECT_NE(unknown->message.find("tolerance_m"), std::string::npos) << "should list the known keys";
+  const auto* type = find(problems, "world.terrain.resolution_m");
+  ASSERT_NE(type, nullptr);
+  EXPECT_EQ(type->line, 9);
+  EXPECT_NE(type->message.find("expected a number"), std::string::npos);
+  const auto* material = find(problems, "world.terrain.material");
+  ASSERT_NE(material, nullptr);
+  EXPECT_EQ(material->line, 10);
+  const auto* generator = find(problems, "world.terrain.generators[0].type");
+  ASSERT_NE(generator, nullptr);
+  EXPECT_EQ(generator->line, 12);
+  for (const auto& p : problems) EXPECT_EQ(p.file, file.string());
+}
+
+TEST(Scenario, YamlSyntaxErrorNamesTheLine) {
+  const auto file = write_scenario("syntax.yaml", "mission:\n  goal: {x: 3, y: 1\nseed: 2\n");
+  const auto problems = problems_of(file);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_GE(problems[0].line, 2);
+  EXPECT_NE(problems[0].message.find("not valid YAML"), std::string::npos);
+}
+
+TEST(Scenario, MissingGoalUrdfAndLaserLinkAreReported) {
+  const auto file = write_scenario("no_goal.yaml", "robot:\n  urdf: missing.urdf\nmission: {}\n");
+  const auto problems = problems_of(file);
+  EXPECT_NE(find(problems, "robot.urdf"), nullptr);
+  EXPECT_NE(find(problems, "mission.goal"), nullptr);
+  const auto file2 = write_scenario("laser.yaml", robot_line() + "  laser_mount: no_such_link\nmission: {goal: {x: 1, y: 0}}\n");
+  const auto problems2 = problems_of(file2);
+  const auto* laser = find(problems2, "robot.laser_mount");
+  ASSERT_NE(laser, nullptr);
+  EXPECT_EQ(laser->line, 3);
+}
+
+TEST(Scenario, BrokenUrdfIsReportedWithTheScenario) {
+  const fs::path dir = fs::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / "scenarios";
+  fs::create_directories(dir);
+  std::ofstream(dir / "broken.urdf") << "<robot name='r'><link name='base'>";
+  const auto file = write_scenario("broken_robot.yaml", "robot: {urdf: broken.urdf}\nmission: {goal: {x: 1, y: 0}}\n");
+  const auto problems = problems_of(file);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].file.find("broken.urdf"), std::string::npos);
+  EXPECT_NE(problems[0].message.find("broken_robot.yaml"), std::string::npos);
+}
+
+TEST(Scenario, OverridesUseDotsAndIndices) {
+  const auto file = write_scenario("objects.yaml", robot_line() +
+                                                       "mission: {goal: {x: 3, y: 1}}\n"
+                                                       "world:\n"
+                                                       "  objects:\n"
+                                                       "    - {shape: box, pose: {x: 1, y: 1}}\n"
+                                                       "    - {shape: box, pose: {x: 2, y: 2}}\n"
+                                                       "    - {shape: cylinder, pose: {x: 3, y: 3}}\n");
+  const tools::Scenario s = tools::load_scenario(
+      file, {"seed=7", "mission.time_limit_s=60", "world.objects[2].pose.x=4", "robot.urdf=" + rover_urdf(),
+             "mission.goal={x: -2, y: 5}"});
+  EXPECT_EQ(s.seed, 7u);
+  EXPECT_EQ(s.simulation.seed, 7u);
+  EXPECT_EQ(s.simulation.mission.time_limit_s, 60.0);
+  ASSERT_EQ(s.world.objects.size(), 3u);
+  EXPECT_EQ(s.world.objects[2].position.x(), 4.0);
+  EXPECT_EQ(s.world.objects[1].position.x(), 2.0);
+  EXPECT_EQ(s.simulation.mission.waypoints[0], Eigen::Vector2d(-2, 5));
+  EXPECT_NE(s.resolved_yaml.find("seed: 7"), std::string::npos);
+}
+
+TEST(Scenario, BadOverridesNameTheSet) {
+  const auto file = write_scenario("ok2.yaml", robot_line() + "mission: {goal: {x: 3, y: 1}}\nworld: {objects: [{shape: box}]}\n");
+  const auto problems = problems_of(file, {"world.objects[5].pose.x=1", "mission.time_limit_s=soon", "seed"});
+  ASSERT_EQ(problems.size(), 3u);
+  for (const auto& p : problems) EXPECT_EQ(p.file.rfind("--set", 0), 0u) << p.to_string();
+  EXPECT_NE(find(problems, "world.objects[5].pose.x")->message.find("past the end"), std::string::npos);
+  EXPECT_NE(find(problems, "mission.time_limit_s")->message.find("expected a number"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace crossbench::test
