@@ -45,9 +45,11 @@ TEST(RobotModel, ShippedRoverHasItsMassesAndWheels) {
   ASSERT_TRUE(laser.has_value());
   EXPECT_NEAR(laser->translation().x(), 0.25, kExact);
   EXPECT_NEAR(laser->translation().z(), 0.205 + 0.55, kExact);
-  // Combined com: base 36 kg at z 0.13, mast 2 kg at z 0.205 + 0.25.
+  // Combined com: base 36 kg at (-0.0139, 0, 0.13), ballast set against the mast's 2 kg at
+  // (0.25, 0, 0.205 + 0.25), so that the rover balances over its wheels.
   EXPECT_NEAR(m.base().com_body.z(), (36.0 * 0.13 + 2.0 * 0.455) / 38.0, kExact);
-  EXPECT_NEAR(m.base().com_body.x(), 2.0 * 0.25 / 38.0, kExact);
+  EXPECT_NEAR(m.base().com_body.x(), (36.0 * -0.0139 + 2.0 * 0.25) / 38.0, kExact);
+  EXPECT_LT(std::abs(m.base().com_body.x()), 1e-3);
   EXPECT_TRUE(m.warnings.empty());
 }
 

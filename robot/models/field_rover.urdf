@@ -1,13 +1,16 @@
 <?xml version="1.0"?>
 <!-- Crossbench field rover: a four-wheel skid-steer platform of 0.8 x 0.6 m, 48 kg, with a
-     mast carrying the laser. The base frame sits on the wheel axles, x forward, z up. -->
+     mast carrying the laser. The base frame sits on the wheel axles, x forward, z up; the
+     chassis clears the ground by 0.2 m. -->
 <robot name="field_rover">
   <link name="base_link">
     <inertial>
+      <!-- batteries sit 14 mm aft so that the whole rover, mast included, balances over
+           the middle of its wheelbase -->
       <origin xyz="-0.0139 0 0.13"/>
       <mass value="36.0"/>
-      <!-- solid box 0.8 x 0.6 x 0.25: I = m/12 (b^2 + c^2) -->
-      <inertia ixx="1.2675" ixy="0" ixz="0" iyy="2.1075" iyz="0" izz="3.0"/>
+      <!-- solid box 0.8 x 0.6 x 0.2: I = m/12 (b^2 + c^2) -->
+      <inertia ixx="1.2" ixy="0" ixz="0" iyy="2.04" iyz="0" izz="3.0"/>
     </inertial>
     <visual><origin xyz="0 0 0.13"/><geometry><box size="0.8 0.6 0.2"/></geometry></visual>
     <collision><origin xyz="0 0 0.13"/><geometry><box size="0.8 0.6 0.2"/></geometry></collision>
