@@ -11,7 +11,7 @@
 namespace crossbench::sim {
 
 struct ImuConfig {
-  double rate_hz = 125.0;
+  double rate_hz = 160.0;  // one sample per physics step at the default rate
   std::string frame = "base";  // URDF link; "base" means the base body's frame
   double gyro_noise_density = 5e-5;   // [rad/s/sqrt(Hz)], angle random walk
   double gyro_bias_sigma = 5e-5;      // [rad/s] per axis, a calibrated MEMS gyro's residual

@@ -13,7 +13,9 @@
 namespace crossbench::sim {
 
 struct PhysicsConfig {
-  double rate_hz = 200.0;  // fixed step (a whole number of ns); stable for 2.5 kg wheels at 40 N m
+  // Fixed step: 6.25 ms is a whole number of ns, and the rover stays stable at it (tested);
+  // Bullet costs about the same per step at any rate, so a lower rate is a faster bench.
+  double rate_hz = 160.0;
   int solver_iterations = 10;
   double gravity_mps2 = 9.81;
   double wheel_friction = 1.0;    // the tyre's side of the friction product

@@ -27,13 +27,15 @@ struct SimulatorConfig {
   OdometryConfig odometry;
   VerdictConfig verdicts;
   MissionConfig mission;
-  double autonomy_rate_hz = 25.0;
+  // Sensors and the autonomy run at the first physics step at or after each due time, so
+  // rates that divide the physics rate (160 Hz: 80, 40, 20 ...) are evenly spaced.
+  double autonomy_rate_hz = 20.0;
   // The base controller turns (v, w) into wheel rates with this times the geometric track:
   // a skid-steer vehicle needs more differential speed than a differential drive to turn,
   // because its tyres scrub sideways. Unset: 1 + (wheelbase / track)^2, the usual estimate
   // from the lateral friction of four equally loaded tyres.
   std::optional<double> drive_track_scale;
-  double trajectory_rate_hz = 50.0;
+  double trajectory_rate_hz = 40.0;
 };
 
 struct TrajectorySample {

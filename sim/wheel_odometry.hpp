@@ -10,7 +10,7 @@
 namespace crossbench::sim {
 
 struct OdometryConfig {
-  double rate_hz = 50.0;
+  double rate_hz = 40.0;
   // Skid-steer wheels slip sideways in every turn, so the wheel-derived yaw is poor; real
   // skid-steer rovers take heading from the gyro. `wheels` uses the effective track below.
   enum class Heading { kGyro, kWheels };

@@ -50,7 +50,7 @@ TEST(Scenario, ValidFileLoadsWithDefaults) {
   EXPECT_EQ(s.robot.wheels.size(), 4u);
   // The resolved copy holds the defaults that were used.
   EXPECT_NE(s.resolved_yaml.find("time_limit_s: 120"), std::string::npos) << s.resolved_yaml;
-  EXPECT_NE(s.resolved_yaml.find("physics_rate_hz: 200"), std::string::npos);
+  EXPECT_NE(s.resolved_yaml.find("physics_rate_hz: 160"), std::string::npos);
 }
 
 TEST(Scenario, ReportsEveryProblemOfAFileWithItsLineAndColumn) {
