@@ -1,1 +1,8 @@
+find_package(benchmark REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET_BENCH REQUIRED IMPORTED_TARGET bullet)
 
+# Benchmarks may link any dependency for their baselines (DESIGN.md).
+add_executable(physics_bench physics_bench.cpp)
+target_link_libraries(physics_bench PRIVATE crossbench_sim crossbench_warnings benchmark::benchmark PkgConfig::BULLET_BENCH)
+target_compile_definitions(physics_bench PRIVATE CROSSBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
