@@ -7,6 +7,7 @@ add_library(crossbench_sim
   heightfield.cpp
   imu_model.cpp
   physics_world.cpp
+  wheel_terrain_contact.cpp
   png_image.cpp
   random_stream.cpp
   simulator.cpp

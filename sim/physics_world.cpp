@@ -11,6 +11,8 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "sim/wheel_terrain_contact.hpp"
+
 namespace crossbench::sim {
 namespace {
 
@@ -19,7 +21,9 @@ enum ObjectTag : int { kTagStatic = 1, kTagWheel = 2, kTagChassis = 3, kTagMovin
 
 // Per-material surface properties for the contact callback, reached through the static
 // world's user pointer (the callback is a global function without context of its own).
-struct SurfaceTable {
+struct SurfaceTable : TerrainContactSource {
+  const Heightfield& heights() const override { return *heightfield_data; }
+  const Heightfield* heightfield_data = nullptr;
   const std::vector<std::uint16_t>* triangle_material = nullptr;
   // How Bullet's (part, index) of a touched triangle maps to World::static_mesh(): for the
   // heightfield, part is the row and index 2 x + k; for the object mesh, an offset.
@@ -62,7 +66,11 @@ bool on_contact_added(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, i
   const int part = static0 ? part0 : part1;
   const int triangle = static0 ? index0 : index1;
   if (mesh->getCollisionObject()->getUserIndex() != kTagStatic) return false;
-  btAdjustInternalEdgeContacts(cp, mesh, other, part, triangle);
+  const int tag = other->getCollisionObject()->getUserIndex();
+  // Tyre contacts on the terrain come from WheelTerrainContact, which has no edges to fix.
+  const bool sampled = tag == kTagWheel && mesh->getCollisionShape()->getShapeType() == TERRAIN_SHAPE_PROXYTYPE &&
+                       other->getCollisionShape()->getShapeType() == CYLINDER_SHAPE_PROXYTYPE;
+  if (!sampled) btAdjustInternalEdgeContacts(cp, mesh, other, part, triangle);
   const auto* table = static_cast<const SurfaceTable*>(mesh->getCollisionObject()->getUserPointer());
   if (table == nullptr || triangle < 0) return true;
   // With flipped quad edges Bullet's first triangle of a cell is our second, (00, 11, 01).
@@ -71,7 +79,6 @@ bool on_contact_added(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, i
                          : table->offset + static_cast<std::size_t>(triangle);
   if (global >= table->triangle_material->size()) return true;
   const int material = (*table->triangle_material)[global];
-  const int tag = other->getCollisionObject()->getUserIndex();
   if (tag == kTagWheel) {
     cp.m_combinedFriction = static_cast<btScalar>(table->friction[material] * table->wheel_friction);
     const auto* wheel = static_cast<const WheelInfo*>(other->getCollisionObject()->getUserPointer());
@@ -109,6 +116,8 @@ struct PhysicsWorld::Impl {
   // bodies and shapes it refers to.
   btDefaultCollisionConfiguration collision_config;
   btCollisionDispatcher dispatcher{&collision_config};
+  WheelTerrainContact::CreateFunc wheel_contact{false};
+  WheelTerrainContact::CreateFunc wheel_contact_swapped{true};
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
   std::unique_ptr<btDiscreteDynamicsWorld> dynamics;
@@ -186,6 +195,7 @@ struct PhysicsWorld::Impl {
     terrain_surface.chassis_friction = config.chassis_friction;
     object_surface = terrain_surface;
     terrain_surface.heightfield = true;
+    terrain_surface.heightfield_data = &world->terrain();
     terrain_surface.columns = world->terrain().nx() - 1;
     object_surface.offset = world->terrain_triangle_count();
 
@@ -344,6 +354,8 @@ PhysicsWorld::PhysicsWorld(const World& world, const robot::RobotModel& robot, c
   s.dynamics->setGravity(btVector3(0, 0, static_cast<btScalar>(-config.gravity_mps2)));
   s.dynamics->getSolverInfo().m_numIterations = config.solver_iterations;
   gContactAddedCallback = on_contact_added;
+  s.dispatcher.registerCollisionCreateFunc(CYLINDER_SHAPE_PROXYTYPE, TERRAIN_SHAPE_PROXYTYPE, &s.wheel_contact);
+  s.dispatcher.registerCollisionCreateFunc(TERRAIN_SHAPE_PROXYTYPE, CYLINDER_SHAPE_PROXYTYPE, &s.wheel_contact_swapped);
   s.build_static_world();
   s.build_moving_objects();
   s.build_vehicle(start_xy_yaw);

@@ -66,11 +66,10 @@ TEST(Vehicle, TurnsOneRevolutionInPlaceAndEndsWhereItStarted) {
   // the stop after the last command adds a few mrad of run-on.
   EXPECT_NEAR(true_turn, 2.0 * std::numbers::pi, 0.02);
   const Eigen::Isometry3d rel = start.inverse() * sim.state().T_world_base;
-  // A skid-steer turn is all four tyres sliding sideways at once: the net force on the base
-  // is the small difference of four saturated friction forces, so the centre wanders (in
-  // Bullet as on a real floor) instead of pivoting on a point. Turning in place still means
-  // the pivot stays inside the wheels: the centre ends within half the track (0.37 m).
-  EXPECT_LT(rel.translation().head<2>().norm(), 0.5 * rover.track_width());
+  // A skid-steer turn is all four tyres sliding sideways at once; with equal loads their
+  // forces cancel and the base pivots on its centre. What is left is the shifting of each
+  // tyre's bearing point across its 0.12 m tread: under half a tread width.
+  EXPECT_LT(rel.translation().head<2>().norm(), 0.06);
   EXPECT_NEAR(yaw_of(rel), 0.0, 0.02);
 }
 

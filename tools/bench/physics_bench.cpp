@@ -61,9 +61,8 @@ void BM_RigidBodyRover(benchmark::State& state) {
     distance = simulator.run(drive).metrics.distance_m;
   }
   state.counters["real_time_factor"] = benchmark::Counter(kDriveSeconds * state.iterations(), benchmark::Counter::kIsRate);
-  state.counters["us_per_step"] = benchmark::Counter(static_cast<double>(state.iterations()) * kDriveSeconds * config.physics.rate_hz,
-                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.counters["us_per_step"] = state.counters["us_per_step"].value * 1e6;
+  state.counters["steps_per_s"] =
+      benchmark::Counter(kDriveSeconds * config.physics.rate_hz * state.iterations(), benchmark::Counter::kIsRate);
   state.counters["distance_m"] = distance;
 }
 
