@@ -407,15 +407,18 @@ VehicleState PhysicsWorld::vehicle_state() const {
   return state;
 }
 
-std::vector<int> PhysicsWorld::chassis_contacts() const {
+std::vector<int> PhysicsWorld::object_contacts() const {
   const Impl& s = *impl_;
   std::vector<int> objects;
+  const auto is_robot = [&](const btCollisionObject* o) {
+    return o == s.chassis || std::find(s.wheels.begin(), s.wheels.end(), o) != s.wheels.end();
+  };
   const int n = s.dispatcher.getNumManifolds();
   for (int m = 0; m < n; ++m) {
     const btPersistentManifold* manifold = s.dispatcher.getManifoldByIndexInternal(m);
-    const bool chassis0 = manifold->getBody0() == s.chassis;
-    if (!chassis0 && manifold->getBody1() != s.chassis) continue;
-    const btCollisionObject* other = chassis0 ? manifold->getBody1() : manifold->getBody0();
+    const bool robot0 = is_robot(manifold->getBody0());
+    if (!robot0 && !is_robot(manifold->getBody1())) continue;
+    const btCollisionObject* other = robot0 ? manifold->getBody1() : manifold->getBody0();
     for (int p = 0; p < manifold->getNumContacts(); ++p) {
       const btManifoldPoint& cp = manifold->getContactPoint(p);
       if (cp.getDistance() > 0.005f) continue;  // a touch, not a near miss
@@ -423,7 +426,7 @@ std::vector<int> PhysicsWorld::chassis_contacts() const {
       if (other->getUserIndex() == kTagMoving) {
         object = other->getUserIndex2();
       } else if (other == s.static_bodies.back() && s.static_bodies.size() == 2) {
-        const int triangle = chassis0 ? cp.m_index1 : cp.m_index0;
+        const int triangle = robot0 ? cp.m_index1 : cp.m_index0;
         const std::size_t global = s.object_surface.offset + static_cast<std::size_t>(std::max(triangle, 0));
         if (global < s.world->triangle_object().size()) object = s.world->triangle_object()[global];
       }

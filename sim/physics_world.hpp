@@ -46,8 +46,9 @@ class PhysicsWorld {
   // Advances one fixed step, to time `t_after` (moving objects are placed for that time).
   void step(robot::TimeNs t_after);
   VehicleState vehicle_state() const;
-  // Object indices (WorldConfig::objects) that the chassis touches after the last step.
-  std::vector<int> chassis_contacts() const;
+  // Object indices (WorldConfig::objects) that the robot, chassis or wheels, touches after
+  // the last step. Terrain is not an object: a chassis scraping a rock is not a collision.
+  std::vector<int> object_contacts() const;
 
  private:
   struct Impl;

@@ -104,7 +104,7 @@ EndReason Simulator::step(robot::Autonomy& autonomy) {
   s.previous_imu_velocity = imu_velocity;
   if (s.now >= s.next_imu) {
     const robot::Imu sample = s.imu.sample(s.now, s.state.T_world_base, s.state.angular_velocity_world, imu_acceleration);
-    s.odometry.add_gyro(sample, s.imu.T_base_imu().linear());
+    s.odometry.add_imu(sample, s.imu.T_base_imu().linear());
     autonomy.on_imu(sample);
     s.next_imu += period_ns(s.config.imu.rate_hz);
   }
@@ -118,7 +118,7 @@ EndReason Simulator::step(robot::Autonomy& autonomy) {
   s.metrics.distance_m += (p - s.last_position).norm();
   s.last_position = p;
   s.metrics.max_tilt_rad = std::max(s.metrics.max_tilt_rad, std::acos(std::clamp(s.state.T_world_base.linear()(2, 2), -1.0, 1.0)));
-  s.reason = s.verdicts.update(s.now, s.state.T_world_base, s.command, s.physics.chassis_contacts());
+  s.reason = s.verdicts.update(s.now, s.state.T_world_base, s.command, s.physics.object_contacts());
   return s.reason;
 }
 

@@ -25,7 +25,7 @@ VerdictMonitor::VerdictMonitor(const MissionConfig& mission, const VerdictConfig
     : mission_(mission), config_(config) {}
 
 EndReason VerdictMonitor::update(robot::TimeNs now, const Eigen::Isometry3d& T_world_base,
-                                 const robot::DriveCommand& command, const std::vector<int>& chassis_contacts) {
+                                 const robot::DriveCommand& command, const std::vector<int>& object_contacts) {
   const Eigen::Vector3d up_in_base = T_world_base.linear().transpose().col(2);
   // Roll and pitch from the world's up axis seen in the base frame: free of yaw.
   const double roll = std::atan2(up_in_base.y(), up_in_base.z());
@@ -33,8 +33,8 @@ EndReason VerdictMonitor::update(robot::TimeNs now, const Eigen::Isometry3d& T_w
   if (std::abs(roll) > config_.tip_over_limit || std::abs(pitch) > config_.tip_over_limit) {
     return EndReason::kTipOver;
   }
-  if (config_.collision_ends_run && !chassis_contacts.empty()) {
-    collided_object_ = chassis_contacts.front();
+  if (config_.collision_ends_run && !object_contacts.empty()) {
+    collided_object_ = object_contacts.front();
     return EndReason::kCollision;
   }
   const Eigen::Vector2d p = T_world_base.translation().head<2>();

@@ -28,7 +28,7 @@ struct VerdictConfig {
   double stuck_rotation = 0.35;      // turning this much [rad], counts as progress
   double commanded_linear = 0.05;    // [m/s]: below both, the robot holds still on purpose
   double commanded_angular = 0.05;   // [rad/s]
-  bool collision_ends_run = true;
+  bool collision_ends_run = true;    // the robot touching an object ends the run
 };
 
 class VerdictMonitor {
@@ -36,7 +36,7 @@ class VerdictMonitor {
   VerdictMonitor(const MissionConfig& mission, const VerdictConfig& config);
   // Checks ground truth after a physics step; returns kNone while the run goes on.
   EndReason update(robot::TimeNs now, const Eigen::Isometry3d& T_world_base, const robot::DriveCommand& command,
-                   const std::vector<int>& chassis_contacts);
+                   const std::vector<int>& object_contacts);
   std::size_t waypoints_reached() const { return next_waypoint_; }
   int collided_object() const { return collided_object_; }
 

@@ -14,10 +14,27 @@ WheelOdometry::WheelOdometry(const robot::RobotModel& robot, const OdometryConfi
       z_(start_z),
       track_(robot.track_width() * config.track_scale) {}
 
-void WheelOdometry::add_gyro(const robot::Imu& imu, const Eigen::Matrix3d& R_base_imu) {
-  const double rate = (R_base_imu * imu.angular_velocity).z();
-  // Holds each rate until the next sample (what a driver loop integrating callbacks does).
-  if (last_gyro_stamp_ >= 0) gyro_yaw_ += rate * robot::to_seconds(imu.stamp - last_gyro_stamp_);
+void WheelOdometry::add_imu(const robot::Imu& imu, const Eigen::Matrix3d& R_base_imu) {
+  const Eigen::Vector3d rate = R_base_imu * imu.angular_velocity;
+  const Eigen::Vector3d force = R_base_imu * imu.specific_force;
+  // At rest the specific force is gravity's reaction, its x part g sin(nose-up pitch);
+  // driving adds the forward acceleration, which the wheels tell. Samples whose magnitude
+  // is far from g (bumps, impacts) say little about the tilt and are not used.
+  const Eigen::Vector3d reaction(force.x() - forward_acceleration_, force.y(), force.z());
+  const double accel_pitch = std::atan2(reaction.x(), std::hypot(reaction.y(), reaction.z()));
+  constexpr double kGravity = 9.81, kGate = 1.0;  // [m/s^2]
+  const bool usable = std::abs(reaction.norm() - kGravity) < kGate;
+  if (!pitch_known_ && usable) {
+    pitch_ = accel_pitch;
+    pitch_known_ = true;
+  }
+  if (last_gyro_stamp_ >= 0) {
+    // Holds each rate until the next sample (what a driver loop integrating callbacks does).
+    const double dt = robot::to_seconds(imu.stamp - last_gyro_stamp_);
+    gyro_yaw_ += rate.z() * dt;
+    pitch_ -= rate.y() * dt;  // a positive rate about y lowers the nose
+    if (usable) pitch_ += std::min(1.0, dt / config_.tilt_time_constant_s) * (accel_pitch - pitch_);
+  }
   last_gyro_stamp_ = imu.stamp;
 }
 
@@ -43,8 +60,10 @@ robot::Odometry WheelOdometry::update(robot::TimeNs stamp, const std::vector<dou
   gyro_yaw_ = 0.0;
   // Midpoint heading: exact for arcs of constant curvature.
   const double mid = yaw_ + 0.5 * dyaw;
-  x_ += ds * std::cos(mid);
-  y_ += ds * std::sin(mid);
+  const double horizontal = ds * std::cos(pitch_);
+  x_ += horizontal * std::cos(mid);
+  y_ += horizontal * std::sin(mid);
+  z_ += ds * std::sin(pitch_);
   yaw_ += dyaw;
   distance_ += std::abs(ds);
   turned_ += std::abs(dyaw);
@@ -60,6 +79,8 @@ robot::Odometry WheelOdometry::update(robot::TimeNs stamp, const std::vector<dou
                            : config_.yaw_sigma_per_rad * turned_;
   odom.pose_covariance.diagonal() << s_xy * s_xy, s_xy * s_xy, 1e-6, 1e-6, 1e-6, s_yaw * s_yaw + 1e-9;
   if (dt > 0.0) {
+    forward_acceleration_ = (ds / dt - forward_speed_) / dt;
+    forward_speed_ = ds / dt;
     odom.linear_velocity_base = Eigen::Vector3d(ds / dt, 0.0, 0.0);
     odom.angular_velocity_base = Eigen::Vector3d(0.0, 0.0, dyaw / dt);
   }

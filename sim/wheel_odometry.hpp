@@ -1,6 +1,8 @@
 #pragma once
-// Planar dead reckoning as a rover's base controller does it: distance from the wheel joint
-// angles (so wheel slip becomes drift), heading from the gyro or from the wheels.
+// Dead reckoning as a rover's base controller does it: distance from the wheel joint angles
+// (so wheel slip becomes drift), heading from the gyro or from the wheels, and the pitch of
+// the IMU (gyro and accelerometer, complementary-filtered) to split each step of travel
+// into its horizontal and vertical parts, so that climbing a slope does not overshoot.
 #include <Eigen/Geometry>
 #include <vector>
 
@@ -19,6 +21,9 @@ struct OdometryConfig {
   double translation_sigma_per_m = 0.02;  // growth of the reported position std-dev
   double yaw_sigma_per_rad = 0.02;        // growth of the reported yaw std-dev per rad turned
   double yaw_sigma_per_s = 5e-5;          // gyro bias residual [rad/s]
+  // Pitch filter: the accelerometer's gravity direction corrects the integrated gyro with
+  // this time constant, long enough that braking and bumps do not tilt the estimate.
+  double tilt_time_constant_s = 1.0;
 };
 
 class WheelOdometry {
@@ -27,8 +32,8 @@ class WheelOdometry {
   WheelOdometry(const robot::RobotModel& robot, const OdometryConfig& config, const Eigen::Vector3d& start_xy_yaw,
                 double start_z);
 
-  // Integrates the gyro's yaw rate (IMU frame z, turned into the base frame) since the last call.
-  void add_gyro(const robot::Imu& imu, const Eigen::Matrix3d& R_base_imu);
+  // Integrates the gyro's yaw rate since the last call and tracks the pitch.
+  void add_imu(const robot::Imu& imu, const Eigen::Matrix3d& R_base_imu);
   // Advances with the wheel joint angles measured at `stamp` and returns the message.
   robot::Odometry update(robot::TimeNs stamp, const std::vector<double>& wheel_angles);
 
@@ -40,6 +45,10 @@ class WheelOdometry {
   robot::TimeNs last_stamp_ = 0;
   robot::TimeNs last_gyro_stamp_ = -1;
   double gyro_yaw_ = 0.0;  // accumulated since the last update
+  double pitch_ = 0.0;     // nose up positive [rad]
+  bool pitch_known_ = false;
+  double forward_speed_ = 0.0;         // from the wheels [m/s]
+  double forward_acceleration_ = 0.0;  // [m/s^2]
   double distance_ = 0.0, turned_ = 0.0;
   double track_ = 0.0;
 };
