@@ -88,11 +88,18 @@ void WheelTerrainContact::processCollision(const btCollisionObjectWrapper* a, co
     const Eigen::Vector2d g = (Eigen::Vector2d(best_point.x(), best_point.y()) - hf.origin()) / hf.resolution();
     const int ix = std::clamp(static_cast<int>(g.x()), 0, hf.nx() - 2), iy = std::clamp(static_cast<int>(g.y()), 0, hf.ny() - 2);
     const bool upper = (g.y() - iy) > (g.x() - ix);
+    // Bullet's conventions: the contact is given in this algorithm's argument order (normal
+    // on the second object, point on it), but the triangle identifiers in the result's own
+    // body order, which a compound parent may have swapped.
+    const int part = iy, index = 2 * ix + (upper ? 0 : 1);
+    if (result->getBody0Internal() == terrain->getCollisionObject()) {
+      result->setShapeIdentifiersA(part, index);
+    } else {
+      result->setShapeIdentifiersB(part, index);
+    }
     if (swapped_) {
-      result->setShapeIdentifiersA(iy, 2 * ix + (upper ? 0 : 1));
       result->addContactPoint(-best_normal, best_point, static_cast<btScalar>(-best_depth));
     } else {
-      result->setShapeIdentifiersB(iy, 2 * ix + (upper ? 0 : 1));
       result->addContactPoint(best_normal, on_terrain, static_cast<btScalar>(-best_depth));
     }
   }

@@ -31,15 +31,18 @@ TEST(Odometry, DriftOnFlatGroundIsUnderOnePercent) {
 }
 
 TEST(Odometry, DriftOnRoughGroundIsLargerButUnderTenPercent) {
+  // Loose stony ground: 6 cm rms roughness, 80 rocks of up to 0.25 m, friction 0.8 and a
+  // soft soil's rolling resistance.
   sim::WorldConfig rough = world_with(sim::FractalTerrain{0.06, 0.7, 0.3, 8.0}, 16.0);
-  rough.terrain.generators.push_back(sim::RockTerrain{80, 0.08, 0.2, 0.6});
+  rough.terrain.generators.push_back(sim::RockTerrain{80, 0.08, 0.25, 0.7});
+  rough.materials[0].rolling_resistance = 0.08;
   const sim::RunOutcome flat = drive_square(world_with(sim::FlatTerrain{}, 16.0));
   const sim::RunOutcome out = drive_square(rough);
   // The controller ends the square where its odometry says the start is; the true position
   // may well be outside the goal tolerance, so the run may end on the time limit.
   EXPECT_GT(out.metrics.distance_m, 18.0);
-  // Bumps make the wheels travel further than the planar path and slip on every climb:
-  // planar dead reckoning overestimates the distance.
+  // Rocks make the tyres slip on every climb and the IMU's pitch lag the bumps: the wheel
+  // distance no longer matches the ground covered.
   EXPECT_GT(out.metrics.odometry_drift, 0.01);
   EXPECT_GT(out.metrics.odometry_drift, flat.metrics.odometry_drift);
   EXPECT_LT(out.metrics.odometry_drift, 0.10);
