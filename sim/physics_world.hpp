@@ -16,7 +16,9 @@ struct PhysicsConfig {
   // Fixed step: 6.25 ms is a whole number of ns, and the rover stays stable at it (tested);
   // Bullet costs about the same per step at any rate, so a lower rate is a faster bench.
   double rate_hz = 160.0;
-  int solver_iterations = 10;
+  // 20 rather than Bullet's 10: a rover parked on a slope otherwise chatters (1 deg/s of
+  // yaw jitter at 20 deg), for 20 % more time per step.
+  int solver_iterations = 20;
   double gravity_mps2 = 9.81;
   double wheel_friction = 1.0;    // the tyre's side of the friction product
   double chassis_friction = 0.5;

@@ -51,6 +51,7 @@ TEST(Scenario, ValidFileLoadsWithDefaults) {
   // The resolved copy holds the defaults that were used.
   EXPECT_NE(s.resolved_yaml.find("time_limit_s: 120"), std::string::npos) << s.resolved_yaml;
   EXPECT_NE(s.resolved_yaml.find("physics_rate_hz: 160"), std::string::npos);
+  EXPECT_NE(s.resolved_yaml.find("solver_iterations: 20"), std::string::npos);
 }
 
 TEST(Scenario, ReportsEveryProblemOfAFileWithItsLineAndColumn) {
