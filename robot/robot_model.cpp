@@ -3,7 +3,6 @@
 #include <console_bridge/console.h>
 
 #include <cmath>
-#include <functional>
 #include <urdf_parser/urdf_parser.h>
 
 #include "robot/input_error.hpp"

@@ -8,8 +8,6 @@ namespace {
 
 robot::TimeNs period_ns(double rate_hz) { return robot::from_seconds(1.0 / rate_hz); }
 
-double planar_yaw(const Eigen::Isometry3d& T) { return std::atan2(T.linear()(1, 0), T.linear()(0, 0)); }
-
 }  // namespace
 
 struct Simulator::Impl {
@@ -165,7 +163,6 @@ RunOutcome Simulator::run(robot::Autonomy& autonomy, SimulatorObserver* observer
     }
   }
   record();  // the final state, whatever ended the run
-  (void)planar_yaw;
   return outcome();
 }
 

@@ -64,6 +64,20 @@ int run_command(const RunOptions& options) {
   std::vector<std::string> overrides = options.overrides;
   if (options.seed) overrides.push_back("seed=" + std::to_string(*options.seed));
 
+  // From here on Ctrl-C only raises a flag: whatever the run is doing, it ends with its
+  // record written.
+  g_interrupted.store(false);
+  const auto previous_int = std::signal(SIGINT, on_interrupt);
+  const auto previous_term = std::signal(SIGTERM, on_interrupt);
+  struct RestoreSignals {
+    void (*int_handler)(int);
+    void (*term_handler)(int);
+    ~RestoreSignals() {
+      std::signal(SIGINT, int_handler);
+      std::signal(SIGTERM, term_handler);
+    }
+  } restore{previous_int, previous_term};
+
   Scenario scenario;
   std::optional<sim::World> world;
   try {
@@ -84,14 +98,9 @@ int run_command(const RunOptions& options) {
   Progress progress(scenario.simulation.mission.time_limit_s, stderr);
   ProgressObserver observer(recorder, options.quiet ? nullptr : &progress);
 
-  g_interrupted.store(false);
-  const auto previous = std::signal(SIGINT, on_interrupt);
-  std::signal(SIGTERM, on_interrupt);
   const auto start = std::chrono::steady_clock::now();
   const sim::RunOutcome outcome = simulator.run(autonomy, &observer, &g_interrupted);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::signal(SIGINT, previous);
-  std::signal(SIGTERM, SIG_DFL);
   recorder.close();
   if (!options.quiet) progress.finish(outcome.sim_time);
 

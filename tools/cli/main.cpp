@@ -53,27 +53,23 @@ int main(int argc, char** argv) {
   RunOptions options;
   for (int i = 2; i < argc; ++i) {
     const std::string arg = argv[i];
-    const auto value = [&](const char* name) -> const char* {
-      if (i + 1 >= argc) return nullptr;
-      (void)name;
-      return argv[++i];
-    };
+    const auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
     if (arg == "--out") {
-      const char* v = value("--out");
+      const char* v = value();
       if (!v) return usage_error("--out needs a directory");
       options.out = v;
     } else if (arg == "--seed") {
-      const char* v = value("--seed");
+      const char* v = value();
       long long seed;
       if (!v || !parse_integer(v, 0, std::numeric_limits<long long>::max(), seed)) return usage_error("--seed needs a whole number >= 0");
       options.seed = static_cast<std::uint64_t>(seed);
     } else if (arg == "--threads") {
-      const char* v = value("--threads");
+      const char* v = value();
       long long threads;
       if (!v || !parse_integer(v, 1, 256, threads)) return usage_error("--threads needs a whole number from 1 to 256");
       options.threads = static_cast<int>(threads);
     } else if (arg == "--set") {
-      const char* v = value("--set");
+      const char* v = value();
       if (!v || !std::strchr(v, '=')) return usage_error("--set needs PATH=VALUE");
       options.overrides.push_back(v);
     } else if (arg.rfind("--set=", 0) == 0) {

@@ -200,7 +200,6 @@ class ScenarioParser {
     if (urdf.empty()) r.error("urdf", "the robot needs a URDF file");
     s.urdf = urdf.empty() ? fs::path() : relative(urdf);
     if (!urdf.empty() && !fs::is_regular_file(s.urdf)) r.error("urdf", "file not found: " + s.urdf.string());
-    urdf_key_ = r.key_path("urdf");
     MapReader start = r.map("start");
     s.simulation.start_xy_yaw = Eigen::Vector3d(start.number("x", 0.0), start.number("y", 0.0), start.angle_deg("yaw_deg", 0.0));
     start.finish();
@@ -327,7 +326,6 @@ class ScenarioParser {
   fs::path dir_;
   Diagnostics& d_;
   std::vector<std::pair<std::string, std::string>> material_errors_;
-  std::string urdf_key_;
   YAML::Node laser_node_, imu_node_;
 };
 
