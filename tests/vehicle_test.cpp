@@ -102,3 +102,32 @@ TEST(Vehicle, HoldsOnAGentleSlopeAndSlidesOnOneSteeperThanFrictionAllows) {
 
 }  // namespace
 }  // namespace crossbench::test
+
+namespace crossbench::test {
+namespace {
+
+TEST(Vehicle, SixWheelerWithMirroredAxesDrivesStraight) {
+  // Right-side axes point -y: a wrong sign would spin it in place instead.
+  ::setenv("ROS_PACKAGE_PATH", (source_dir() + "/tests/data/ros_ws").c_str(), 1);
+  const robot::RobotModel six =
+      robot::load_robot_model(source_dir() + "/tests/data/ros_ws/crossbench_test_rover/urdf/six_wheel_rover.urdf");
+  const sim::World world = sim::World::build(world_with(sim::FlatTerrain{}), 1);
+  sim::SimulatorConfig config;
+  config.mission.time_limit_s = 11.0;
+  config.verdicts.stuck_time_s = 1e9;
+  sim::Simulator sim(world, six, config);
+  ScriptedDriver driver([](robot::TimeNs t, const robot::Odometry&) {
+    return robot::DriveCommand{0, t < robot::from_seconds(10.0) ? 0.3 : 0.0, 0.0};
+  });
+  const Eigen::Isometry3d start = sim.state().T_world_base;
+  sim.run(driver);
+  const Eigen::Isometry3d rel = start.inverse() * sim.state().T_world_base;
+  // 3 m commanded; sphere tyres on their single contact points roll true, so the same
+  // 2 % as the four-wheeler (start and stop lag, tyre sinkage) covers it.
+  EXPECT_NEAR(rel.translation().x(), 3.0, 0.06);
+  EXPECT_NEAR(rel.translation().y(), 0.0, 0.05);
+  EXPECT_NEAR(yaw_of(rel), 0.0, 0.02);
+}
+
+}  // namespace
+}  // namespace crossbench::test
