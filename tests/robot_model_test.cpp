@@ -119,10 +119,15 @@ const char* kWheel =
        <collision><geometry><cylinder radius="0.1" length="0.05"/></geometry></collision></link>
        <joint name="wj" type="continuous"><parent link="base"/><child link="w"/><origin xyz="0 0.2 0"/><axis xyz="0 1 0"/></joint>)";
 
-TEST_F(BrokenUrdf, MissingCollisionMeshNamesTheFileAndTheLink) {
-  const auto file = write("missing_mesh.urdf", std::string(R"(<robot name="r"><link name="base">
+// A one-wheel robot whose base link has the given collision geometry.
+std::string robot_with_base(const std::string& geometry) {
+  return std::string(R"(<robot name="r"><link name="base">
       <inertial><mass value="5"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
-      <collision><geometry><mesh filename="meshes/nope.stl"/></geometry></collision></link>)") + kWheel + "</robot>");
+      <collision><geometry>)") + geometry + "</geometry></collision></link>" + kWheel + "</robot>";
+}
+
+TEST_F(BrokenUrdf, MissingCollisionMeshNamesTheFileAndTheLink) {
+  const auto file = write("missing_mesh.urdf", robot_with_base(R"(<mesh filename="meshes/nope.stl"/>)"));
   const std::string message = error_of(file);
   EXPECT_NE(message.find("missing_mesh.urdf"), std::string::npos) << message;
   EXPECT_NE(message.find("link base"), std::string::npos) << message;
@@ -133,9 +138,7 @@ TEST_F(BrokenUrdf, CorruptCollisionMeshIsAnError) {
   const fs::path dir = fs::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / "urdf";
   fs::create_directories(dir);
   std::ofstream(dir / "garbage.stl") << "solid x\n this is not an stl file\n";
-  const auto file = write("corrupt_mesh.urdf", std::string(R"(<robot name="r"><link name="base">
-      <inertial><mass value="5"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
-      <collision><geometry><mesh filename="garbage.stl"/></geometry></collision></link>)") + kWheel + "</robot>");
+  const auto file = write("corrupt_mesh.urdf", robot_with_base(R"(<mesh filename="garbage.stl"/>)"));
   const std::string message = error_of(file);
   EXPECT_NE(message.find("link base"), std::string::npos) << message;
   EXPECT_NE(message.find("garbage.stl"), std::string::npos) << message;
@@ -157,9 +160,7 @@ TEST_F(BrokenUrdf, RobotWithoutWheelsIsAnError) {
 
 TEST_F(BrokenUrdf, UnknownPackageIsAnError) {
   ::setenv("ROS_PACKAGE_PATH", ros_ws().c_str(), 1);
-  const auto file = write("bad_package.urdf", std::string(R"(<robot name="r"><link name="base">
-      <inertial><mass value="5"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
-      <collision><geometry><mesh filename="package://no_such_pkg/m.stl"/></geometry></collision></link>)") + kWheel + "</robot>");
+  const auto file = write("bad_package.urdf", robot_with_base(R"(<mesh filename="package://no_such_pkg/m.stl"/>)"));
   const std::string message = error_of(file);
   EXPECT_NE(message.find("ROS_PACKAGE_PATH"), std::string::npos) << message;
   EXPECT_NE(message.find("link base"), std::string::npos) << message;

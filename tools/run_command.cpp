@@ -121,7 +121,7 @@ int run_command(const RunOptions& options) {
   std::printf("%s: %s (%s) after %.1f s simulated in %.2f s wall (%.0fx real time)\n", scenario.name.c_str(),
               summary.result.c_str(), summary.reason.c_str(), summary.sim_time_s, wall_s,
               wall_s > 0 ? summary.sim_time_s / wall_s : 0.0);
-  std::printf("results: %s\n", dir.string().c_str());
+  std::printf("results: %s\n", fs::absolute(dir).lexically_normal().string().c_str());
   if (summary.result == "success") return 0;
   return summary.result == "failure" ? 1 : 2;
 }
