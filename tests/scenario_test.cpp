@@ -7,6 +7,7 @@
 
 #include "robot/input_error.hpp"
 #include "tests/test_support.hpp"
+#include "sim/world.hpp"
 #include "tools/scenario/scenario.hpp"
 
 namespace crossbench::test {
@@ -151,6 +152,31 @@ TEST(Scenario, BadOverridesNameTheSet) {
   for (const auto& p : problems) EXPECT_EQ(p.file.rfind("--set", 0), 0u) << p.to_string();
   EXPECT_NE(find(problems, "world.objects[5].pose.x")->message.find("past the end"), std::string::npos);
   EXPECT_NE(find(problems, "mission.time_limit_s")->message.find("expected a number"), std::string::npos);
+}
+
+TEST(Scenario, MeshObjectsAndHeightmapsAreFoundRelativeToTheFile) {
+  const std::string mesh = source_dir() + "/tests/data/meshes/tetra.obj";
+  const auto ok = write_scenario("mesh.yaml", robot_line() + "mission: {goal: {x: 3, y: 1}}\n"
+                                                             "world:\n"
+                                                             "  objects:\n"
+                                                             "    - {shape: mesh, file: " + mesh + ", scale: [2, 2, 2], pose: {x: 4, y: 0}}\n");
+  const tools::Scenario s = tools::load_scenario(ok);
+  const sim::World world = sim::World::build(s.world, s.seed);
+  EXPECT_EQ(world.static_mesh().triangles.size(), world.terrain_triangle_count() + 4);
+
+  const auto bad = write_scenario("missing_files.yaml", robot_line() + "mission: {goal: {x: 3, y: 1}}\n"
+                                                                        "world:\n"
+                                                                        "  terrain:\n"
+                                                                        "    generators: [{type: heightmap, file: nowhere.png}]\n"
+                                                                        "  objects:\n"
+                                                                        "    - {shape: mesh, file: nothing.stl}\n");
+  const auto problems = problems_of(bad);
+  const auto* heightmap = find(problems, "world.terrain.generators[0].file");
+  ASSERT_NE(heightmap, nullptr);
+  EXPECT_EQ(heightmap->line, 6);
+  const auto* object = find(problems, "world.objects[0].file");
+  ASSERT_NE(object, nullptr);
+  EXPECT_EQ(object->line, 8);
 }
 
 }  // namespace
