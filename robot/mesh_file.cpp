@@ -1,8 +1,8 @@
 #include "robot/mesh_file.hpp"
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 
 #include "robot/input_error.hpp"
 
@@ -17,8 +17,7 @@ TriangleMesh load_mesh_file(const std::filesystem::path& file, const Eigen::Vect
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   const aiScene* scene =
       importer.ReadFile(file.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                           aiProcess_PreTransformVertices |
-                                           aiProcess_SortByPType);
+                                           aiProcess_PreTransformVertices | aiProcess_SortByPType);
   if (scene == nullptr) {
     throw InputError(InputProblem{file.string(), 0, 0, "",
                                   std::string("cannot read mesh: ") + importer.GetErrorString()});

@@ -2,8 +2,8 @@
 
 #include <console_bridge/console.h>
 
-#include <cmath>
 #include <urdf_parser/urdf_parser.h>
+#include <cmath>
 
 #include "robot/input_error.hpp"
 #include "robot/mesh_file.hpp"
@@ -41,17 +41,23 @@ Eigen::Vector3d to_vector(const urdf::Vector3& v) { return {v.x, v.y, v.z}; }
 
 JointType joint_type(int urdf_type) {
   switch (urdf_type) {
-    case urdf::Joint::CONTINUOUS: return JointType::kContinuous;
-    case urdf::Joint::REVOLUTE: return JointType::kRevolute;
-    case urdf::Joint::PRISMATIC: return JointType::kPrismatic;
-    case urdf::Joint::FIXED: return JointType::kFixed;
-    default: return JointType::kOther;
+    case urdf::Joint::CONTINUOUS:
+      return JointType::kContinuous;
+    case urdf::Joint::REVOLUTE:
+      return JointType::kRevolute;
+    case urdf::Joint::PRISMATIC:
+      return JointType::kPrismatic;
+    case urdf::Joint::FIXED:
+      return JointType::kFixed;
+    default:
+      return JointType::kOther;
   }
 }
 
 class Builder {
  public:
-  Builder(const fs::path& file, const RobotModelOptions& options) : file_(file), options_(options) {}
+  Builder(const fs::path& file, const RobotModelOptions& options)
+      : file_(file), options_(options) {}
 
   RobotModel build(const urdf::ModelInterface& urdf) {
     model_.name = urdf.getName();
@@ -67,16 +73,17 @@ class Builder {
       }
     }
     if (model_.wheels.empty()) {
-      throw problem("", "no drive wheels: expected continuous joints whose child link has a "
-                        "cylinder or sphere collision");
+      throw problem("",
+                    "no drive wheels: expected continuous joints whose child link has a "
+                    "cylinder or sphere collision");
     }
     return std::move(model_);
   }
 
  private:
   InputError problem(const std::string& link, const std::string& message) const {
-    return InputError(InputProblem{file_.string(), 0, 0, link.empty() ? "" : "link " + link,
-                                   message});
+    return InputError(
+        InputProblem{file_.string(), 0, 0, link.empty() ? "" : "link " + link, message});
   }
 
   // Mass properties are summed about the body origin first, then moved to the com.
@@ -100,7 +107,8 @@ class Builder {
       } else if (type == JointType::kContinuous && body_index == 0 && has_round_collision(*child)) {
         add_wheel(*joint, *child, T_body_link * T_parent_child);
       } else {
-        model_.warnings.push_back("joint " + joint->name + " is not a drive wheel and is frozen "
+        model_.warnings.push_back("joint " + joint->name +
+                                  " is not a drive wheel and is frozen "
                                   "at position 0");
         add_link(*child, body_index, T_body_link * T_parent_child);
       }
@@ -141,14 +149,14 @@ class Builder {
     body.joint_type = JointType::kContinuous;
     body.T_parent_body = T_base_body;
     body.axis_body = to_vector(joint.axis);
-    if (body.axis_body.norm() < 1e-9) throw problem(child.name, "joint " + joint.name + " has a zero axis");
+    if (body.axis_body.norm() < 1e-9)
+      throw problem(child.name, "joint " + joint.name + " has a zero axis");
     body.axis_body.normalize();
     const bool has_limit = joint.limits != nullptr;
     body.effort_limit = has_limit && joint.limits->effort > 0 ? joint.limits->effort
                                                               : options_.default_wheel_effort;
-    body.velocity_limit = has_limit && joint.limits->velocity > 0
-                              ? joint.limits->velocity
-                              : options_.default_wheel_velocity;
+    body.velocity_limit = has_limit && joint.limits->velocity > 0 ? joint.limits->velocity
+                                                                  : options_.default_wheel_velocity;
     model_.bodies.push_back(body);
     add_link(child, index, Eigen::Isometry3d::Identity());
 
@@ -163,8 +171,9 @@ class Builder {
     wheel.velocity_limit = built.velocity_limit;
     // A positive rate about axis a rolls the base along a x z; its x part is a_y.
     if (std::abs(wheel.axis_base.y()) < 0.7) {
-      throw problem(child.name, "wheel joint " + joint.name + " axis is not lateral (expected "
-                                "roughly along the base's y axis)");
+      throw problem(child.name, "wheel joint " + joint.name +
+                                    " axis is not lateral (expected "
+                                    "roughly along the base's y axis)");
     }
     wheel.forward_sign = wheel.axis_base.y() > 0 ? 1.0 : -1.0;
     for (const auto& c : built.collisions) {
@@ -173,7 +182,8 @@ class Builder {
         wheel.width = c.shape.length;
         const Eigen::Vector3d cylinder_axis = c.T_body_shape.linear().col(2);
         if (std::abs(cylinder_axis.dot(built.axis_body)) < 0.99) {
-          model_.warnings.push_back("wheel " + child.name + ": cylinder axis is not the joint axis");
+          model_.warnings.push_back("wheel " + child.name +
+                                    ": cylinder axis is not the joint axis");
         }
         break;
       }
@@ -198,8 +208,9 @@ class Builder {
     MassSum& sum = sums_[body_index];
     sum.mass += in.mass;
     sum.first_moment += in.mass * c;
-    sum.inertia_origin += R * I * R.transpose() +
-                          in.mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+    sum.inertia_origin +=
+        R * I * R.transpose() +
+        in.mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
   }
 
   void finish_inertia(Body& body) {
@@ -210,10 +221,12 @@ class Builder {
     body.com_body = sum.first_moment / sum.mass;
     const Eigen::Vector3d& c = body.com_body;
     body.inertia_body =
-        sum.inertia_origin - sum.mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+        sum.inertia_origin -
+        sum.mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
   }
 
-  void add_collisions(const urdf::Link& link, int body_index, const Eigen::Isometry3d& T_body_link) {
+  void add_collisions(const urdf::Link& link, int body_index,
+                      const Eigen::Isometry3d& T_body_link) {
     for (const auto& c : link.collision_array) {
       if (!c->geometry) continue;
       Collision collision;
@@ -260,7 +273,8 @@ class Builder {
           }
           break;
         }
-        default: throw problem(link.name, "unsupported collision geometry");
+        default:
+          throw problem(link.name, "unsupported collision geometry");
       }
       model_.bodies[body_index].collisions.push_back(std::move(collision));
     }

@@ -28,7 +28,7 @@ struct Shape {
 };
 
 struct Collision {
-  std::string link;                                       // URDF link it came from
+  std::string link;  // URDF link it came from
   Eigen::Isometry3d T_body_shape = Eigen::Isometry3d::Identity();
   Shape shape;
 };

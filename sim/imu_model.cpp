@@ -31,7 +31,8 @@ robot::Imu ImuModel::sample(robot::TimeNs stamp, const Eigen::Isometry3d& T_worl
   }
   imu.angular_velocity = R_imu_world * angular_velocity_world + gyro_bias_ + gyro_noise;
   const Eigen::Vector3d gravity_world(0.0, 0.0, -gravity_);
-  imu.specific_force = R_imu_world * (linear_acceleration_world - gravity_world) + accel_bias_ + accel_noise;
+  imu.specific_force =
+      R_imu_world * (linear_acceleration_world - gravity_world) + accel_bias_ + accel_noise;
   return imu;
 }
 

@@ -11,8 +11,8 @@
 namespace crossbench::sim {
 
 struct ImuConfig {
-  double rate_hz = 160.0;  // one sample per physics step at the default rate
-  std::string frame = "base";  // URDF link; "base" means the base body's frame
+  double rate_hz = 160.0;             // one sample per physics step at the default rate
+  std::string frame = "base";         // URDF link; "base" means the base body's frame
   double gyro_noise_density = 5e-5;   // [rad/s/sqrt(Hz)], angle random walk
   double gyro_bias_sigma = 5e-5;      // [rad/s] per axis, a calibrated MEMS gyro's residual
   double accel_noise_density = 1e-3;  // [m/s^2/sqrt(Hz)]
@@ -22,7 +22,8 @@ struct ImuConfig {
 class ImuModel {
  public:
   // T_base_imu: the IMU link in the base frame.
-  ImuModel(const ImuConfig& config, const Eigen::Isometry3d& T_base_imu, std::uint64_t seed, double gravity);
+  ImuModel(const ImuConfig& config, const Eigen::Isometry3d& T_base_imu, std::uint64_t seed,
+           double gravity);
 
   // Truth of the base at the sample time; `linear_acceleration_world` is that of the IMU point.
   robot::Imu sample(robot::TimeNs stamp, const Eigen::Isometry3d& T_world_base,

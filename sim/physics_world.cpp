@@ -1,9 +1,9 @@
 #include "sim/physics_world.hpp"
 
-#include <btBulletDynamicsCommon.h>
 #include <BulletCollision/CollisionDispatch/btInternalEdgeUtility.h>
 #include <BulletCollision/CollisionShapes/btHeightfieldTerrainShape.h>
 #include <BulletCollision/CollisionShapes/btTriangleIndexVertexArray.h>
+#include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
 #include <cmath>
@@ -45,7 +45,8 @@ Eigen::Vector3d eig(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v
 
 btTransform bt(const Eigen::Isometry3d& T) {
   const Eigen::Quaterniond q(T.linear());
-  return btTransform(btQuaternion(q.x(), q.y(), q.z(), q.w()), bt(Eigen::Vector3d(T.translation())));
+  return btTransform(btQuaternion(q.x(), q.y(), q.z(), q.w()),
+                     bt(Eigen::Vector3d(T.translation())));
 }
 
 Eigen::Isometry3d eig(const btTransform& T) {
@@ -58,8 +59,8 @@ Eigen::Isometry3d eig(const btTransform& T) {
 
 // Sets tyre friction and rolling resistance from the material of the touched triangle, and
 // removes the bumps that triangle edges would give (Bullet's internal-edge utility).
-bool on_contact_added(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, int part0, int index0,
-                      const btCollisionObjectWrapper* w1, int part1, int index1) {
+bool on_contact_added(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, int part0,
+                      int index0, const btCollisionObjectWrapper* w1, int part1, int index1) {
   const bool static0 = w0->getCollisionObject()->getUserIndex() == kTagStatic;
   const btCollisionObjectWrapper* mesh = static0 ? w0 : w1;
   const btCollisionObjectWrapper* other = static0 ? w1 : w0;
@@ -68,24 +69,31 @@ bool on_contact_added(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, i
   if (mesh->getCollisionObject()->getUserIndex() != kTagStatic) return false;
   const int tag = other->getCollisionObject()->getUserIndex();
   // Tyre contacts on the terrain come from WheelTerrainContact, which has no edges to fix.
-  const bool sampled = tag == kTagWheel && mesh->getCollisionShape()->getShapeType() == TERRAIN_SHAPE_PROXYTYPE &&
+  const bool sampled = tag == kTagWheel &&
+                       mesh->getCollisionShape()->getShapeType() == TERRAIN_SHAPE_PROXYTYPE &&
                        other->getCollisionShape()->getShapeType() == CYLINDER_SHAPE_PROXYTYPE;
   if (!sampled) btAdjustInternalEdgeContacts(cp, mesh, other, part, triangle);
-  const auto* table = static_cast<const SurfaceTable*>(mesh->getCollisionObject()->getUserPointer());
+  const auto* table =
+      static_cast<const SurfaceTable*>(mesh->getCollisionObject()->getUserPointer());
   if (table == nullptr || triangle < 0) return true;
   // With flipped quad edges Bullet's first triangle of a cell is our second, (00, 11, 01).
   const std::size_t global =
-      table->heightfield ? 2 * (static_cast<std::size_t>(part) * table->columns + triangle / 2) + (triangle % 2 == 0 ? 1 : 0)
+      table->heightfield ? 2 * (static_cast<std::size_t>(part) * table->columns + triangle / 2) +
+                               (triangle % 2 == 0 ? 1 : 0)
                          : table->offset + static_cast<std::size_t>(triangle);
   if (global >= table->triangle_material->size()) return true;
   const int material = (*table->triangle_material)[global];
   if (tag == kTagWheel) {
-    cp.m_combinedFriction = static_cast<btScalar>(table->friction[material] * table->wheel_friction);
-    const auto* wheel = static_cast<const WheelInfo*>(other->getCollisionObject()->getUserPointer());
+    cp.m_combinedFriction =
+        static_cast<btScalar>(table->friction[material] * table->wheel_friction);
+    const auto* wheel =
+        static_cast<const WheelInfo*>(other->getCollisionObject()->getUserPointer());
     // Bullet's rolling friction is a torque per unit normal force, i.e. Crr times the radius.
-    cp.m_combinedRollingFriction = static_cast<btScalar>(table->rolling_resistance[material] * wheel->radius);
+    cp.m_combinedRollingFriction =
+        static_cast<btScalar>(table->rolling_resistance[material] * wheel->radius);
   } else if (tag == kTagChassis) {
-    cp.m_combinedFriction = static_cast<btScalar>(table->friction[material] * table->chassis_friction);
+    cp.m_combinedFriction =
+        static_cast<btScalar>(table->friction[material] * table->chassis_friction);
   }
   return true;
 }
@@ -93,14 +101,18 @@ bool on_contact_added(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, i
 std::unique_ptr<btCollisionShape> primitive_shape(const robot::Shape& shape) {
   using Kind = robot::Shape::Kind;
   switch (shape.kind) {
-    case Kind::kBox: return std::make_unique<btBoxShape>(bt(Eigen::Vector3d(shape.box_size / 2.0)));
+    case Kind::kBox:
+      return std::make_unique<btBoxShape>(bt(Eigen::Vector3d(shape.box_size / 2.0)));
     case Kind::kCylinder:
-      return std::make_unique<btCylinderShapeZ>(btVector3(shape.radius, shape.radius, shape.length / 2.0));
-    case Kind::kSphere: return std::make_unique<btSphereShape>(shape.radius);
+      return std::make_unique<btCylinderShapeZ>(
+          btVector3(shape.radius, shape.radius, shape.length / 2.0));
+    case Kind::kSphere:
+      return std::make_unique<btSphereShape>(shape.radius);
     case Kind::kMesh: {
       // Robot meshes collide as their convex hull: cheap and robust for chassis parts.
       auto hull = std::make_unique<btConvexHullShape>();
-      for (const auto& v : shape.mesh.vertices) hull->addPoint(btVector3(v.x(), v.y(), v.z()), false);
+      for (const auto& v : shape.mesh.vertices)
+        hull->addPoint(btVector3(v.x(), v.y(), v.z()), false);
       hull->recalcLocalAabb();
       hull->optimizeConvexHull();
       return hull;
@@ -139,7 +151,8 @@ struct PhysicsWorld::Impl {
   double dt = 0.0;
 
   btRigidBody* chassis = nullptr;
-  Eigen::Isometry3d T_com_base = Eigen::Isometry3d::Identity();  // base frame in the chassis com frame
+  Eigen::Isometry3d T_com_base =
+      Eigen::Isometry3d::Identity();  // base frame in the chassis com frame
   std::vector<btRigidBody*> wheels;
   std::vector<btHingeAccumulatedAngleConstraint*> hinges;
   std::vector<btRigidBody*> moving;  // per World::moving_objects()
@@ -160,19 +173,21 @@ struct PhysicsWorld::Impl {
     return T;
   }
 
-  btRigidBody* add_body(std::unique_ptr<btCollisionShape> shape, double mass, const btVector3& inertia,
-                        const btTransform& T_world) {
+  btRigidBody* add_body(std::unique_ptr<btCollisionShape> shape, double mass,
+                        const btVector3& inertia, const btTransform& T_world) {
     motion_states.push_back(std::make_unique<btDefaultMotionState>(T_world));
-    btRigidBody::btRigidBodyConstructionInfo info(static_cast<btScalar>(mass), motion_states.back().get(),
-                                                  shape.get(), inertia);
+    btRigidBody::btRigidBodyConstructionInfo info(static_cast<btScalar>(mass),
+                                                  motion_states.back().get(), shape.get(), inertia);
     bodies.push_back(std::make_unique<btRigidBody>(info));
     shapes.push_back(std::move(shape));
     return bodies.back().get();
   }
 
   // A compound of the body's collisions, expressed in its com frame.
-  std::unique_ptr<btCollisionShape> body_shape(const robot::Body& body, const Eigen::Isometry3d& T_body_com) {
-    auto compound = std::make_unique<btCompoundShape>(false, static_cast<int>(body.collisions.size()));
+  std::unique_ptr<btCollisionShape> body_shape(const robot::Body& body,
+                                               const Eigen::Isometry3d& T_body_com) {
+    auto compound =
+        std::make_unique<btCompoundShape>(false, static_cast<int>(body.collisions.size()));
     for (const auto& c : body.collisions) {
       auto child = primitive_shape(c.shape);
       compound->addChildShape(bt(T_body_com.inverse() * c.T_body_shape), child.get());
@@ -201,8 +216,10 @@ struct PhysicsWorld::Impl {
 
     const Heightfield& hf = world->terrain();
     const auto [lo, hi] = std::minmax_element(hf.data().begin(), hf.data().end());
-    auto terrain = std::make_unique<btHeightfieldTerrainShape>(hf.nx(), hf.ny(), hf.data().data(), *lo, *hi, 2, true);
-    terrain->setLocalScaling(btVector3(static_cast<btScalar>(hf.resolution()), static_cast<btScalar>(hf.resolution()), 1));
+    auto terrain = std::make_unique<btHeightfieldTerrainShape>(hf.nx(), hf.ny(), hf.data().data(),
+                                                               *lo, *hi, 2, true);
+    terrain->setLocalScaling(btVector3(static_cast<btScalar>(hf.resolution()),
+                                       static_cast<btScalar>(hf.resolution()), 1));
     terrain_info = std::make_unique<btTriangleInfoMap>();
     btGenerateInternalEdgeInfo(terrain.get(), terrain_info.get());
     // Bullet centres a heightfield on its bounding box.
@@ -215,8 +232,9 @@ struct PhysicsWorld::Impl {
     const std::size_t first = world->terrain_triangle_count();
     if (mesh.triangles.size() == first) return;
     object_triangles = std::make_unique<btTriangleIndexVertexArray>(
-        static_cast<int>(mesh.triangles.size() - first), const_cast<int*>(mesh.triangles[first].data()),
-        static_cast<int>(sizeof(Eigen::Vector3i)), static_cast<int>(mesh.vertices.size()),
+        static_cast<int>(mesh.triangles.size() - first),
+        const_cast<int*>(mesh.triangles[first].data()), static_cast<int>(sizeof(Eigen::Vector3i)),
+        static_cast<int>(mesh.vertices.size()),
         const_cast<btScalar*>(reinterpret_cast<const btScalar*>(mesh.vertices.front().data())),
         static_cast<int>(sizeof(Eigen::Vector3f)));
     static_assert(sizeof(btScalar) == sizeof(float), "the shared triangle buffer is float");
@@ -226,9 +244,11 @@ struct PhysicsWorld::Impl {
     add_static(std::move(objects), btTransform::getIdentity(), object_surface);
   }
 
-  void add_static(std::unique_ptr<btCollisionShape> shape, const btTransform& T, SurfaceTable& surface) {
+  void add_static(std::unique_ptr<btCollisionShape> shape, const btTransform& T,
+                  SurfaceTable& surface) {
     btRigidBody* body = add_body(std::move(shape), 0.0, btVector3(0, 0, 0), T);
-    body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
+    body->setCollisionFlags(body->getCollisionFlags() |
+                            btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
     body->setUserIndex(kTagStatic);
     body->setUserPointer(&surface);
     dynamics->addRigidBody(body);
@@ -257,7 +277,8 @@ struct PhysicsWorld::Impl {
   Eigen::Isometry3d start_pose(const Eigen::Vector3d& start) const {
     const Heightfield& terrain = world->terrain();
     const Eigen::Vector3d n = terrain.normal(start.x(), start.y());
-    const Eigen::Matrix3d R_tilt = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), n).toRotationMatrix();
+    const Eigen::Matrix3d R_tilt =
+        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), n).toRotationMatrix();
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     T.linear() = R_tilt * Eigen::AngleAxisd(start.z(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
     T.translation() = Eigen::Vector3d(start.x(), start.y(), 0.0);
@@ -277,7 +298,8 @@ struct PhysicsWorld::Impl {
     Eigen::Vector3d moments;
     const Eigen::Isometry3d T_base_com = principal_frame(base, moments);
     T_com_base = T_base_com.inverse();
-    chassis = add_body(body_shape(base, T_base_com), base.mass, bt(moments), bt(T_world_base * T_base_com));
+    chassis = add_body(body_shape(base, T_base_com), base.mass, bt(moments),
+                       bt(T_world_base * T_base_com));
     chassis->setUserIndex(kTagChassis);
     chassis->setActivationState(DISABLE_DEACTIVATION);
     chassis->setFriction(static_cast<btScalar>(config.chassis_friction));
@@ -294,7 +316,8 @@ struct PhysicsWorld::Impl {
       wheel_infos[i].radius = w.radius;
       // Friction anchors keep a resting contact where it is: without them an iterative
       // solver lets a parked rover creep down a slope it should hold on.
-      wheel->setCollisionFlags(wheel->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
+      wheel->setCollisionFlags(wheel->getCollisionFlags() |
+                               btCollisionObject::CF_HAS_FRICTION_ANCHOR);
       wheel->setUserIndex(kTagWheel);
       wheel->setUserPointer(&wheel_infos[i]);
       wheel->setActivationState(DISABLE_DEACTIVATION);
@@ -305,7 +328,8 @@ struct PhysicsWorld::Impl {
       const Eigen::Isometry3d T_wheel_joint = T_body_com.inverse();
       auto hinge = std::make_unique<btHingeAccumulatedAngleConstraint>(
           *chassis, *wheel, bt(Eigen::Vector3d(T_chassis_joint.translation())),
-          bt(Eigen::Vector3d(T_wheel_joint.translation())), bt(Eigen::Vector3d(T_chassis_joint.linear() * body.axis_body)),
+          bt(Eigen::Vector3d(T_wheel_joint.translation())),
+          bt(Eigen::Vector3d(T_chassis_joint.linear() * body.axis_body)),
           bt(Eigen::Vector3d(T_wheel_joint.linear() * body.axis_body)));
       dynamics->addConstraint(hinge.get(), true);
       hinges.push_back(hinge.get());
@@ -337,25 +361,29 @@ struct PhysicsWorld::Impl {
       } else {
         hold_angles[i] = std::nan("");
       }
-      hinges[i]->enableAngularMotor(true, static_cast<btScalar>(-target), static_cast<btScalar>(w.effort_limit * dt));
+      hinges[i]->enableAngularMotor(true, static_cast<btScalar>(-target),
+                                    static_cast<btScalar>(w.effort_limit * dt));
     }
   }
 };
 
-PhysicsWorld::PhysicsWorld(const World& world, const robot::RobotModel& robot, const Eigen::Vector3d& start_xy_yaw,
-                           const PhysicsConfig& config)
+PhysicsWorld::PhysicsWorld(const World& world, const robot::RobotModel& robot,
+                           const Eigen::Vector3d& start_xy_yaw, const PhysicsConfig& config)
     : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
   s.world = &world;
   s.robot = &robot;
   s.config = config;
   s.dt = 1.0 / config.rate_hz;
-  s.dynamics = std::make_unique<btDiscreteDynamicsWorld>(&s.dispatcher, &s.broadphase, &s.solver, &s.collision_config);
+  s.dynamics = std::make_unique<btDiscreteDynamicsWorld>(&s.dispatcher, &s.broadphase, &s.solver,
+                                                         &s.collision_config);
   s.dynamics->setGravity(btVector3(0, 0, static_cast<btScalar>(-config.gravity_mps2)));
   s.dynamics->getSolverInfo().m_numIterations = config.solver_iterations;
   gContactAddedCallback = on_contact_added;
-  s.dispatcher.registerCollisionCreateFunc(CYLINDER_SHAPE_PROXYTYPE, TERRAIN_SHAPE_PROXYTYPE, &s.wheel_contact);
-  s.dispatcher.registerCollisionCreateFunc(TERRAIN_SHAPE_PROXYTYPE, CYLINDER_SHAPE_PROXYTYPE, &s.wheel_contact_swapped);
+  s.dispatcher.registerCollisionCreateFunc(CYLINDER_SHAPE_PROXYTYPE, TERRAIN_SHAPE_PROXYTYPE,
+                                           &s.wheel_contact);
+  s.dispatcher.registerCollisionCreateFunc(TERRAIN_SHAPE_PROXYTYPE, CYLINDER_SHAPE_PROXYTYPE,
+                                           &s.wheel_contact_swapped);
   s.build_static_world();
   s.build_moving_objects();
   s.build_vehicle(start_xy_yaw);
@@ -396,11 +424,13 @@ VehicleState PhysicsWorld::vehicle_state() const {
   const Eigen::Vector3d w = eig(s.chassis->getAngularVelocity());
   state.angular_velocity_world = w;
   state.linear_velocity_world =
-      eig(s.chassis->getLinearVelocity()) + w.cross(state.T_world_base.translation() - T_world_com.translation());
+      eig(s.chassis->getLinearVelocity()) +
+      w.cross(state.T_world_base.translation() - T_world_com.translation());
   for (std::size_t i = 0; i < s.hinges.size(); ++i) {
     state.wheel_angles.push_back(s.joint_angle(i) - s.initial_angles[i]);
     const Eigen::Vector3d axis_world =
-        state.T_world_base.linear() * s.robot->bodies[s.robot->wheels[i].body].T_parent_body.linear() *
+        state.T_world_base.linear() *
+        s.robot->bodies[s.robot->wheels[i].body].T_parent_body.linear() *
         s.robot->bodies[s.robot->wheels[i].body].axis_body;
     state.wheel_rates.push_back((eig(s.wheels[i]->getAngularVelocity()) - w).dot(axis_world));
   }
@@ -427,7 +457,8 @@ std::vector<int> PhysicsWorld::object_contacts() const {
         object = other->getUserIndex2();
       } else if (other == s.static_bodies.back() && s.static_bodies.size() == 2) {
         const int triangle = robot0 ? cp.m_index1 : cp.m_index0;
-        const std::size_t global = s.object_surface.offset + static_cast<std::size_t>(std::max(triangle, 0));
+        const std::size_t global =
+            s.object_surface.offset + static_cast<std::size_t>(std::max(triangle, 0));
         if (global < s.world->triangle_object().size()) object = s.world->triangle_object()[global];
       }
       if (object >= 0 && std::find(objects.begin(), objects.end(), object) == objects.end()) {

@@ -20,13 +20,13 @@ struct PhysicsConfig {
   // yaw jitter at 20 deg), for 20 % more time per step.
   int solver_iterations = 20;
   double gravity_mps2 = 9.81;
-  double wheel_friction = 1.0;    // the tyre's side of the friction product
+  double wheel_friction = 1.0;  // the tyre's side of the friction product
   double chassis_friction = 0.5;
 };
 
 struct VehicleState {
   Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();
-  Eigen::Vector3d linear_velocity_world = Eigen::Vector3d::Zero();   // of the base origin
+  Eigen::Vector3d linear_velocity_world = Eigen::Vector3d::Zero();  // of the base origin
   Eigen::Vector3d angular_velocity_world = Eigen::Vector3d::Zero();
   std::vector<double> wheel_angles;  // joint positions in the URDF's sense [rad]
   std::vector<double> wheel_rates;   // [rad/s]
@@ -35,8 +35,8 @@ struct VehicleState {
 class PhysicsWorld {
  public:
   // Puts the robot at the planar start (x, y, yaw), settled onto the terrain under it.
-  PhysicsWorld(const World& world, const robot::RobotModel& robot, const Eigen::Vector3d& start_xy_yaw,
-               const PhysicsConfig& config);
+  PhysicsWorld(const World& world, const robot::RobotModel& robot,
+               const Eigen::Vector3d& start_xy_yaw, const PhysicsConfig& config);
   ~PhysicsWorld();
   PhysicsWorld(const PhysicsWorld&) = delete;
   PhysicsWorld& operator=(const PhysicsWorld&) = delete;

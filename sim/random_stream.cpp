@@ -43,6 +43,8 @@ double RandomStream::gaussian(std::uint64_t index) const {
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
 }
 
-RandomStream RandomStream::child(std::uint64_t key) const { return RandomStream(mix(key_ + mix(key))); }
+RandomStream RandomStream::child(std::uint64_t key) const {
+  return RandomStream(mix(key_ + mix(key)));
+}
 
 }  // namespace crossbench::sim

@@ -16,7 +16,9 @@ struct Simulator::Impl {
         robot(r),
         config(c),
         physics(w, r, c.start_xy_yaw, c.physics),
-        imu(c.imu, r.T_base_link(c.imu.frame == "base" ? r.base().name : c.imu.frame).value_or(Eigen::Isometry3d::Identity()),
+        imu(c.imu,
+            r.T_base_link(c.imu.frame == "base" ? r.base().name : c.imu.frame)
+                .value_or(Eigen::Isometry3d::Identity()),
             c.seed, c.physics.gravity_mps2),
         verdicts(c.mission, c.verdicts),
         state(physics.vehicle_state()),
@@ -48,7 +50,8 @@ struct Simulator::Impl {
   Eigen::Vector2d last_position = Eigen::Vector2d::Zero();
 };
 
-Simulator::Simulator(const World& world, const robot::RobotModel& robot, const SimulatorConfig& config)
+Simulator::Simulator(const World& world, const robot::RobotModel& robot,
+                     const SimulatorConfig& config)
     : impl_(std::make_unique<Impl>(world, robot, config)) {
   impl_->last_position = impl_->state.T_world_base.translation().head<2>();
   impl_->last_odometry = impl_->odometry.update(0, impl_->state.wheel_angles);
@@ -63,14 +66,16 @@ const robot::Odometry& Simulator::odometry() const { return impl_->last_odometry
 std::vector<double> Simulator::wheel_rates_for(const robot::DriveCommand& command) const {
   const robot::RobotModel& robot = impl_->robot;
   const double ratio = robot.wheelbase() / robot.track_width();
-  const double half_track = 0.5 * robot.track_width() * impl_->config.drive_track_scale.value_or(1.0 + ratio * ratio);
+  const double half_track =
+      0.5 * robot.track_width() * impl_->config.drive_track_scale.value_or(1.0 + ratio * ratio);
   std::vector<double> rates(robot.wheels.size());
   double scale = 1.0;
   for (std::size_t i = 0; i < rates.size(); ++i) {
     const robot::Wheel& w = robot.wheels[i];
     const double speed = command.linear + (w.left ? -1.0 : 1.0) * command.angular * half_track;
     rates[i] = speed / (w.radius * w.forward_sign);
-    if (std::abs(rates[i]) > w.velocity_limit) scale = std::min(scale, w.velocity_limit / std::abs(rates[i]));
+    if (std::abs(rates[i]) > w.velocity_limit)
+      scale = std::min(scale, w.velocity_limit / std::abs(rates[i]));
   }
   // One scale for all wheels keeps the commanded curvature when a motor saturates.
   for (double& r : rates) r *= scale;
@@ -98,10 +103,12 @@ EndReason Simulator::step(robot::Autonomy& autonomy) {
   s.state = s.physics.vehicle_state();
 
   const Eigen::Vector3d imu_velocity = s.imu_point_velocity();
-  const Eigen::Vector3d imu_acceleration = (imu_velocity - s.previous_imu_velocity) / robot::to_seconds(dt);
+  const Eigen::Vector3d imu_acceleration =
+      (imu_velocity - s.previous_imu_velocity) / robot::to_seconds(dt);
   s.previous_imu_velocity = imu_velocity;
   if (s.now >= s.next_imu) {
-    const robot::Imu sample = s.imu.sample(s.now, s.state.T_world_base, s.state.angular_velocity_world, imu_acceleration);
+    const robot::Imu sample =
+        s.imu.sample(s.now, s.state.T_world_base, s.state.angular_velocity_world, imu_acceleration);
     s.odometry.add_imu(sample, s.imu.T_base_imu().linear());
     autonomy.on_imu(sample);
     s.next_imu += period_ns(s.config.imu.rate_hz);
@@ -115,7 +122,9 @@ EndReason Simulator::step(robot::Autonomy& autonomy) {
   const Eigen::Vector2d p = s.state.T_world_base.translation().head<2>();
   s.metrics.distance_m += (p - s.last_position).norm();
   s.last_position = p;
-  s.metrics.max_tilt_rad = std::max(s.metrics.max_tilt_rad, std::acos(std::clamp(s.state.T_world_base.linear()(2, 2), -1.0, 1.0)));
+  s.metrics.max_tilt_rad =
+      std::max(s.metrics.max_tilt_rad,
+               std::acos(std::clamp(s.state.T_world_base.linear()(2, 2), -1.0, 1.0)));
   s.reason = s.verdicts.update(s.now, s.state.T_world_base, s.command, s.physics.object_contacts());
   return s.reason;
 }
@@ -130,7 +139,8 @@ RunOutcome Simulator::outcome() const {
   out.metrics = s.metrics;
   const Eigen::Vector2d gt = s.state.T_world_base.translation().head<2>();
   out.metrics.odometry_error_m = (s.last_odometry.T_odom_base.translation().head<2>() - gt).norm();
-  out.metrics.odometry_drift = s.metrics.distance_m > 0.0 ? out.metrics.odometry_error_m / s.metrics.distance_m : 0.0;
+  out.metrics.odometry_drift =
+      s.metrics.distance_m > 0.0 ? out.metrics.odometry_error_m / s.metrics.distance_m : 0.0;
   out.metrics.mean_speed_mps = s.now > 0 ? s.metrics.distance_m / robot::to_seconds(s.now) : 0.0;
   if (!s.config.mission.waypoints.empty()) {
     out.metrics.final_goal_distance_m = (s.config.mission.waypoints.back() - gt).norm();
@@ -138,7 +148,8 @@ RunOutcome Simulator::outcome() const {
   return out;
 }
 
-RunOutcome Simulator::run(robot::Autonomy& autonomy, SimulatorObserver* observer, const std::atomic<bool>* stop) {
+RunOutcome Simulator::run(robot::Autonomy& autonomy, SimulatorObserver* observer,
+                          const std::atomic<bool>* stop) {
   Impl& s = *impl_;
   const auto record = [&] {
     if (observer == nullptr) return;

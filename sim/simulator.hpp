@@ -47,10 +47,10 @@ struct TrajectorySample {
 };
 
 struct RunMetrics {
-  double distance_m = 0.0;          // planar path length of the ground truth
-  double odometry_error_m = 0.0;    // planar odometry error at the end
-  double odometry_drift = 0.0;      // that error over the distance
-  double max_tilt_rad = 0.0;        // largest angle between base z and world z
+  double distance_m = 0.0;        // planar path length of the ground truth
+  double odometry_error_m = 0.0;  // planar odometry error at the end
+  double odometry_drift = 0.0;    // that error over the distance
+  double max_tilt_rad = 0.0;      // largest angle between base z and world z
   double mean_speed_mps = 0.0;
   double final_goal_distance_m = 0.0;
 };

@@ -47,7 +47,8 @@ class Builder {
     for (int iy = 0; iy < field_.ny(); ++iy) {
       for (int ix = 0; ix < field_.nx(); ++ix) {
         if (!std::isfinite(field_.at(ix, iy))) {
-          throw InputError(InputProblem{"", 0, 0, "terrain", "generators gave a non-finite height"});
+          throw InputError(
+              InputProblem{"", 0, 0, "terrain", "generators gave a non-finite height"});
         }
       }
     }
@@ -69,10 +70,14 @@ class Builder {
   void add_radial(const Eigen::Vector2d& centre, double radius, double reach, F&& f) {
     const double res = field_.resolution();
     const Eigen::Vector2d o = field_.origin();
-    const int x0 = std::max(0, static_cast<int>(std::floor((centre.x() - reach * radius - o.x()) / res)));
-    const int x1 = std::min(field_.nx() - 1, static_cast<int>(std::ceil((centre.x() + reach * radius - o.x()) / res)));
-    const int y0 = std::max(0, static_cast<int>(std::floor((centre.y() - reach * radius - o.y()) / res)));
-    const int y1 = std::min(field_.ny() - 1, static_cast<int>(std::ceil((centre.y() + reach * radius - o.y()) / res)));
+    const int x0 =
+        std::max(0, static_cast<int>(std::floor((centre.x() - reach * radius - o.x()) / res)));
+    const int x1 = std::min(
+        field_.nx() - 1, static_cast<int>(std::ceil((centre.x() + reach * radius - o.x()) / res)));
+    const int y0 =
+        std::max(0, static_cast<int>(std::floor((centre.y() - reach * radius - o.y()) / res)));
+    const int y1 = std::min(
+        field_.ny() - 1, static_cast<int>(std::ceil((centre.y() + reach * radius - o.y()) / res)));
     for (int iy = y0; iy <= y1; ++iy) {
       for (int ix = x0; ix <= x1; ++ix) {
         const double r = (field_.node(ix, iy) - centre).norm() / radius;
@@ -91,11 +96,14 @@ class Builder {
 
   void add_plane(const PlaneTerrain& g) {
     const double t = std::tan(g.slope);
-    for_each_node([&](const Eigen::Vector2d& p) { return g.offset_m + t * along(p, g.uphill_direction); });
+    for_each_node(
+        [&](const Eigen::Vector2d& p) { return g.offset_m + t * along(p, g.uphill_direction); });
   }
 
   void add_step(const StepTerrain& g) {
-    for_each_node([&](const Eigen::Vector2d& p) { return along(p, g.direction) >= g.at_m ? g.height_m : 0.0; });
+    for_each_node([&](const Eigen::Vector2d& p) {
+      return along(p, g.direction) >= g.at_m ? g.height_m : 0.0;
+    });
   }
 
   void add_ramp(const RampTerrain& g) {
@@ -118,7 +126,8 @@ class Builder {
       for (int iy = 0; iy < field_.ny(); ++iy) {
         for (int ix = 0; ix < field_.nx(); ++ix) {
           const Eigen::Vector2d q = (field_.node(ix, iy) + shift) / wavelength;
-          sum[static_cast<std::size_t>(iy) * field_.nx() + ix] += amplitude * value_noise(lattice, q);
+          sum[static_cast<std::size_t>(iy) * field_.nx() + ix] +=
+              amplitude * value_noise(lattice, q);
         }
       }
     }
@@ -131,7 +140,8 @@ class Builder {
     const double scale = rms > 0.0 ? g.rms_height_m / rms : 0.0;
     for (int iy = 0; iy < field_.ny(); ++iy) {
       for (int ix = 0; ix < field_.nx(); ++ix) {
-        field_.at(ix, iy) += static_cast<float>((sum[static_cast<std::size_t>(iy) * field_.nx() + ix] - mean) * scale);
+        field_.at(ix, iy) += static_cast<float>(
+            (sum[static_cast<std::size_t>(iy) * field_.nx() + ix] - mean) * scale);
       }
     }
   }
@@ -142,7 +152,9 @@ class Builder {
     const auto key = [](std::int64_t x, std::int64_t y) {
       return static_cast<std::uint64_t>(x) * 0x9E3779B97F4A7C15ull ^ static_cast<std::uint64_t>(y);
     };
-    const auto v = [&](std::int64_t x, std::int64_t y) { return 2.0 * lattice.uniform(key(x, y)) - 1.0; };
+    const auto v = [&](std::int64_t x, std::int64_t y) {
+      return 2.0 * lattice.uniform(key(x, y)) - 1.0;
+    };
     const auto fade = [](double t) { return t * t * t * (t * (t * 6.0 - 15.0) + 10.0); };
     const auto x = static_cast<std::int64_t>(fx), y = static_cast<std::int64_t>(fy);
     const double u = fade(q.x() - fx), w = fade(q.y() - fy);
@@ -152,14 +164,17 @@ class Builder {
   }
 
   // A uniform position on the terrain outside every clear zone of `margin` plus the zone.
-  bool place(const RandomStream& random, std::uint64_t feature, double margin, Eigen::Vector2d& out) const {
+  bool place(const RandomStream& random, std::uint64_t feature, double margin,
+             Eigen::Vector2d& out) const {
     const Eigen::Vector2d lo = field_.origin(), hi = field_.max_corner();
     constexpr int kTries = 64;
     for (int t = 0; t < kTries; ++t) {
       const std::uint64_t i = (feature * kTries + t) * 4;
-      const Eigen::Vector2d p(random.uniform(i, lo.x(), hi.x()), random.uniform(i + 1, lo.y(), hi.y()));
+      const Eigen::Vector2d p(random.uniform(i, lo.x(), hi.x()),
+                              random.uniform(i + 1, lo.y(), hi.y()));
       bool clear = true;
-      for (const auto& z : config_.clear_zones) clear = clear && (p - z.centre).norm() > z.radius_m + margin;
+      for (const auto& z : config_.clear_zones)
+        clear = clear && (p - z.centre).norm() > z.radius_m + margin;
       if (clear) {
         out = p;
         return true;
@@ -188,14 +203,16 @@ class Builder {
       Eigen::Vector2d centre;
       if (!place(random.child(1), k, radius, centre)) continue;
       const double height = g.height_ratio * radius;
-      add_radial(centre, radius, 1.0, [&](double r) { return height * std::sqrt(std::max(0.0, 1.0 - r * r)); });
+      add_radial(centre, radius, 1.0,
+                 [&](double r) { return height * std::sqrt(std::max(0.0, 1.0 - r * r)); });
     }
   }
 
   void add_heightmap(const HeightmapTerrain& g) {
     const GrayImage image = read_gray_png(g.file);
     if (image.width < 2 || image.height < 2) {
-      throw InputError(InputProblem{g.file.string(), 0, 0, "", "heightmap must be at least 2x2 pixels"});
+      throw InputError(
+          InputProblem{g.file.string(), 0, 0, "", "heightmap must be at least 2x2 pixels"});
     }
     const double cx = (image.width - 1) / 2.0, cy = (image.height - 1) / 2.0;
     const auto pixel = [&](int c, int r) {

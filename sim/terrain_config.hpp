@@ -16,7 +16,7 @@ struct FlatTerrain {
 
 // h = offset + tan(slope) * distance along the uphill direction.
 struct PlaneTerrain {
-  double slope = 0.0;            // [rad]
+  double slope = 0.0;             // [rad]
   double uphill_direction = 0.0;  // [rad] from +x, counter-clockwise
   double offset_m = 0.0;
 };

@@ -7,14 +7,22 @@ namespace crossbench::sim {
 
 std::string to_string(EndReason reason) {
   switch (reason) {
-    case EndReason::kNone: return "none";
-    case EndReason::kGoalReached: return "goal_reached";
-    case EndReason::kTimeLimit: return "time_limit";
-    case EndReason::kTipOver: return "tip_over";
-    case EndReason::kCollision: return "collision";
-    case EndReason::kStuck: return "stuck";
-    case EndReason::kInterrupted: return "interrupted";
-    case EndReason::kInvalidInput: return "invalid_input";
+    case EndReason::kNone:
+      return "none";
+    case EndReason::kGoalReached:
+      return "goal_reached";
+    case EndReason::kTimeLimit:
+      return "time_limit";
+    case EndReason::kTipOver:
+      return "tip_over";
+    case EndReason::kCollision:
+      return "collision";
+    case EndReason::kStuck:
+      return "stuck";
+    case EndReason::kInterrupted:
+      return "interrupted";
+    case EndReason::kInvalidInput:
+      return "invalid_input";
   }
   return "none";
 }
@@ -25,7 +33,8 @@ VerdictMonitor::VerdictMonitor(const MissionConfig& mission, const VerdictConfig
     : mission_(mission), config_(config) {}
 
 EndReason VerdictMonitor::update(robot::TimeNs now, const Eigen::Isometry3d& T_world_base,
-                                 const robot::DriveCommand& command, const std::vector<int>& object_contacts) {
+                                 const robot::DriveCommand& command,
+                                 const std::vector<int>& object_contacts) {
   const Eigen::Vector3d up_in_base = T_world_base.linear().transpose().col(2);
   // Roll and pitch from the world's up axis seen in the base frame: free of yaw.
   const double roll = std::atan2(up_in_base.y(), up_in_base.z());
@@ -42,12 +51,15 @@ EndReason VerdictMonitor::update(robot::TimeNs now, const Eigen::Isometry3d& T_w
          (p - mission_.waypoints[next_waypoint_]).norm() <= mission_.tolerance_m) {
     ++next_waypoint_;
   }
-  if (!mission_.waypoints.empty() && next_waypoint_ == mission_.waypoints.size()) return EndReason::kGoalReached;
+  if (!mission_.waypoints.empty() && next_waypoint_ == mission_.waypoints.size())
+    return EndReason::kGoalReached;
   if (robot::to_seconds(now) >= mission_.time_limit_s) return EndReason::kTimeLimit;
 
   const bool commanded = std::abs(command.linear) > config_.commanded_linear ||
                          std::abs(command.angular) > config_.commanded_angular;
-  const auto yaw = [](const Eigen::Isometry3d& T) { return std::atan2(T.linear()(1, 0), T.linear()(0, 0)); };
+  const auto yaw = [](const Eigen::Isometry3d& T) {
+    return std::atan2(T.linear()(1, 0), T.linear()(0, 0));
+  };
   if (!commanded || !anchored_) {
     anchored_ = commanded;
     anchor_pose_ = T_world_base;

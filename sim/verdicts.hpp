@@ -10,7 +10,16 @@
 
 namespace crossbench::sim {
 
-enum class EndReason { kNone, kGoalReached, kTimeLimit, kTipOver, kCollision, kStuck, kInterrupted, kInvalidInput };
+enum class EndReason {
+  kNone,
+  kGoalReached,
+  kTimeLimit,
+  kTipOver,
+  kCollision,
+  kStuck,
+  kInterrupted,
+  kInvalidInput
+};
 
 std::string to_string(EndReason reason);
 bool is_success(EndReason reason);
@@ -22,21 +31,21 @@ struct MissionConfig {
 };
 
 struct VerdictConfig {
-  double tip_over_limit = 1.05;      // [rad] of roll or pitch (60 deg)
-  double stuck_time_s = 10.0;        // commanded motion without progress for this long
-  double stuck_progress_m = 0.25;    // moving this far, or
-  double stuck_rotation = 0.35;      // turning this much [rad], counts as progress
-  double commanded_linear = 0.05;    // [m/s]: below both, the robot holds still on purpose
-  double commanded_angular = 0.05;   // [rad/s]
-  bool collision_ends_run = true;    // the robot touching an object ends the run
+  double tip_over_limit = 1.05;     // [rad] of roll or pitch (60 deg)
+  double stuck_time_s = 10.0;       // commanded motion without progress for this long
+  double stuck_progress_m = 0.25;   // moving this far, or
+  double stuck_rotation = 0.35;     // turning this much [rad], counts as progress
+  double commanded_linear = 0.05;   // [m/s]: below both, the robot holds still on purpose
+  double commanded_angular = 0.05;  // [rad/s]
+  bool collision_ends_run = true;   // the robot touching an object ends the run
 };
 
 class VerdictMonitor {
  public:
   VerdictMonitor(const MissionConfig& mission, const VerdictConfig& config);
   // Checks ground truth after a physics step; returns kNone while the run goes on.
-  EndReason update(robot::TimeNs now, const Eigen::Isometry3d& T_world_base, const robot::DriveCommand& command,
-                   const std::vector<int>& object_contacts);
+  EndReason update(robot::TimeNs now, const Eigen::Isometry3d& T_world_base,
+                   const robot::DriveCommand& command, const std::vector<int>& object_contacts);
   std::size_t waypoints_reached() const { return next_waypoint_; }
   int collided_object() const { return collided_object_; }
 

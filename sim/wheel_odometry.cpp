@@ -38,7 +38,8 @@ void WheelOdometry::add_imu(const robot::Imu& imu, const Eigen::Matrix3d& R_base
   last_gyro_stamp_ = imu.stamp;
 }
 
-robot::Odometry WheelOdometry::update(robot::TimeNs stamp, const std::vector<double>& wheel_angles) {
+robot::Odometry WheelOdometry::update(robot::TimeNs stamp,
+                                      const std::vector<double>& wheel_angles) {
   if (last_angles_.empty()) last_angles_ = wheel_angles;
   double left = 0.0, right = 0.0;
   int n_left = 0, n_right = 0;
@@ -56,7 +57,8 @@ robot::Odometry WheelOdometry::update(robot::TimeNs stamp, const std::vector<dou
   left /= std::max(n_left, 1);
   right /= std::max(n_right, 1);
   const double ds = 0.5 * (left + right);
-  const double dyaw = config_.heading == OdometryConfig::Heading::kGyro ? gyro_yaw_ : (right - left) / track_;
+  const double dyaw =
+      config_.heading == OdometryConfig::Heading::kGyro ? gyro_yaw_ : (right - left) / track_;
   gyro_yaw_ = 0.0;
   // Midpoint heading: exact for arcs of constant curvature.
   const double mid = yaw_ + 0.5 * dyaw;
@@ -72,12 +74,14 @@ robot::Odometry WheelOdometry::update(robot::TimeNs stamp, const std::vector<dou
 
   robot::Odometry odom;
   odom.stamp = stamp;
-  odom.T_odom_base = Eigen::Translation3d(x_, y_, z_) * Eigen::AngleAxisd(yaw_, Eigen::Vector3d::UnitZ());
+  odom.T_odom_base =
+      Eigen::Translation3d(x_, y_, z_) * Eigen::AngleAxisd(yaw_, Eigen::Vector3d::UnitZ());
   const double s_xy = config_.translation_sigma_per_m * distance_;
   const double s_yaw = config_.heading == OdometryConfig::Heading::kGyro
                            ? config_.yaw_sigma_per_s * robot::to_seconds(stamp)
                            : config_.yaw_sigma_per_rad * turned_;
-  odom.pose_covariance.diagonal() << s_xy * s_xy, s_xy * s_xy, 1e-6, 1e-6, 1e-6, s_yaw * s_yaw + 1e-9;
+  odom.pose_covariance.diagonal() << s_xy * s_xy, s_xy * s_xy, 1e-6, 1e-6, 1e-6,
+      s_yaw * s_yaw + 1e-9;
   if (dt > 0.0) {
     forward_acceleration_ = (ds / dt - forward_speed_) / dt;
     forward_speed_ = ds / dt;

@@ -29,8 +29,8 @@ struct OdometryConfig {
 class WheelOdometry {
  public:
   // The odometry frame is the world frame at t = 0: the pose starts at the start pose, flat.
-  WheelOdometry(const robot::RobotModel& robot, const OdometryConfig& config, const Eigen::Vector3d& start_xy_yaw,
-                double start_z);
+  WheelOdometry(const robot::RobotModel& robot, const OdometryConfig& config,
+                const Eigen::Vector3d& start_xy_yaw, double start_z);
 
   // Integrates the gyro's yaw rate since the last call and tracks the pitch.
   void add_imu(const robot::Imu& imu, const Eigen::Matrix3d& R_base_imu);

@@ -12,8 +12,8 @@
 namespace crossbench::sim {
 
 WheelTerrainContact::WheelTerrainContact(const btCollisionAlgorithmConstructionInfo& info,
-                                         const btCollisionObjectWrapper* a, const btCollisionObjectWrapper* b,
-                                         bool swapped)
+                                         const btCollisionObjectWrapper* a,
+                                         const btCollisionObjectWrapper* b, bool swapped)
     : btActivatingCollisionAlgorithm(info, a, b), swapped_(swapped) {
   manifold_ = m_dispatcher->getNewManifold(a->getCollisionObject(), b->getCollisionObject());
 }
@@ -23,16 +23,19 @@ WheelTerrainContact::~WheelTerrainContact() {
 }
 
 btCollisionAlgorithm* WheelTerrainContact::CreateFunc::CreateCollisionAlgorithm(
-    btCollisionAlgorithmConstructionInfo& info, const btCollisionObjectWrapper* a, const btCollisionObjectWrapper* b) {
+    btCollisionAlgorithmConstructionInfo& info, const btCollisionObjectWrapper* a,
+    const btCollisionObjectWrapper* b) {
   void* memory = info.m_dispatcher1->allocateCollisionAlgorithm(sizeof(WheelTerrainContact));
   return new (memory) WheelTerrainContact(info, a, b, m_swapped);
 }
 
-void WheelTerrainContact::processCollision(const btCollisionObjectWrapper* a, const btCollisionObjectWrapper* b,
+void WheelTerrainContact::processCollision(const btCollisionObjectWrapper* a,
+                                           const btCollisionObjectWrapper* b,
                                            const btDispatcherInfo&, btManifoldResult* result) {
   const btCollisionObjectWrapper* wheel = swapped_ ? b : a;
   const btCollisionObjectWrapper* terrain = swapped_ ? a : b;
-  const auto* source = static_cast<const TerrainContactSource*>(terrain->getCollisionObject()->getUserPointer());
+  const auto* source =
+      static_cast<const TerrainContactSource*>(terrain->getCollisionObject()->getUserPointer());
   const auto* cylinder = static_cast<const btCylinderShapeZ*>(wheel->getCollisionShape());
   if (source == nullptr) return;
   const Heightfield& hf = source->heights();
@@ -54,7 +57,9 @@ void WheelTerrainContact::processCollision(const btCollisionObjectWrapper* a, co
 
   for (double s : {-half_width, 0.0, half_width}) {
     const btVector3 slice = centre + axis * s;
-    const auto rim = [&](double angle) { return slice + radius * (std::cos(angle) * down + std::sin(angle) * ahead); };
+    const auto rim = [&](double angle) {
+      return slice + radius * (std::cos(angle) * down + std::sin(angle) * ahead);
+    };
     // Depth of a rim point below the local triangle's plane, measured along its normal.
     const auto depth_at = [&](const btVector3& p, Eigen::Vector3d& n) {
       n = hf.normal(p.x(), p.y());
@@ -74,7 +79,8 @@ void WheelTerrainContact::processCollision(const btCollisionObjectWrapper* a, co
     double offset = 0.0;
     if (best > 0 && best < kSamples - 1 && depths[best - 1] > -1e29 && depths[best + 1] > -1e29) {
       const double curvature = depths[best - 1] - 2.0 * depths[best] + depths[best + 1];
-      if (curvature < 0.0) offset = std::clamp(0.5 * (depths[best - 1] - depths[best + 1]) / curvature, -0.5, 0.5);
+      if (curvature < 0.0)
+        offset = std::clamp(0.5 * (depths[best - 1] - depths[best + 1]) / curvature, -0.5, 0.5);
     }
     const btVector3 best_point = rim((best - kSamples / 2 + offset) * kStep);
     if (!hf.contains(best_point.x(), best_point.y())) continue;
@@ -85,8 +91,10 @@ void WheelTerrainContact::processCollision(const btCollisionObjectWrapper* a, co
     const btVector3 on_terrain = best_point + best_normal * best_depth;
     // Triangle identifiers in Bullet's heightfield convention (row, 2 x + k, k = 0 for the
     // cell's upper triangle), so the material callback reads it like any other contact.
-    const Eigen::Vector2d g = (Eigen::Vector2d(best_point.x(), best_point.y()) - hf.origin()) / hf.resolution();
-    const int ix = std::clamp(static_cast<int>(g.x()), 0, hf.nx() - 2), iy = std::clamp(static_cast<int>(g.y()), 0, hf.ny() - 2);
+    const Eigen::Vector2d g =
+        (Eigen::Vector2d(best_point.x(), best_point.y()) - hf.origin()) / hf.resolution();
+    const int ix = std::clamp(static_cast<int>(g.x()), 0, hf.nx() - 2),
+              iy = std::clamp(static_cast<int>(g.y()), 0, hf.ny() - 2);
     const bool upper = (g.y() - iy) > (g.x() - ix);
     // Bullet's conventions: the contact is given in this algorithm's argument order (normal
     // on the second object, point on it), but the triangle identifiers in the result's own

@@ -20,8 +20,9 @@ struct TerrainContactSource {
 
 class WheelTerrainContact : public btActivatingCollisionAlgorithm {
  public:
-  WheelTerrainContact(const btCollisionAlgorithmConstructionInfo& info, const btCollisionObjectWrapper* a,
-                      const btCollisionObjectWrapper* b, bool swapped);
+  WheelTerrainContact(const btCollisionAlgorithmConstructionInfo& info,
+                      const btCollisionObjectWrapper* a, const btCollisionObjectWrapper* b,
+                      bool swapped);
   ~WheelTerrainContact() override;
 
   void processCollision(const btCollisionObjectWrapper* a, const btCollisionObjectWrapper* b,

@@ -31,9 +31,12 @@ int material_index(const std::vector<Material>& materials, const std::string& na
 
 TriangleMesh object_mesh(const ObjectConfig& o) {
   switch (o.kind) {
-    case ObjectConfig::Kind::kBox: return box_mesh(o.box_size);
-    case ObjectConfig::Kind::kCylinder: return cylinder_mesh(o.radius_m, o.length_m);
-    case ObjectConfig::Kind::kMesh: return robot::load_mesh_file(o.mesh_file, o.mesh_scale);
+    case ObjectConfig::Kind::kBox:
+      return box_mesh(o.box_size);
+    case ObjectConfig::Kind::kCylinder:
+      return cylinder_mesh(o.radius_m, o.length_m);
+    case ObjectConfig::Kind::kMesh:
+      return robot::load_mesh_file(o.mesh_file, o.mesh_scale);
   }
   return {};
 }
@@ -51,7 +54,8 @@ TriangleMesh box_mesh(const Eigen::Vector3d& size) {
   TriangleMesh mesh;
   const Eigen::Vector3f h = (size / 2.0).cast<float>();
   for (int i = 0; i < 8; ++i) {
-    mesh.vertices.emplace_back(i & 1 ? h.x() : -h.x(), i & 2 ? h.y() : -h.y(), i & 4 ? h.z() : -h.z());
+    mesh.vertices.emplace_back(i & 1 ? h.x() : -h.x(), i & 2 ? h.y() : -h.y(),
+                               i & 4 ? h.z() : -h.z());
   }
   // Two outward-facing triangles per face; vertex bit 0 = +x, bit 1 = +y, bit 2 = +z.
   const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
@@ -68,7 +72,8 @@ TriangleMesh cylinder_mesh(double radius, double length, int segments) {
   const float hz = static_cast<float>(length / 2.0);
   for (int i = 0; i < segments; ++i) {
     const double a = 2.0 * std::numbers::pi * i / segments;
-    const float x = static_cast<float>(radius * std::cos(a)), y = static_cast<float>(radius * std::sin(a));
+    const float x = static_cast<float>(radius * std::cos(a)),
+                y = static_cast<float>(radius * std::sin(a));
     mesh.vertices.emplace_back(x, y, -hz);
     mesh.vertices.emplace_back(x, y, hz);
   }
@@ -96,7 +101,8 @@ Eigen::Isometry3d MovingObject::T_world_object(robot::TimeNs t, const Heightfiel
     double s = speed_mps * robot::to_seconds(t);
     if (loop && total > 0.0) s = std::fmod(s, total);
     p = legs.back();
-    heading = std::atan2(legs.back().y() - legs[legs.size() - 2].y(), legs.back().x() - legs[legs.size() - 2].x());
+    heading = std::atan2(legs.back().y() - legs[legs.size() - 2].y(),
+                         legs.back().x() - legs[legs.size() - 2].x());
     for (std::size_t i = 0; i + 1 < legs.size(); ++i) {
       const Eigen::Vector2d d = legs[i + 1] - legs[i];
       const double len = d.norm();
@@ -121,8 +127,10 @@ World World::build(const WorldConfig& config, std::uint64_t seed) {
   world.terrain_ = build_heightfield(config.terrain, seed);
   world.static_mesh_ = world.terrain_.to_mesh();
   world.terrain_triangles_ = world.static_mesh_.triangles.size();
-  const int terrain_material = material_index(world.materials_, config.terrain.material, "terrain.material");
-  world.triangle_material_.assign(world.terrain_triangles_, static_cast<std::uint16_t>(terrain_material));
+  const int terrain_material =
+      material_index(world.materials_, config.terrain.material, "terrain.material");
+  world.triangle_material_.assign(world.terrain_triangles_,
+                                  static_cast<std::uint16_t>(terrain_material));
   world.triangle_object_.assign(world.terrain_triangles_, -1);
 
   for (std::size_t i = 0; i < config.objects.size(); ++i) {
@@ -147,12 +155,15 @@ World World::build(const WorldConfig& config, std::uint64_t seed) {
     T_world_object.linear() = rotation(o.rpy);
     const double ground = world.terrain_.height(o.position.x(), o.position.y());
     T_world_object.translation() =
-        Eigen::Vector3d(o.position.x(), o.position.y(), o.z ? *o.z : ground - lowest_z(mesh, T_world_object.linear()));
+        Eigen::Vector3d(o.position.x(), o.position.y(),
+                        o.z ? *o.z : ground - lowest_z(mesh, T_world_object.linear()));
     const std::size_t before = world.static_mesh_.triangles.size();
     world.static_mesh_.append(mesh, T_world_object);
     const std::size_t added = world.static_mesh_.triangles.size() - before;
-    world.triangle_material_.insert(world.triangle_material_.end(), added, static_cast<std::uint16_t>(material));
-    world.triangle_object_.insert(world.triangle_object_.end(), added, static_cast<std::int32_t>(i));
+    world.triangle_material_.insert(world.triangle_material_.end(), added,
+                                    static_cast<std::uint16_t>(material));
+    world.triangle_object_.insert(world.triangle_object_.end(), added,
+                                  static_cast<std::int32_t>(i));
   }
   return world;
 }

@@ -14,9 +14,9 @@ namespace crossbench::sim {
 
 // An object that moves along a scripted path (kinematic: it pushes, it is not pushed).
 struct MovingObject {
-  int object = -1;    // index into WorldConfig::objects
-  int material = 0;   // index into World::materials
-  robot::TriangleMesh mesh;  // in the object frame
+  int object = -1;               // index into WorldConfig::objects
+  int material = 0;              // index into World::materials
+  robot::TriangleMesh mesh;      // in the object frame
   double ground_offset_m = 0.0;  // object-frame z of the ground contact, negated
   std::vector<Eigen::Vector2d> path;
   double speed_mps = 1.0;

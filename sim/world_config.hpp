@@ -12,10 +12,10 @@ namespace crossbench::sim {
 
 struct Material {
   std::string name = "default";
-  double friction = 0.8;              // Coulomb coefficient against a rubber wheel
-  double rolling_resistance = 0.02;   // dimensionless rolling-resistance coefficient
-  double reflectivity = 0.5;          // 0..1, for the laser
-  double critical_incidence = 1.4;    // [rad]: beyond this incidence angle no echo returns
+  double friction = 0.8;             // Coulomb coefficient against a rubber wheel
+  double rolling_resistance = 0.02;  // dimensionless rolling-resistance coefficient
+  double reflectivity = 0.5;         // 0..1, for the laser
+  double critical_incidence = 1.4;   // [rad]: beyond this incidence angle no echo returns
 };
 
 struct ObjectConfig {

@@ -44,7 +44,9 @@ std::string read(const fs::path& file) {
   return s.str();
 }
 
-nlohmann::json summary(const fs::path& dir) { return nlohmann::json::parse(read(dir / "summary.json")); }
+nlohmann::json summary(const fs::path& dir) {
+  return nlohmann::json::parse(read(dir / "summary.json"));
+}
 
 TEST(Cli, DefaultMissionSucceedsAndWritesTheRunDirectory) {
   const fs::path dir = run_dir("default");
@@ -54,7 +56,8 @@ TEST(Cli, DefaultMissionSucceedsAndWritesTheRunDirectory) {
   EXPECT_EQ(s["reason"], "goal_reached");
   EXPECT_EQ(s["scenario"], "planetary");
   EXPECT_EQ(s["seed"], 1);
-  for (const char* key : {"sim_time_s", "wall_time_s", "real_time_factor", "metrics", "provenance"}) {
+  for (const char* key :
+       {"sim_time_s", "wall_time_s", "real_time_factor", "metrics", "provenance"}) {
     EXPECT_TRUE(s.contains(key)) << key;
   }
   EXPECT_TRUE(s["provenance"].contains("commit"));
@@ -66,7 +69,10 @@ TEST(Cli, DefaultMissionSucceedsAndWritesTheRunDirectory) {
   std::getline(gt, line);  // comment
   std::getline(gt, line);
   double t, x, y, z, qx, qy, qz, qw;
-  ASSERT_EQ(std::sscanf(line.c_str(), "%lf %lf %lf %lf %lf %lf %lf %lf", &t, &x, &y, &z, &qx, &qy, &qz, &qw), 8) << line;
+  ASSERT_EQ(std::sscanf(line.c_str(), "%lf %lf %lf %lf %lf %lf %lf %lf", &t, &x, &y, &z, &qx, &qy,
+                        &qz, &qw),
+            8)
+      << line;
   EXPECT_EQ(t, 0.0);
   EXPECT_NEAR(x, -8.0, 1e-6);  // the scenario's start
   EXPECT_NEAR(qx * qx + qy * qy + qz * qz + qw * qw, 1.0, 1e-5);
@@ -114,13 +120,15 @@ TEST(Cli, InterruptEndsTheRunCleanlyWithItsFilesWritten) {
   ASSERT_GE(pid, 0);
   if (pid == 0) {
     // A crawl that would take hours: only the interrupt can end it.
-    execl(kBinary.c_str(), kBinary.c_str(), "run", kWorld.c_str(), "--out", dir.c_str(), "--quiet", "--set",
-          "controller.max_speed_mps=0.001", "--set", "verdicts.stuck_time_s=100000", "--set",
-          "mission.time_limit_s=100000", static_cast<char*>(nullptr));
+    execl(kBinary.c_str(), kBinary.c_str(), "run", kWorld.c_str(), "--out", dir.c_str(), "--quiet",
+          "--set", "controller.max_speed_mps=0.001", "--set", "verdicts.stuck_time_s=100000",
+          "--set", "mission.time_limit_s=100000", static_cast<char*>(nullptr));
     _exit(127);
   }
   // Wait until the run is under way (its trajectory file has data), at most 60 s.
-  for (int i = 0; i < 600 && !(fs::exists(dir / "trajectory_gt.tum") && fs::file_size(dir / "trajectory_gt.tum") > 0); ++i) {
+  for (int i = 0; i < 600 && !(fs::exists(dir / "trajectory_gt.tum") &&
+                               fs::file_size(dir / "trajectory_gt.tum") > 0);
+       ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   ASSERT_EQ(kill(pid, SIGINT), 0);

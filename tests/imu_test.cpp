@@ -24,13 +24,15 @@ class ImuLog : public robot::Autonomy {
     ++n;
   }
   robot::DriveCommand command(robot::TimeNs) override { return {}; }
-  Eigen::Vector3d force = Eigen::Vector3d::Zero(), rate = Eigen::Vector3d::Zero(), rate_sq = Eigen::Vector3d::Zero();
+  Eigen::Vector3d force = Eigen::Vector3d::Zero(), rate = Eigen::Vector3d::Zero(),
+                  rate_sq = Eigen::Vector3d::Zero();
   int n = 0;
 };
 
 ImuLog park_on(double slope) {
   const robot::RobotModel rover = load_rover();
-  const sim::World world = sim::World::build(world_with(sim::PlaneTerrain{slope, 0.0, 0.0}, 20.0), 1);
+  const sim::World world =
+      sim::World::build(world_with(sim::PlaneTerrain{slope, 0.0, 0.0}, 20.0), 1);
   sim::SimulatorConfig config;
   config.mission.time_limit_s = 5.0;
   sim::Simulator sim(world, rover, config);
@@ -63,7 +65,8 @@ TEST(Imu, GyroOfAParkedRoverShowsOnlyItsBiasAndNoise) {
 
 TEST(Imu, NoiseStreamsDependOnlyOnTheSeed) {
   sim::ImuConfig config;
-  sim::ImuModel a(config, Eigen::Isometry3d::Identity(), 9, 9.81), b(config, Eigen::Isometry3d::Identity(), 9, 9.81),
+  sim::ImuModel a(config, Eigen::Isometry3d::Identity(), 9, 9.81),
+      b(config, Eigen::Isometry3d::Identity(), 9, 9.81),
       c(config, Eigen::Isometry3d::Identity(), 10, 9.81);
   const Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   for (int i = 0; i < 10; ++i) {

@@ -25,8 +25,8 @@ TEST(MeshFile, ReadsColladaKeepingZUpAsRosDoes) {
 }
 
 TEST(MeshFile, ReadsStl) {
-  const robot::TriangleMesh m =
-      robot::load_mesh_file(source_dir() + "/tests/data/ros_ws/crossbench_test_rover/meshes/chassis.stl");
+  const robot::TriangleMesh m = robot::load_mesh_file(
+      source_dir() + "/tests/data/ros_ws/crossbench_test_rover/meshes/chassis.stl");
   EXPECT_EQ(m.triangles.size(), 12u);
 }
 
@@ -37,7 +37,8 @@ TEST(MeshFile, MissingAndCorruptFilesAreErrorsNamingTheFile) {
   } catch (const robot::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("none.stl"), std::string::npos);
   }
-  EXPECT_THROW(robot::load_mesh_file(source_dir() + "/tests/data/meshes/README.md"), robot::InputError);
+  EXPECT_THROW(robot::load_mesh_file(source_dir() + "/tests/data/meshes/README.md"),
+               robot::InputError);
 }
 
 }  // namespace

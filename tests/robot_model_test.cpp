@@ -16,7 +16,9 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string ros_ws() { return source_dir() + "/tests/data/ros_ws"; }
-std::string six_wheel_urdf() { return ros_ws() + "/crossbench_test_rover/urdf/six_wheel_rover.urdf"; }
+std::string six_wheel_urdf() {
+  return ros_ws() + "/crossbench_test_rover/urdf/six_wheel_rover.urdf";
+}
 
 // Masses and lengths are exact in the URDF; 1e-9 only absorbs floating-point sums.
 constexpr double kExact = 1e-9;
@@ -64,7 +66,7 @@ TEST(RobotModel, SixWheelerFromARosPackageLoadsWithDefaultsAndWarnings) {
   ASSERT_EQ(m.wheels.size(), 6u);
   for (const auto& w : m.wheels) {
     EXPECT_NEAR(w.radius, 0.12, kExact);
-    EXPECT_EQ(w.width, 0.0);  // spheres
+    EXPECT_EQ(w.width, 0.0);                         // spheres
     EXPECT_EQ(w.forward_sign, w.left ? 1.0 : -1.0);  // right-side axes point -y
     const bool middle = w.joint.find("middle") != std::string::npos;
     EXPECT_NEAR(w.effort_limit, middle ? 7.0 : 15.0, kExact) << w.joint;
@@ -123,11 +125,13 @@ const char* kWheel =
 std::string robot_with_base(const std::string& geometry) {
   return std::string(R"(<robot name="r"><link name="base">
       <inertial><mass value="5"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
-      <collision><geometry>)") + geometry + "</geometry></collision></link>" + kWheel + "</robot>";
+      <collision><geometry>)") +
+         geometry + "</geometry></collision></link>" + kWheel + "</robot>";
 }
 
 TEST_F(BrokenUrdf, MissingCollisionMeshNamesTheFileAndTheLink) {
-  const auto file = write("missing_mesh.urdf", robot_with_base(R"(<mesh filename="meshes/nope.stl"/>)"));
+  const auto file =
+      write("missing_mesh.urdf", robot_with_base(R"(<mesh filename="meshes/nope.stl"/>)"));
   const std::string message = error_of(file);
   EXPECT_NE(message.find("missing_mesh.urdf"), std::string::npos) << message;
   EXPECT_NE(message.find("link base"), std::string::npos) << message;
@@ -138,7 +142,8 @@ TEST_F(BrokenUrdf, CorruptCollisionMeshIsAnError) {
   const fs::path dir = fs::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / "urdf";
   fs::create_directories(dir);
   std::ofstream(dir / "garbage.stl") << "solid x\n this is not an stl file\n";
-  const auto file = write("corrupt_mesh.urdf", robot_with_base(R"(<mesh filename="garbage.stl"/>)"));
+  const auto file =
+      write("corrupt_mesh.urdf", robot_with_base(R"(<mesh filename="garbage.stl"/>)"));
   const std::string message = error_of(file);
   EXPECT_NE(message.find("link base"), std::string::npos) << message;
   EXPECT_NE(message.find("garbage.stl"), std::string::npos) << message;
@@ -160,7 +165,8 @@ TEST_F(BrokenUrdf, RobotWithoutWheelsIsAnError) {
 
 TEST_F(BrokenUrdf, UnknownPackageIsAnError) {
   ::setenv("ROS_PACKAGE_PATH", ros_ws().c_str(), 1);
-  const auto file = write("bad_package.urdf", robot_with_base(R"(<mesh filename="package://no_such_pkg/m.stl"/>)"));
+  const auto file = write("bad_package.urdf",
+                          robot_with_base(R"(<mesh filename="package://no_such_pkg/m.stl"/>)"));
   const std::string message = error_of(file);
   EXPECT_NE(message.find("ROS_PACKAGE_PATH"), std::string::npos) << message;
   EXPECT_NE(message.find("link base"), std::string::npos) << message;

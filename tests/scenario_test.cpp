@@ -6,8 +6,8 @@
 #include <fstream>
 
 #include "robot/input_error.hpp"
-#include "tests/test_support.hpp"
 #include "sim/world.hpp"
+#include "tests/test_support.hpp"
 #include "tools/scenario/scenario.hpp"
 
 namespace crossbench::test {
@@ -24,7 +24,8 @@ fs::path write_scenario(const std::string& name, const std::string& text) {
 
 std::string robot_line() { return "robot:\n  urdf: " + rover_urdf() + "\n"; }
 
-std::vector<robot::InputProblem> problems_of(const fs::path& file, const std::vector<std::string>& sets = {}) {
+std::vector<robot::InputProblem> problems_of(const fs::path& file,
+                                             const std::vector<std::string>& sets = {}) {
   try {
     tools::load_scenario(file, sets);
   } catch (const robot::InputError& e) {
@@ -34,7 +35,8 @@ std::vector<robot::InputProblem> problems_of(const fs::path& file, const std::ve
   return {};
 }
 
-const robot::InputProblem* find(const std::vector<robot::InputProblem>& problems, const std::string& key) {
+const robot::InputProblem* find(const std::vector<robot::InputProblem>& problems,
+                                const std::string& key) {
   for (const auto& p : problems) {
     if (p.key == key) return &p;
   }
@@ -57,17 +59,17 @@ TEST(Scenario, ValidFileLoadsWithDefaults) {
 
 TEST(Scenario, ReportsEveryProblemOfAFileWithItsLineAndColumn) {
   const auto file = write_scenario("bad.yaml",
-                                   robot_line() +                     // lines 1-2
-                                       "mission:\n"                   // 3
-                                       "  goal: {x: 3, y: 1}\n"       // 4
-                                       "  time_limit_s: -5\n"         // 5: out of range
-                                       "  tolerence_m: 0.5\n"         // 6: unknown key (typo)
-                                       "world:\n"                     // 7
-                                       "  terrain:\n"                 // 8
-                                       "    resolution_m: fine\n"     // 9: wrong type
-                                       "    material: mud\n"          // 10: unknown material
-                                       "    generators:\n"            // 11
-                                       "      - {type: lava}\n");     // 12: unknown generator
+                                   robot_line() +                  // lines 1-2
+                                       "mission:\n"                // 3
+                                       "  goal: {x: 3, y: 1}\n"    // 4
+                                       "  time_limit_s: -5\n"      // 5: out of range
+                                       "  tolerence_m: 0.5\n"      // 6: unknown key (typo)
+                                       "world:\n"                  // 7
+                                       "  terrain:\n"              // 8
+                                       "    resolution_m: fine\n"  // 9: wrong type
+                                       "    material: mud\n"       // 10: unknown material
+                                       "    generators:\n"         // 11
+                                       "      - {type: lava}\n");  // 12: unknown generator
   const auto problems = problems_of(file);
   EXPECT_EQ(problems.size(), 5u);
   const auto* range = find(problems, "mission.time_limit_s");
@@ -79,7 +81,8 @@ TEST(Scenario, ReportsEveryProblemOfAFileWithItsLineAndColumn) {
   ASSERT_NE(unknown, nullptr);
   EXPECT_EQ(unknown->line, 6);
   EXPECT_EQ(unknown->column, 3);
-  EXPECT_NE(unknown->message.find("tolerance_m"), std::string::npos) << "should list the known keys";
+  EXPECT_NE(unknown->message.find("tolerance_m"), std::string::npos)
+      << "should list the known keys";
   const auto* type = find(problems, "world.terrain.resolution_m");
   ASSERT_NE(type, nullptr);
   EXPECT_EQ(type->line, 9);
@@ -106,7 +109,8 @@ TEST(Scenario, MissingGoalUrdfAndLaserLinkAreReported) {
   const auto problems = problems_of(file);
   EXPECT_NE(find(problems, "robot.urdf"), nullptr);
   EXPECT_NE(find(problems, "mission.goal"), nullptr);
-  const auto file2 = write_scenario("laser.yaml", robot_line() + "  laser_mount: no_such_link\nmission: {goal: {x: 1, y: 0}}\n");
+  const auto file2 = write_scenario(
+      "laser.yaml", robot_line() + "  laser_mount: no_such_link\nmission: {goal: {x: 1, y: 0}}\n");
   const auto problems2 = problems_of(file2);
   const auto* laser = find(problems2, "robot.laser_mount");
   ASSERT_NE(laser, nullptr);
@@ -117,7 +121,8 @@ TEST(Scenario, BrokenUrdfIsReportedWithTheScenario) {
   const fs::path dir = fs::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / "scenarios";
   fs::create_directories(dir);
   std::ofstream(dir / "broken.urdf") << "<robot name='r'><link name='base'>";
-  const auto file = write_scenario("broken_robot.yaml", "robot: {urdf: broken.urdf}\nmission: {goal: {x: 1, y: 0}}\n");
+  const auto file = write_scenario("broken_robot.yaml",
+                                   "robot: {urdf: broken.urdf}\nmission: {goal: {x: 1, y: 0}}\n");
   const auto problems = problems_of(file);
   ASSERT_EQ(problems.size(), 1u);
   EXPECT_NE(problems[0].file.find("broken.urdf"), std::string::npos);
@@ -125,16 +130,17 @@ TEST(Scenario, BrokenUrdfIsReportedWithTheScenario) {
 }
 
 TEST(Scenario, OverridesUseDotsAndIndices) {
-  const auto file = write_scenario("objects.yaml", robot_line() +
-                                                       "mission: {goal: {x: 3, y: 1}}\n"
-                                                       "world:\n"
-                                                       "  objects:\n"
-                                                       "    - {shape: box, pose: {x: 1, y: 1}}\n"
-                                                       "    - {shape: box, pose: {x: 2, y: 2}}\n"
-                                                       "    - {shape: cylinder, pose: {x: 3, y: 3}}\n");
-  const tools::Scenario s = tools::load_scenario(
-      file, {"seed=7", "mission.time_limit_s=60", "world.objects[2].pose.x=4", "robot.urdf=" + rover_urdf(),
-             "mission.goal={x: -2, y: 5}"});
+  const auto file =
+      write_scenario("objects.yaml", robot_line() +
+                                         "mission: {goal: {x: 3, y: 1}}\n"
+                                         "world:\n"
+                                         "  objects:\n"
+                                         "    - {shape: box, pose: {x: 1, y: 1}}\n"
+                                         "    - {shape: box, pose: {x: 2, y: 2}}\n"
+                                         "    - {shape: cylinder, pose: {x: 3, y: 3}}\n");
+  const tools::Scenario s =
+      tools::load_scenario(file, {"seed=7", "mission.time_limit_s=60", "world.objects[2].pose.x=4",
+                                  "robot.urdf=" + rover_urdf(), "mission.goal={x: -2, y: 5}"});
   EXPECT_EQ(s.seed, 7u);
   EXPECT_EQ(s.simulation.seed, 7u);
   EXPECT_EQ(s.simulation.mission.time_limit_s, 60.0);
@@ -146,30 +152,40 @@ TEST(Scenario, OverridesUseDotsAndIndices) {
 }
 
 TEST(Scenario, BadOverridesNameTheSet) {
-  const auto file = write_scenario("ok2.yaml", robot_line() + "mission: {goal: {x: 3, y: 1}}\nworld: {objects: [{shape: box}]}\n");
-  const auto problems = problems_of(file, {"world.objects[5].pose.x=1", "mission.time_limit_s=soon", "seed"});
+  const auto file = write_scenario(
+      "ok2.yaml",
+      robot_line() + "mission: {goal: {x: 3, y: 1}}\nworld: {objects: [{shape: box}]}\n");
+  const auto problems =
+      problems_of(file, {"world.objects[5].pose.x=1", "mission.time_limit_s=soon", "seed"});
   ASSERT_EQ(problems.size(), 3u);
   for (const auto& p : problems) EXPECT_EQ(p.file.rfind("--set", 0), 0u) << p.to_string();
-  EXPECT_NE(find(problems, "world.objects[5].pose.x")->message.find("past the end"), std::string::npos);
-  EXPECT_NE(find(problems, "mission.time_limit_s")->message.find("expected a number"), std::string::npos);
+  EXPECT_NE(find(problems, "world.objects[5].pose.x")->message.find("past the end"),
+            std::string::npos);
+  EXPECT_NE(find(problems, "mission.time_limit_s")->message.find("expected a number"),
+            std::string::npos);
 }
 
 TEST(Scenario, MeshObjectsAndHeightmapsAreFoundRelativeToTheFile) {
   const std::string mesh = source_dir() + "/tests/data/meshes/tetra.obj";
-  const auto ok = write_scenario("mesh.yaml", robot_line() + "mission: {goal: {x: 3, y: 1}}\n"
-                                                             "world:\n"
-                                                             "  objects:\n"
-                                                             "    - {shape: mesh, file: " + mesh + ", scale: [2, 2, 2], pose: {x: 4, y: 0}}\n");
+  const auto ok =
+      write_scenario("mesh.yaml", robot_line() +
+                                      "mission: {goal: {x: 3, y: 1}}\n"
+                                      "world:\n"
+                                      "  objects:\n"
+                                      "    - {shape: mesh, file: " +
+                                      mesh + ", scale: [2, 2, 2], pose: {x: 4, y: 0}}\n");
   const tools::Scenario s = tools::load_scenario(ok);
   const sim::World world = sim::World::build(s.world, s.seed);
   EXPECT_EQ(world.static_mesh().triangles.size(), world.terrain_triangle_count() + 4);
 
-  const auto bad = write_scenario("missing_files.yaml", robot_line() + "mission: {goal: {x: 3, y: 1}}\n"
-                                                                        "world:\n"
-                                                                        "  terrain:\n"
-                                                                        "    generators: [{type: heightmap, file: nowhere.png}]\n"
-                                                                        "  objects:\n"
-                                                                        "    - {shape: mesh, file: nothing.stl}\n");
+  const auto bad = write_scenario("missing_files.yaml",
+                                  robot_line() +
+                                      "mission: {goal: {x: 3, y: 1}}\n"
+                                      "world:\n"
+                                      "  terrain:\n"
+                                      "    generators: [{type: heightmap, file: nowhere.png}]\n"
+                                      "  objects:\n"
+                                      "    - {shape: mesh, file: nothing.stl}\n");
   const auto problems = problems_of(bad);
   const auto* heightmap = find(problems, "world.terrain.generators[0].file");
   ASSERT_NE(heightmap, nullptr);

@@ -107,7 +107,8 @@ TEST(Terrain, RandomFeaturesKeepOutOfClearZones) {
     for (int ix = 0; ix < hf.nx(); ++ix) {
       const double h = std::abs(hf.at(ix, iy));
       max_anywhere = std::max(max_anywhere, h);
-      if ((hf.node(ix, iy) - Eigen::Vector2d(3.0, -2.0)).norm() < 2.0) max_inside = std::max(max_inside, h);
+      if ((hf.node(ix, iy) - Eigen::Vector2d(3.0, -2.0)).norm() < 2.0)
+        max_inside = std::max(max_inside, h);
     }
   }
   EXPECT_GT(max_anywhere, 0.05);
@@ -123,7 +124,7 @@ TEST(Terrain, HeightmapPngGivesScaledHeightsNorthUp) {
   sim::TerrainConfig t = grid(2.0, 0.5);
   t.generators.push_back(sim::HeightmapTerrain{dir / "hm.png", 1.0, 2.0, -0.5});
   const sim::Heightfield hf = sim::build_heightfield(t, 1);
-  EXPECT_NEAR(hf.height(0.0, 1.0), -0.5 + 2.0, kFloat);   // top row
+  EXPECT_NEAR(hf.height(0.0, 1.0), -0.5 + 2.0, kFloat);  // top row
   EXPECT_NEAR(hf.height(0.0, 0.0), -0.5 + 2.0 * 32768 / 65535.0, kFloat);
   EXPECT_NEAR(hf.height(1.0, -1.0), -0.5, kFloat);
   EXPECT_NEAR(hf.height(0.0, 0.5), -0.5 + 0.5 * (2.0 + 2.0 * 32768 / 65535.0), kFloat);  // bilinear
@@ -137,7 +138,8 @@ TEST(Terrain, MeshHasTwoTrianglesPerCellOnTheSurface) {
   EXPECT_EQ(mesh.triangles.size(), 2u * 8 * 8);
   // Each triangle's centroid lies on the surface that height() describes, facing up.
   for (const auto& tri : mesh.triangles) {
-    const Eigen::Vector3f a = mesh.vertices[tri[0]], b = mesh.vertices[tri[1]], c = mesh.vertices[tri[2]];
+    const Eigen::Vector3f a = mesh.vertices[tri[0]], b = mesh.vertices[tri[1]],
+                          c = mesh.vertices[tri[2]];
     const Eigen::Vector3f g = (a + b + c) / 3.f;
     ASSERT_NEAR(g.z(), hf.height(g.x(), g.y()), kFloat);
     ASSERT_GT((b - a).cross(c - a).z(), 0.f);

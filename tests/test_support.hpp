@@ -47,6 +47,8 @@ class ScriptedDriver : public robot::Autonomy {
   robot::Odometry odom_;
 };
 
-inline double yaw_of(const Eigen::Isometry3d& T) { return std::atan2(T.linear()(1, 0), T.linear()(0, 0)); }
+inline double yaw_of(const Eigen::Isometry3d& T) {
+  return std::atan2(T.linear()(1, 0), T.linear()(0, 0));
+}
 
 }  // namespace crossbench::test

@@ -10,8 +10,8 @@ namespace crossbench::test {
 namespace {
 
 using robot::DriveCommand;
-using robot::TimeNs;
 using robot::from_seconds;
+using robot::TimeNs;
 
 sim::SimulatorConfig config_for(double time_limit_s) {
   sim::SimulatorConfig config;
@@ -77,7 +77,8 @@ TEST(Vehicle, TurnsOneRevolutionInPlaceAndEndsWhereItStarted) {
 // motors holding the wheels, and returns how far it moved downhill in 5 s.
 double slide_on_slope(double slope_deg, double friction) {
   const robot::RobotModel rover = load_rover();
-  sim::WorldConfig config = world_with(sim::PlaneTerrain{slope_deg * std::numbers::pi / 180.0, 0.0, 0.0}, 20.0);
+  sim::WorldConfig config =
+      world_with(sim::PlaneTerrain{slope_deg * std::numbers::pi / 180.0, 0.0, 0.0}, 20.0);
   config.materials[0].friction = friction;
   const sim::World world = sim::World::build(config, 1);
   sim::SimulatorConfig sim_config = config_for(5.0);
@@ -109,8 +110,8 @@ namespace {
 TEST(Vehicle, SixWheelerWithMirroredAxesDrivesStraight) {
   // Right-side axes point -y: a wrong sign would spin it in place instead.
   ::setenv("ROS_PACKAGE_PATH", (source_dir() + "/tests/data/ros_ws").c_str(), 1);
-  const robot::RobotModel six =
-      robot::load_robot_model(source_dir() + "/tests/data/ros_ws/crossbench_test_rover/urdf/six_wheel_rover.urdf");
+  const robot::RobotModel six = robot::load_robot_model(
+      source_dir() + "/tests/data/ros_ws/crossbench_test_rover/urdf/six_wheel_rover.urdf");
   const sim::World world = sim::World::build(world_with(sim::FlatTerrain{}), 1);
   sim::SimulatorConfig config;
   config.mission.time_limit_s = 11.0;

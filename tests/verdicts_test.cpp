@@ -17,8 +17,8 @@ ScriptedDriver constant(double v, double w = 0.0) {
   return ScriptedDriver([=](TimeNs, const robot::Odometry&) { return DriveCommand{0, v, w}; });
 }
 
-sim::RunOutcome run(const sim::WorldConfig& world_config, robot::Autonomy& driver, sim::SimulatorConfig config,
-                    Eigen::Vector3d* end = nullptr) {
+sim::RunOutcome run(const sim::WorldConfig& world_config, robot::Autonomy& driver,
+                    sim::SimulatorConfig config, Eigen::Vector3d* end = nullptr) {
   const robot::RobotModel rover = load_rover();
   const sim::World world = sim::World::build(world_config, 1);
   sim::Simulator sim(world, rover, config);
@@ -75,14 +75,16 @@ TEST(Verdicts, AMovingObjectIsSeenByPhysicsAndPushesTheRover) {
 TEST(Verdicts, ParkedAcrossASlopeSteeperThanItsStabilityLimitItTipsOver) {
   // Static roll-over: the com (0.3 m above ground) passes over the downhill wheels at
   // atan(0.37 / 0.30) = 51 deg. On 56 deg with sticky ground it rolls rather than slides.
-  sim::WorldConfig world = world_with(sim::PlaneTerrain{56.0 * kDeg, std::numbers::pi / 2.0, 0.0}, 20.0);
+  sim::WorldConfig world =
+      world_with(sim::PlaneTerrain{56.0 * kDeg, std::numbers::pi / 2.0, 0.0}, 20.0);
   world.materials[0].friction = 2.0;
   sim::SimulatorConfig config;
   config.mission.time_limit_s = 10.0;
   ScriptedDriver still = constant(0.0);
   EXPECT_EQ(run(world, still, config).reason, sim::EndReason::kTipOver);
   // On 40 deg it stays on its wheels.
-  sim::WorldConfig gentle = world_with(sim::PlaneTerrain{40.0 * kDeg, std::numbers::pi / 2.0, 0.0}, 20.0);
+  sim::WorldConfig gentle =
+      world_with(sim::PlaneTerrain{40.0 * kDeg, std::numbers::pi / 2.0, 0.0}, 20.0);
   gentle.materials[0].friction = 2.0;
   ScriptedDriver still_again = constant(0.0);
   EXPECT_EQ(run(gentle, still_again, config).reason, sim::EndReason::kTimeLimit);

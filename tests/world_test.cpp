@@ -12,7 +12,8 @@ namespace crossbench::test {
 namespace {
 
 TEST(World, StaticObjectRestsOnTheTerrainAsTrianglesOfItsOwn) {
-  sim::WorldConfig config = world_with(sim::PlaneTerrain{10.0 * std::numbers::pi / 180.0, 0.0, 0.0}, 20.0);
+  sim::WorldConfig config =
+      world_with(sim::PlaneTerrain{10.0 * std::numbers::pi / 180.0, 0.0, 0.0}, 20.0);
   config.materials.push_back(sim::Material{"rock", 0.9, 0.01, 0.2, 1.3});
   sim::ObjectConfig box;
   box.box_size = Eigen::Vector3d(1.0, 2.0, 0.5);
@@ -46,8 +47,11 @@ TEST(World, MovingObjectFollowsItsPathAtItsSpeed) {
   ASSERT_EQ(world.moving_objects().size(), 1u);
   EXPECT_EQ(world.static_mesh().triangles.size(), world.terrain_triangle_count());
   const sim::MovingObject& m = world.moving_objects()[0];
-  const auto at = [&](double t) { return m.T_world_object(robot::from_seconds(t), world.terrain()); };
-  EXPECT_TRUE(at(1.0).translation().isApprox(Eigen::Vector3d(0, -2, 0.5 + 0.85), 1e-6));  // float heights
+  const auto at = [&](double t) {
+    return m.T_world_object(robot::from_seconds(t), world.terrain());
+  };
+  EXPECT_TRUE(
+      at(1.0).translation().isApprox(Eigen::Vector3d(0, -2, 0.5 + 0.85), 1e-6));  // float heights
   EXPECT_NEAR(test::yaw_of(at(1.0)), std::numbers::pi / 2.0, 1e-9);  // heading along its leg
   EXPECT_TRUE(at(5.0).translation().isApprox(Eigen::Vector3d(2, 4, 1.35), 1e-6));
   // The loop closes back to the start: 8 + 4 + sqrt(80) = 20.94 m, 10.47 s per lap.

@@ -36,7 +36,9 @@ TEST(Worlds, FlagshipPlanetaryMissionReachesItsGoal) {
   EXPECT_EQ(run_world("default").reason, sim::EndReason::kGoalReached);
 }
 
-TEST(Worlds, FlatMissionReachesItsGoal) { EXPECT_EQ(run_world("flat").reason, sim::EndReason::kGoalReached); }
+TEST(Worlds, FlatMissionReachesItsGoal) {
+  EXPECT_EQ(run_world("flat").reason, sim::EndReason::kGoalReached);
+}
 
 TEST(Worlds, SlopeMissionClimbsToItsGoal) {
   const sim::RunOutcome out = run_world("slope");

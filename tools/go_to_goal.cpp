@@ -27,10 +27,12 @@ robot::DriveCommand GoToGoal::command(robot::TimeNs now) {
   const Eigen::Matrix3d R = odometry_.T_odom_base.linear();
   const double yaw = std::atan2(R(1, 0), R(0, 0));
   const double error = std::remainder(std::atan2(to_goal.y(), to_goal.x()) - yaw, 2.0 * M_PI);
-  cmd.angular = std::clamp(config_.heading_gain * error, -config_.max_yaw_rate, config_.max_yaw_rate);
+  cmd.angular =
+      std::clamp(config_.heading_gain * error, -config_.max_yaw_rate, config_.max_yaw_rate);
   if (std::abs(error) < config_.turn_in_place_above) {
     const bool last = next_ + 1 == goal_.waypoints.size();
-    const double slow = last ? std::clamp(to_goal.norm() / config_.slow_down_distance_m, 0.15, 1.0) : 1.0;
+    const double slow =
+        last ? std::clamp(to_goal.norm() / config_.slow_down_distance_m, 0.15, 1.0) : 1.0;
     cmd.linear = config_.max_speed_mps * slow * std::cos(error);
   }
   return cmd;

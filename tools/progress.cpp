@@ -7,7 +7,10 @@
 namespace crossbench::tools {
 
 Progress::Progress(double total_s, std::FILE* out)
-    : total_s_(total_s), out_(out), terminal_(isatty(fileno(out)) != 0), last_draw_(std::chrono::steady_clock::now()) {}
+    : total_s_(total_s),
+      out_(out),
+      terminal_(isatty(fileno(out)) != 0),
+      last_draw_(std::chrono::steady_clock::now()) {}
 
 void Progress::update(robot::TimeNs now) {
   const double sim_s = robot::to_seconds(now);
@@ -30,7 +33,8 @@ void Progress::draw(double fraction, double sim_s) {
   const int filled = static_cast<int>(fraction * kWidth);
   std::fprintf(out_, "\r[");
   for (int i = 0; i < kWidth; ++i) std::fputc(i < filled ? '#' : ' ', out_);
-  std::fprintf(out_, "] %3d%%  sim %.1f / %.1f s", static_cast<int>(fraction * 100.0), sim_s, total_s_);
+  std::fprintf(out_, "] %3d%%  sim %.1f / %.1f s", static_cast<int>(fraction * 100.0), sim_s,
+               total_s_);
   std::fflush(out_);
 }
 

@@ -6,12 +6,12 @@
 namespace crossbench::tools {
 
 struct Provenance {
-  std::string version;     // project version
-  std::string commit;      // git describe at configure time
+  std::string version;  // project version
+  std::string commit;   // git describe at configure time
   std::string build_type;
   std::string compiler;
   std::string flags;
-  std::string cpu;         // model name from /proc/cpuinfo
+  std::string cpu;  // model name from /proc/cpuinfo
 };
 
 Provenance provenance();

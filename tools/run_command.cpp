@@ -31,7 +31,8 @@ fs::path default_run_dir(const fs::path& scenario) {
 
 class ProgressObserver : public sim::SimulatorObserver {
  public:
-  ProgressObserver(TrajectoryRecorder& recorder, Progress* progress) : recorder_(recorder), progress_(progress) {}
+  ProgressObserver(TrajectoryRecorder& recorder, Progress* progress)
+      : recorder_(recorder), progress_(progress) {}
   void on_sample(const sim::TrajectorySample& sample) override {
     recorder_.on_sample(sample);
     if (progress_ != nullptr) progress_->update(sample.stamp);
@@ -86,7 +87,8 @@ int run_command(const RunOptions& options) {
   } catch (const robot::InputError& e) {
     return report_invalid(dir, options, e);
   }
-  for (const auto& w : scenario.robot.warnings) std::fprintf(stderr, "crossbench: warning: %s\n", w.c_str());
+  for (const auto& w : scenario.robot.warnings)
+    std::fprintf(stderr, "crossbench: warning: %s\n", w.c_str());
 
   fs::create_directories(dir);
   write_text(dir / "scenario.resolved.yaml", scenario.resolved_yaml);
@@ -100,7 +102,8 @@ int run_command(const RunOptions& options) {
 
   const auto start = std::chrono::steady_clock::now();
   const sim::RunOutcome outcome = simulator.run(autonomy, &observer, &g_interrupted);
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   recorder.close();
   if (!options.quiet) progress.finish(outcome.sim_time);
 
@@ -118,9 +121,9 @@ int run_command(const RunOptions& options) {
   summary.outcome = outcome;
   write_summary(dir, summary);
 
-  std::printf("%s: %s (%s) after %.1f s simulated in %.2f s wall (%.0fx real time)\n", scenario.name.c_str(),
-              summary.result.c_str(), summary.reason.c_str(), summary.sim_time_s, wall_s,
-              wall_s > 0 ? summary.sim_time_s / wall_s : 0.0);
+  std::printf("%s: %s (%s) after %.1f s simulated in %.2f s wall (%.0fx real time)\n",
+              scenario.name.c_str(), summary.result.c_str(), summary.reason.c_str(),
+              summary.sim_time_s, wall_s, wall_s > 0 ? summary.sim_time_s / wall_s : 0.0);
   std::printf("results: %s\n", fs::absolute(dir).lexically_normal().string().c_str());
   if (summary.result == "success") return 0;
   return summary.result == "failure" ? 1 : 2;

@@ -15,8 +15,8 @@ std::string tum_line(robot::TimeNs stamp, const Eigen::Isometry3d& T) {
   const Eigen::Vector3d p = T.translation();
   char line[256];
   // Fixed precision keeps the files byte-comparable between runs of one build.
-  std::snprintf(line, sizeof line, "%.9f %.6f %.6f %.6f %.7f %.7f %.7f %.7f\n", robot::to_seconds(stamp), p.x(),
-                p.y(), p.z(), q.x(), q.y(), q.z(), q.w());
+  std::snprintf(line, sizeof line, "%.9f %.6f %.6f %.6f %.7f %.7f %.7f %.7f\n",
+                robot::to_seconds(stamp), p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w());
   return line;
 }
 
@@ -24,7 +24,8 @@ TrajectoryRecorder::TrajectoryRecorder(const std::filesystem::path& dir)
     : gt_(dir / "trajectory_gt.tum"), odom_(dir / "odometry.tum") {
   if (!gt_ || !odom_) throw std::runtime_error("cannot write trajectories into " + dir.string());
   gt_ << "# ground truth of the base frame in the world: t x y z qx qy qz qw\n";
-  odom_ << "# wheel odometry of the base frame (odometry frame = world at t = 0): t x y z qx qy qz qw\n";
+  odom_ << "# wheel odometry of the base frame (odometry frame = world at t = 0): t x y z qx qy qz "
+           "qw\n";
 }
 
 void TrajectoryRecorder::on_sample(const sim::TrajectorySample& sample) {
@@ -70,11 +71,15 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
   if (!s.problems.empty()) {
     json problems = json::array();
     for (const auto& pr : s.problems) {
-      problems.push_back({{"file", pr.file}, {"line", pr.line}, {"column", pr.column}, {"key", pr.key}, {"message", pr.message}});
+      problems.push_back({{"file", pr.file},
+                          {"line", pr.line},
+                          {"column", pr.column},
+                          {"key", pr.key},
+                          {"message", pr.message}});
     }
     j["problems"] = problems;
   }
-  j["provenance"] = {{"version", p.version}, {"commit", p.commit},   {"build_type", p.build_type},
+  j["provenance"] = {{"version", p.version},   {"commit", p.commit}, {"build_type", p.build_type},
                      {"compiler", p.compiler}, {"flags", p.flags},   {"cpu", p.cpu}};
   // Written beside and renamed over, so a reader never sees half a summary.
   const auto tmp = dir / "summary.json.tmp";

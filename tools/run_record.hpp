@@ -16,7 +16,8 @@ struct RunSummary {
   std::string scenario;
   std::uint64_t seed = 0;
   std::string result;  // success, failure or error
-  std::string reason;  // goal_reached, time_limit, tip_over, collision, stuck, interrupted, invalid_input
+  std::string
+      reason;  // goal_reached, time_limit, tip_over, collision, stuck, interrupted, invalid_input
   std::string autonomy;
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;

@@ -2,10 +2,10 @@
 // laser, for the bench's rigid-body rover (chassis + four hinge-motor wheels), side by side
 // with Bullet's own btRaycastVehicle on the same heightfield as the baseline: the cheapest
 // vehicle model Bullet offers, with no tyre contacts at all.
-#include <benchmark/benchmark.h>
-#include <btBulletDynamicsCommon.h>
 #include <BulletCollision/CollisionShapes/btHeightfieldTerrainShape.h>
 #include <BulletDynamics/Vehicle/btRaycastVehicle.h>
+#include <benchmark/benchmark.h>
+#include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -47,7 +47,8 @@ class ConstantDrive : public robot::Autonomy {
 };
 
 void BM_RigidBodyRover(benchmark::State& state) {
-  const robot::RobotModel rover = robot::load_robot_model(std::string(CROSSBENCH_SOURCE_DIR) + "/robot/models/field_rover.urdf");
+  const robot::RobotModel rover = robot::load_robot_model(std::string(CROSSBENCH_SOURCE_DIR) +
+                                                          "/robot/models/field_rover.urdf");
   sim::SimulatorConfig config;
   config.mission.time_limit_s = kDriveSeconds;
   config.verdicts.stuck_time_s = 1e9;
@@ -60,9 +61,10 @@ void BM_RigidBodyRover(benchmark::State& state) {
     state.ResumeTiming();
     distance = simulator.run(drive).metrics.distance_m;
   }
-  state.counters["real_time_factor"] = benchmark::Counter(kDriveSeconds * state.iterations(), benchmark::Counter::kIsRate);
-  state.counters["steps_per_s"] =
-      benchmark::Counter(kDriveSeconds * config.physics.rate_hz * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["real_time_factor"] =
+      benchmark::Counter(kDriveSeconds * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["steps_per_s"] = benchmark::Counter(
+      kDriveSeconds * config.physics.rate_hz * state.iterations(), benchmark::Counter::kIsRate);
   state.counters["distance_m"] = distance;
 }
 
@@ -84,16 +86,19 @@ void BM_RaycastVehicleBaseline(benchmark::State& state) {
     btHeightfieldTerrainShape terrain(hf.nx(), hf.ny(), hf.data().data(), *lo, *hi, 2, true);
     terrain.setLocalScaling(btVector3(hf.resolution(), hf.resolution(), 1));
     btRigidBody ground(0, nullptr, &terrain);
-    ground.setWorldTransform(btTransform(btQuaternion::getIdentity(), btVector3(0, 0, 0.5 * (*lo + *hi))));
+    ground.setWorldTransform(
+        btTransform(btQuaternion::getIdentity(), btVector3(0, 0, 0.5 * (*lo + *hi))));
     world.addRigidBody(&ground);
     btBoxShape box(btVector3(0.4, 0.3, 0.1));
     btCompoundShape chassis_shape;
-    chassis_shape.addChildShape(btTransform(btQuaternion::getIdentity(), btVector3(0, 0, 0.13)), &box);
+    chassis_shape.addChildShape(btTransform(btQuaternion::getIdentity(), btVector3(0, 0, 0.13)),
+                                &box);
     btVector3 inertia;
     box.calculateLocalInertia(48, inertia);
     const double z0 = hf.height(0, 0) + 0.17 + 0.05;
     btDefaultMotionState motion(btTransform(btQuaternion::getIdentity(), btVector3(0, 0, z0)));
-    btRigidBody chassis(btRigidBody::btRigidBodyConstructionInfo(48, &motion, &chassis_shape, inertia));
+    btRigidBody chassis(
+        btRigidBody::btRigidBodyConstructionInfo(48, &motion, &chassis_shape, inertia));
     chassis.setActivationState(DISABLE_DEACTIVATION);
     world.addRigidBody(&chassis);
     btRaycastVehicle::btVehicleTuning tuning;
@@ -103,7 +108,8 @@ void BM_RaycastVehicleBaseline(benchmark::State& state) {
     world.addVehicle(&vehicle);
     for (double x : {0.28, -0.28}) {
       for (double y : {0.37, -0.37}) {
-        vehicle.addWheel(btVector3(x, y, 0.05), btVector3(0, 0, -1), btVector3(0, -1, 0), 0.05, 0.17, tuning, x > 0);
+        vehicle.addWheel(btVector3(x, y, 0.05), btVector3(0, 0, -1), btVector3(0, -1, 0), 0.05,
+                         0.17, tuning, x > 0);
       }
     }
     state.ResumeTiming();
@@ -123,7 +129,8 @@ void BM_RaycastVehicleBaseline(benchmark::State& state) {
     world.removeRigidBody(&chassis);
     world.removeRigidBody(&ground);
   }
-  state.counters["real_time_factor"] = benchmark::Counter(kDriveSeconds * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["real_time_factor"] =
+      benchmark::Counter(kDriveSeconds * state.iterations(), benchmark::Counter::kIsRate);
   state.counters["end_offset_m"] = distance;
 }
 
@@ -145,8 +152,10 @@ class RatioReporter : public benchmark::ConsoleReporter {
       if (name.find("RaycastVehicleBaseline") != std::string::npos) baseline = t;
     }
     if (rover > 0 && baseline > 0) {
-      std::printf("\nrigid-body rover costs %.2fx Bullet's raycast vehicle on the same terrain (same run)\n",
-                  rover / baseline);
+      std::printf(
+          "\nrigid-body rover costs %.2fx Bullet's raycast vehicle on the same terrain (same "
+          "run)\n",
+          rover / baseline);
     }
   }
 

@@ -1,6 +1,6 @@
 // crossbench: the command-line entry point.
-#include <cstdio>
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
@@ -12,7 +12,8 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage: crossbench run SCENARIO [--out DIR] [--seed N] [--threads N] [--set PATH=VALUE]... [--quiet]\n"
+    "usage: crossbench run SCENARIO [--out DIR] [--seed N] [--threads N] [--set PATH=VALUE]... "
+    "[--quiet]\n"
     "       crossbench version\n"
     "\n"
     "run      runs the closed-loop mission of SCENARIO (a YAML file, see worlds/README.md) and\n"
@@ -39,14 +40,16 @@ bool parse_integer(const char* text, long long lo, long long hi, long long& out)
 
 int main(int argc, char** argv) {
   using crossbench::tools::RunOptions;
-  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "help")) {
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") ||
+      !std::strcmp(argv[1], "help")) {
     std::fputs(kUsage, argc < 2 ? stderr : stdout);
     return argc < 2 ? 2 : 0;
   }
   const std::string command = argv[1];
   if (command == "version") {
     const auto p = crossbench::tools::provenance();
-    std::printf("crossbench %s (%s, %s, %s)\n", p.version.c_str(), p.commit.c_str(), p.build_type.c_str(), p.compiler.c_str());
+    std::printf("crossbench %s (%s, %s, %s)\n", p.version.c_str(), p.commit.c_str(),
+                p.build_type.c_str(), p.compiler.c_str());
     return 0;
   }
   if (command != "run") return usage_error("unknown command '" + command + "'");
@@ -61,12 +64,14 @@ int main(int argc, char** argv) {
     } else if (arg == "--seed") {
       const char* v = value();
       long long seed;
-      if (!v || !parse_integer(v, 0, std::numeric_limits<long long>::max(), seed)) return usage_error("--seed needs a whole number >= 0");
+      if (!v || !parse_integer(v, 0, std::numeric_limits<long long>::max(), seed))
+        return usage_error("--seed needs a whole number >= 0");
       options.seed = static_cast<std::uint64_t>(seed);
     } else if (arg == "--threads") {
       const char* v = value();
       long long threads;
-      if (!v || !parse_integer(v, 1, 256, threads)) return usage_error("--threads needs a whole number from 1 to 256");
+      if (!v || !parse_integer(v, 1, 256, threads))
+        return usage_error("--threads needs a whole number from 1 to 256");
       options.threads = static_cast<int>(threads);
     } else if (arg == "--set") {
       const char* v = value();

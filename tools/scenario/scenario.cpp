@@ -21,7 +21,8 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 class ScenarioParser {
  public:
-  ScenarioParser(const fs::path& file, Diagnostics& diagnostics) : dir_(file.parent_path()), d_(diagnostics) {}
+  ScenarioParser(const fs::path& file, Diagnostics& diagnostics)
+      : dir_(file.parent_path()), d_(diagnostics) {}
 
   void read(MapReader root, Scenario& s) {
     s.name = root.text("name", s.file.stem().string());
@@ -49,16 +50,19 @@ class ScenarioParser {
       mat.name = m.text("name", "");
       if (mat.name.empty()) m.error("name", "every material needs a name");
       mat.friction = m.number("friction", mat.friction, Range::non_negative());
-      mat.rolling_resistance = m.number("rolling_resistance", mat.rolling_resistance, Range::between(0.0, 1.0));
+      mat.rolling_resistance =
+          m.number("rolling_resistance", mat.rolling_resistance, Range::between(0.0, 1.0));
       mat.reflectivity = m.number("reflectivity", mat.reflectivity, Range::between(0.0, 1.0));
-      mat.critical_incidence = m.angle_deg("critical_incidence_deg", 80.0, Range::between(0.0, 90.0));
+      mat.critical_incidence =
+          m.angle_deg("critical_incidence_deg", 80.0, Range::between(0.0, 90.0));
       m.finish();
       world.materials.push_back(mat);
     }
     if (world.materials.empty()) world.materials.push_back(sim::Material{});
     read_terrain(w.map("terrain"), world.terrain);
     const auto objects = w.maps("objects");
-    for (std::size_t i = 0; i < objects.size(); ++i) world.objects.push_back(read_object(objects[i], i));
+    for (std::size_t i = 0; i < objects.size(); ++i)
+      world.objects.push_back(read_object(objects[i], i));
     w.finish();
     const auto known = [&](const std::string& name) {
       for (const auto& m : world.materials) {
@@ -66,10 +70,12 @@ class ScenarioParser {
       }
       return false;
     };
-    if (!known(world.terrain.material)) material_errors_.push_back({"world.terrain.material", world.terrain.material});
+    if (!known(world.terrain.material))
+      material_errors_.push_back({"world.terrain.material", world.terrain.material});
     for (std::size_t i = 0; i < world.objects.size(); ++i) {
       if (!known(world.objects[i].material)) {
-        material_errors_.push_back({"world.objects[" + std::to_string(i) + "].material", world.objects[i].material});
+        material_errors_.push_back(
+            {"world.objects[" + std::to_string(i) + "].material", world.objects[i].material});
       }
     }
   }
@@ -77,11 +83,14 @@ class ScenarioParser {
   void read_terrain(MapReader t, sim::TerrainConfig& terrain) {
     terrain.size_x_m = t.number("size_x_m", terrain.size_x_m, Range::positive());
     terrain.size_y_m = t.number("size_y_m", terrain.size_y_m, Range::positive());
-    terrain.resolution_m = t.number("resolution_m", terrain.resolution_m, Range::between(0.01, 10.0));
+    terrain.resolution_m =
+        t.number("resolution_m", terrain.resolution_m, Range::between(0.01, 10.0));
     terrain.material = t.text("material", world_default_material());
     constexpr double kMaxNodes = 25e6;  // 100 MB of heights: beyond that, a typo rather than a plan
-    if ((terrain.size_x_m / terrain.resolution_m) * (terrain.size_y_m / terrain.resolution_m) > kMaxNodes) {
-      t.error("resolution_m", "terrain grid would exceed 25 million nodes; use a coarser resolution");
+    if ((terrain.size_x_m / terrain.resolution_m) * (terrain.size_y_m / terrain.resolution_m) >
+        kMaxNodes) {
+      t.error("resolution_m",
+              "terrain grid would exceed 25 million nodes; use a coarser resolution");
     }
     for (MapReader z : t.maps("clear_zones")) {
       sim::ClearZone zone;
@@ -92,7 +101,9 @@ class ScenarioParser {
       terrain.clear_zones.push_back(zone);
     }
     for (MapReader g : t.maps("generators")) {
-      const std::string type = g.choice("type", "", {"flat", "plane", "fractal", "craters", "rocks", "step", "ramp", "heightmap"});
+      const std::string type =
+          g.choice("type", "",
+                   {"flat", "plane", "fractal", "craters", "rocks", "step", "ramp", "heightmap"});
       if (!g.has("type")) g.error("type", "every generator needs a type");
       if (type == "flat") {
         terrain.generators.push_back(sim::FlatTerrain{g.number("height_m", 0.0)});
@@ -108,7 +119,8 @@ class ScenarioParser {
         f.hurst = g.number("hurst", f.hurst, Range::between(0.0, 1.0));
         f.min_wavelength_m = g.number("min_wavelength_m", f.min_wavelength_m, Range::positive());
         f.max_wavelength_m = g.number("max_wavelength_m", f.max_wavelength_m, Range::positive());
-        if (f.max_wavelength_m < f.min_wavelength_m) g.error("max_wavelength_m", "must be at least min_wavelength_m");
+        if (f.max_wavelength_m < f.min_wavelength_m)
+          g.error("max_wavelength_m", "must be at least min_wavelength_m");
         terrain.generators.push_back(f);
       } else if (type == "craters") {
         sim::CraterTerrain c;
@@ -117,7 +129,8 @@ class ScenarioParser {
         c.max_radius_m = g.number("max_radius_m", c.max_radius_m, Range::positive());
         c.depth_ratio = g.number("depth_ratio", c.depth_ratio, Range::between(0.0, 2.0));
         c.rim_ratio = g.number("rim_ratio", c.rim_ratio, Range::between(0.0, 1.0));
-        if (c.max_radius_m < c.min_radius_m) g.error("max_radius_m", "must be at least min_radius_m");
+        if (c.max_radius_m < c.min_radius_m)
+          g.error("max_radius_m", "must be at least min_radius_m");
         terrain.generators.push_back(c);
       } else if (type == "rocks") {
         sim::RockTerrain r;
@@ -125,7 +138,8 @@ class ScenarioParser {
         r.min_radius_m = g.number("min_radius_m", r.min_radius_m, Range::positive());
         r.max_radius_m = g.number("max_radius_m", r.max_radius_m, Range::positive());
         r.height_ratio = g.number("height_ratio", r.height_ratio, Range::between(0.0, 5.0));
-        if (r.max_radius_m < r.min_radius_m) g.error("max_radius_m", "must be at least min_radius_m");
+        if (r.max_radius_m < r.min_radius_m)
+          g.error("max_radius_m", "must be at least min_radius_m");
         terrain.generators.push_back(r);
       } else if (type == "step") {
         sim::StepTerrain st;
@@ -146,7 +160,8 @@ class ScenarioParser {
         const std::string file = g.text("file", "");
         if (file.empty()) g.error("file", "a heightmap needs a PNG file");
         h.file = relative(file);
-        if (!file.empty() && !fs::is_regular_file(h.file)) g.error("file", "file not found: " + h.file.string());
+        if (!file.empty() && !fs::is_regular_file(h.file))
+          g.error("file", "file not found: " + h.file.string());
         h.metres_per_pixel = g.number("metres_per_pixel", h.metres_per_pixel, Range::positive());
         h.height_scale_m = g.number("height_scale_m", h.height_scale_m);
         h.offset_m = g.number("offset_m", h.offset_m);
@@ -174,13 +189,15 @@ class ScenarioParser {
       obj.kind = sim::ObjectConfig::Kind::kMesh;
       const std::string file = o.text("file", "");
       obj.mesh_file = relative(file);
-      if (file.empty() || !fs::is_regular_file(obj.mesh_file)) o.error("file", "mesh file not found: '" + file + "'");
+      if (file.empty() || !fs::is_regular_file(obj.mesh_file))
+        o.error("file", "mesh file not found: '" + file + "'");
       if (auto scale = o.vector("scale", 3, Range::positive())) obj.mesh_scale = *scale;
     }
     MapReader pose = o.map("pose");
     obj.position = Eigen::Vector3d(pose.number("x", 0.0), pose.number("y", 0.0), 0.0);
     obj.z = pose.optional_number("z");
-    obj.rpy = Eigen::Vector3d(pose.angle_deg("roll_deg", 0.0), pose.angle_deg("pitch_deg", 0.0), pose.angle_deg("yaw_deg", 0.0));
+    obj.rpy = Eigen::Vector3d(pose.angle_deg("roll_deg", 0.0), pose.angle_deg("pitch_deg", 0.0),
+                              pose.angle_deg("yaw_deg", 0.0));
     pose.finish();
     obj.material = o.text("material", world_default_material());
     MapReader path = o.map("path");
@@ -199,15 +216,19 @@ class ScenarioParser {
     const std::string urdf = r.text("urdf", "");
     if (urdf.empty()) r.error("urdf", "the robot needs a URDF file");
     s.urdf = urdf.empty() ? fs::path() : relative(urdf);
-    if (!urdf.empty() && !fs::is_regular_file(s.urdf)) r.error("urdf", "file not found: " + s.urdf.string());
+    if (!urdf.empty() && !fs::is_regular_file(s.urdf))
+      r.error("urdf", "file not found: " + s.urdf.string());
     MapReader start = r.map("start");
-    s.simulation.start_xy_yaw = Eigen::Vector3d(start.number("x", 0.0), start.number("y", 0.0), start.angle_deg("yaw_deg", 0.0));
+    s.simulation.start_xy_yaw = Eigen::Vector3d(start.number("x", 0.0), start.number("y", 0.0),
+                                                start.angle_deg("yaw_deg", 0.0));
     start.finish();
     s.laser_mount = r.text("laser_mount", "laser_mount");
     laser_node_ = r.at("laser_mount");
     MapReader limits = r.map("joint_defaults");
-    s.robot_options.default_wheel_effort = limits.number("wheel_effort_nm", s.robot_options.default_wheel_effort, Range::positive());
-    s.robot_options.default_wheel_velocity = limits.number("wheel_velocity_radps", s.robot_options.default_wheel_velocity, Range::positive());
+    s.robot_options.default_wheel_effort =
+        limits.number("wheel_effort_nm", s.robot_options.default_wheel_effort, Range::positive());
+    s.robot_options.default_wheel_velocity = limits.number(
+        "wheel_velocity_radps", s.robot_options.default_wheel_velocity, Range::positive());
     limits.finish();
     MapReader drive = r.map("drive");
     s.simulation.drive_track_scale = drive.optional_number("track_scale", Range::between(0.5, 5.0));
@@ -216,17 +237,21 @@ class ScenarioParser {
     sim::ImuConfig& ic = s.simulation.imu;
     ic.rate_hz = imu.number("rate_hz", ic.rate_hz, Range::between(1.0, 2000.0));
     ic.frame = imu.text("frame", ic.frame);
-    ic.gyro_noise_density = imu.number("gyro_noise_density", ic.gyro_noise_density, Range::non_negative());
+    ic.gyro_noise_density =
+        imu.number("gyro_noise_density", ic.gyro_noise_density, Range::non_negative());
     ic.gyro_bias_sigma = imu.number("gyro_bias_sigma", ic.gyro_bias_sigma, Range::non_negative());
-    ic.accel_noise_density = imu.number("accel_noise_density", ic.accel_noise_density, Range::non_negative());
-    ic.accel_bias_sigma = imu.number("accel_bias_sigma", ic.accel_bias_sigma, Range::non_negative());
+    ic.accel_noise_density =
+        imu.number("accel_noise_density", ic.accel_noise_density, Range::non_negative());
+    ic.accel_bias_sigma =
+        imu.number("accel_bias_sigma", ic.accel_bias_sigma, Range::non_negative());
     imu_node_ = imu.at("frame");
     imu.finish();
     MapReader odom = r.map("odometry");
     sim::OdometryConfig& oc = s.simulation.odometry;
     oc.rate_hz = odom.number("rate_hz", oc.rate_hz, Range::between(1.0, 1000.0));
-    oc.heading = odom.choice("heading", "gyro", {"gyro", "wheels"}) == "wheels" ? sim::OdometryConfig::Heading::kWheels
-                                                                               : sim::OdometryConfig::Heading::kGyro;
+    oc.heading = odom.choice("heading", "gyro", {"gyro", "wheels"}) == "wheels"
+                     ? sim::OdometryConfig::Heading::kWheels
+                     : sim::OdometryConfig::Heading::kGyro;
     oc.track_scale = odom.number("track_scale", oc.track_scale, Range::between(0.5, 5.0));
     odom.finish();
     r.finish();
@@ -242,7 +267,8 @@ class ScenarioParser {
       mission.waypoints.emplace_back(w.number("x", 0.0), w.number("y", 0.0));
       w.finish();
     }
-    if (m.has("goal") && m.has("waypoints")) m.error("waypoints", "give either goal or waypoints, not both");
+    if (m.has("goal") && m.has("waypoints"))
+      m.error("waypoints", "give either goal or waypoints, not both");
     if (mission.waypoints.empty()) m.error("goal", "the mission needs a goal or waypoints");
     mission.tolerance_m = m.number("tolerance_m", mission.tolerance_m, Range::positive());
     mission.time_limit_s = m.number("time_limit_s", mission.time_limit_s, Range::between(0.1, 1e6));
@@ -258,13 +284,18 @@ class ScenarioParser {
   }
 
   void read_simulation(MapReader m, sim::SimulatorConfig& c) {
-    const double rate = m.number("physics_rate_hz", c.physics.rate_hz, Range::between(50.0, 2000.0));
+    const double rate =
+        m.number("physics_rate_hz", c.physics.rate_hz, Range::between(50.0, 2000.0));
     // The clock is integer nanoseconds: the step must be a whole number of them.
-    if (std::abs(1e9 / rate - std::round(1e9 / rate)) > 1e-6) m.error("physics_rate_hz", "1e9 / rate must be a whole number of nanoseconds");
+    if (std::abs(1e9 / rate - std::round(1e9 / rate)) > 1e-6)
+      m.error("physics_rate_hz", "1e9 / rate must be a whole number of nanoseconds");
     c.physics.rate_hz = rate;
-    c.physics.solver_iterations = m.integer("solver_iterations", c.physics.solver_iterations, Range::between(1, 500));
-    c.autonomy_rate_hz = m.number("autonomy_rate_hz", c.autonomy_rate_hz, Range::between(0.1, 1000.0));
-    c.trajectory_rate_hz = m.number("trajectory_rate_hz", c.trajectory_rate_hz, Range::between(0.1, 1000.0));
+    c.physics.solver_iterations =
+        m.integer("solver_iterations", c.physics.solver_iterations, Range::between(1, 500));
+    c.autonomy_rate_hz =
+        m.number("autonomy_rate_hz", c.autonomy_rate_hz, Range::between(0.1, 1000.0));
+    c.trajectory_rate_hz =
+        m.number("trajectory_rate_hz", c.trajectory_rate_hz, Range::between(0.1, 1000.0));
     m.finish();
   }
 
@@ -272,8 +303,10 @@ class ScenarioParser {
     c.max_speed_mps = m.number("max_speed_mps", c.max_speed_mps, Range::positive());
     c.max_yaw_rate = m.number("max_yaw_rate_radps", c.max_yaw_rate, Range::positive());
     c.heading_gain = m.number("heading_gain", c.heading_gain, Range::positive());
-    c.turn_in_place_above = m.angle_deg("turn_in_place_above_deg", c.turn_in_place_above / kDeg, Range::between(0.0, 180.0));
-    c.slow_down_distance_m = m.number("slow_down_distance_m", c.slow_down_distance_m, Range::positive());
+    c.turn_in_place_above = m.angle_deg("turn_in_place_above_deg", c.turn_in_place_above / kDeg,
+                                        Range::between(0.0, 180.0));
+    c.slow_down_distance_m =
+        m.number("slow_down_distance_m", c.slow_down_distance_m, Range::positive());
     m.finish();
   }
 
@@ -281,7 +314,8 @@ class ScenarioParser {
   // Checks that need the whole document: material names, the URDF and frames it names.
   void cross_check(const YAML::Node& root, Scenario& s) {
     for (const auto& [key, name] : material_errors_) {
-      d_.error(find(root, key), key, "unknown material '" + name + "' (define it under world.materials)");
+      d_.error(find(root, key), key,
+               "unknown material '" + name + "' (define it under world.materials)");
     }
     if (s.urdf.empty() || !fs::is_regular_file(s.urdf)) return;
     try {
@@ -294,10 +328,12 @@ class ScenarioParser {
       return;
     }
     if (!s.robot.frames.count(s.laser_mount)) {
-      d_.error(laser_node_, "robot.laser_mount", "link '" + s.laser_mount + "' is not in " + s.urdf.string());
+      d_.error(laser_node_, "robot.laser_mount",
+               "link '" + s.laser_mount + "' is not in " + s.urdf.string());
     }
     if (s.simulation.imu.frame != "base" && !s.robot.frames.count(s.simulation.imu.frame)) {
-      d_.error(imu_node_, "robot.imu.frame", "link '" + s.simulation.imu.frame + "' is not in " + s.urdf.string());
+      d_.error(imu_node_, "robot.imu.frame",
+               "link '" + s.simulation.imu.frame + "' is not in " + s.urdf.string());
     }
   }
 
@@ -339,7 +375,8 @@ Scenario load_scenario(const fs::path& file, const std::vector<std::string>& ove
   } catch (const YAML::BadFile&) {
     throw InputError(InputProblem{file.string(), 0, 0, "", "cannot read scenario file"});
   } catch (const YAML::ParserException& e) {
-    throw InputError(InputProblem{file.string(), e.mark.line + 1, e.mark.column + 1, "", "not valid YAML: " + e.msg});
+    throw InputError(InputProblem{file.string(), e.mark.line + 1, e.mark.column + 1, "",
+                                  "not valid YAML: " + e.msg});
   }
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   for (const auto& assignment : overrides) apply_override(root, assignment, diagnostics);

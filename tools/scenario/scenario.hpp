@@ -29,6 +29,7 @@ struct Scenario {
 
 // Reads and checks the file with the overrides (`PATH=VALUE`) applied, then loads its URDF.
 // Throws robot::InputError listing every problem found, each with file, line, column, key.
-Scenario load_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
+Scenario load_scenario(const std::filesystem::path& file,
+                       const std::vector<std::string>& overrides = {});
 
 }  // namespace crossbench::tools

@@ -40,7 +40,8 @@ void Diagnostics::error(const YAML::Node& at, const std::string& key, const std:
     }
   }
   const YAML::Mark mark = at.IsDefined() ? at.Mark() : YAML::Mark::null_mark();
-  problems_.push_back({file_, mark.line >= 0 ? mark.line + 1 : 0, mark.column >= 0 ? mark.column + 1 : 0, key, message});
+  problems_.push_back({file_, mark.line >= 0 ? mark.line + 1 : 0,
+                       mark.column >= 0 ? mark.column + 1 : 0, key, message});
 }
 
 MapReader::MapReader(Diagnostics& diagnostics, YAML::Node in, YAML::Node out, std::string path)
@@ -72,7 +73,8 @@ std::optional<T> MapReader::scalar(const std::string& key, const char* expected)
     if (!node.IsScalar()) throw YAML::BadConversion(node.Mark());
     return node.as<T>();
   } catch (const YAML::Exception&) {
-    diagnostics_.error(node, key_path(key), std::string("expected ") + expected + ", got " + describe(node));
+    diagnostics_.error(node, key_path(key),
+                       std::string("expected ") + expected + ", got " + describe(node));
     return std::nullopt;
   }
 }
@@ -86,7 +88,8 @@ double MapReader::number(const std::string& key, double fallback, Range range) {
 std::optional<double> MapReader::optional_number(const std::string& key, Range range) {
   auto v = scalar<double>(key, "a number");
   if (v && !in_range(*v, range)) {
-    diagnostics_.error(in_[key], key_path(key), "expected a number " + range_text(range) + ", got " + describe(in_[key]));
+    diagnostics_.error(in_[key], key_path(key),
+                       "expected a number " + range_text(range) + ", got " + describe(in_[key]));
     return std::nullopt;
   }
   if (v) out_[key] = *v;
@@ -100,7 +103,9 @@ double MapReader::angle_deg(const std::string& key, double fallback_deg, Range r
 int MapReader::integer(const std::string& key, int fallback, Range range) {
   auto v = scalar<long long>(key, "a whole number");
   if (v && !in_range(static_cast<double>(*v), range)) {
-    diagnostics_.error(in_[key], key_path(key), "expected a whole number " + range_text(range) + ", got " + describe(in_[key]));
+    diagnostics_.error(
+        in_[key], key_path(key),
+        "expected a whole number " + range_text(range) + ", got " + describe(in_[key]));
     v.reset();
   }
   const int result = v ? static_cast<int>(*v) : fallback;
@@ -134,7 +139,8 @@ std::string MapReader::choice(const std::string& key, const std::string& fallbac
     for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
     diagnostics_.error(in_[key], key_path(key), "expected one of " + list + ", got '" + *v + "'");
   }
-  const std::string result = v && std::find(choices.begin(), choices.end(), *v) != choices.end() ? *v : fallback;
+  const std::string result =
+      v && std::find(choices.begin(), choices.end(), *v) != choices.end() ? *v : fallback;
   out_[key] = result;
   return result;
 }
@@ -143,7 +149,9 @@ std::optional<Eigen::VectorXd> MapReader::vector(const std::string& key, int n, 
   const YAML::Node node = child(key);
   if (!node.IsDefined()) return std::nullopt;
   if (!node.IsSequence() || static_cast<int>(node.size()) != n) {
-    diagnostics_.error(node, key_path(key), "expected a list of " + std::to_string(n) + " numbers, got " + describe(node));
+    diagnostics_.error(
+        node, key_path(key),
+        "expected a list of " + std::to_string(n) + " numbers, got " + describe(node));
     return std::nullopt;
   }
   Eigen::VectorXd v(n);
@@ -152,9 +160,12 @@ std::optional<Eigen::VectorXd> MapReader::vector(const std::string& key, int n, 
       v[i] = node[i].as<double>();
       if (!in_range(v[i], range)) throw YAML::BadConversion(node[i].Mark());
     } catch (const YAML::Exception&) {
-      diagnostics_.error(node[i], key_path(key) + "[" + std::to_string(i) + "]",
-                         "expected a number " + (std::isfinite(range.lo) || std::isfinite(range.hi) ? range_text(range) + ", " : std::string()) +
-                             "got " + describe(node[i]));
+      diagnostics_.error(
+          node[i], key_path(key) + "[" + std::to_string(i) + "]",
+          "expected a number " +
+              (std::isfinite(range.lo) || std::isfinite(range.hi) ? range_text(range) + ", "
+                                                                  : std::string()) +
+              "got " + describe(node[i]));
       return std::nullopt;
     }
   }
@@ -183,7 +194,8 @@ std::vector<MapReader> MapReader::maps(const std::string& key) {
   for (std::size_t i = 0; i < node.size(); ++i) out_list.push_back(YAML::Node(YAML::NodeType::Map));
   out_[key] = out_list;
   for (std::size_t i = 0; i < node.size(); ++i) {
-    items.emplace_back(diagnostics_, node[i], out_list[i], key_path(key) + "[" + std::to_string(i) + "]");
+    items.emplace_back(diagnostics_, node[i], out_list[i],
+                       key_path(key) + "[" + std::to_string(i) + "]");
   }
   return items;
 }

@@ -56,7 +56,8 @@ class MapReader {
   bool boolean(const std::string& key, bool fallback);
   std::string text(const std::string& key, const std::string& fallback);
   // One of `choices`; the fallback when missing.
-  std::string choice(const std::string& key, const std::string& fallback, const std::vector<std::string>& choices);
+  std::string choice(const std::string& key, const std::string& fallback,
+                     const std::vector<std::string>& choices);
   // A list of `n` numbers, e.g. [x, y].
   std::optional<Eigen::VectorXd> vector(const std::string& key, int n, Range range = {});
   MapReader map(const std::string& key);
@@ -68,7 +69,9 @@ class MapReader {
   // The node of `key` when present, else this map's own node: where a problem with it points.
   YAML::Node at(const std::string& key) const { return has(key) ? YAML::Node(in_[key]) : in_; }
   Diagnostics& diagnostics() { return diagnostics_; }
-  std::string key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  std::string key_path(const std::string& key) const {
+    return path_.empty() ? key : path_ + "." + key;
+  }
   void error(const std::string& key, const std::string& message);
 
  private:
