@@ -124,8 +124,8 @@ std::unique_ptr<btCollisionShape> primitive_shape(const robot::Shape& shape) {
 }  // namespace
 
 struct PhysicsWorld::Impl {
-  // Order of members is the order of destruction in reverse: the world goes before the
-  // bodies and shapes it refers to.
+  // The destructor takes every constraint and body out of the world before any member dies;
+  // the dispatcher, broadphase and solver are declared first so that they outlive the world.
   btDefaultCollisionConfiguration collision_config;
   btCollisionDispatcher dispatcher{&collision_config};
   WheelTerrainContact::CreateFunc wheel_contact{false};
