@@ -8,6 +8,7 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -95,20 +96,26 @@ void BM_RaycastVehicleBaseline(benchmark::State& state) {
                                 &box);
     btVector3 inertia;
     box.calculateLocalInertia(48, inertia);
-    const double z0 = hf.height(0, 0) + 0.17 + 0.05;
+    // Suspension of 0.15 m that sags 4 cm under the rover's weight (Bullet scales the
+    // stiffness by the chassis mass: g / (4 k) = 0.04 m), so the chassis rides clear.
+    constexpr double kRest = 0.15;
+    const double z0 = hf.height(0, 0) + 0.17 + kRest;
     btDefaultMotionState motion(btTransform(btQuaternion::getIdentity(), btVector3(0, 0, z0)));
     btRigidBody chassis(
         btRigidBody::btRigidBodyConstructionInfo(48, &motion, &chassis_shape, inertia));
     chassis.setActivationState(DISABLE_DEACTIVATION);
     world.addRigidBody(&chassis);
     btRaycastVehicle::btVehicleTuning tuning;
+    tuning.m_suspensionStiffness = 60.0;
+    tuning.m_suspensionDamping = 2.0 * 0.3 * std::sqrt(60.0);
+    tuning.m_suspensionCompression = tuning.m_suspensionDamping;
     btDefaultVehicleRaycaster raycaster(&world);
     btRaycastVehicle vehicle(tuning, &chassis, &raycaster);
     vehicle.setCoordinateSystem(1, 2, 0);  // right = y, up = z, forward = x
     world.addVehicle(&vehicle);
     for (double x : {0.28, -0.28}) {
       for (double y : {0.37, -0.37}) {
-        vehicle.addWheel(btVector3(x, y, 0.05), btVector3(0, 0, -1), btVector3(0, -1, 0), 0.05,
+        vehicle.addWheel(btVector3(x, y, 0.0), btVector3(0, 0, -1), btVector3(0, -1, 0), kRest,
                          0.17, tuning, x > 0);
       }
     }
