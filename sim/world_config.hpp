@@ -16,6 +16,10 @@ struct Material {
   double rolling_resistance = 0.02;  // dimensionless rolling-resistance coefficient
   double reflectivity = 0.5;         // 0..1, for the laser
   double critical_incidence = 1.4;   // [rad]: beyond this incidence angle no echo returns
+  // Glittering surfaces (metal, wet stone) mirror the beam away: an echo only near normal
+  // incidence, within `specular_cone`.
+  bool specular = false;
+  double specular_cone = 0.1;  // [rad]
 };
 
 struct ObjectConfig {

@@ -1,0 +1,224 @@
+#include "sim/laser/embree_scene.hpp"
+
+#include <embree3/rtcore.h>
+
+#include <cmath>
+#include <cstring>
+#include <numbers>
+#include <stdexcept>
+
+namespace crossbench::sim::laser {
+namespace {
+
+robot::TriangleMesh sphere_mesh(double radius, int rings = 8, int segments = 16) {
+  robot::TriangleMesh m;
+  for (int r = 0; r <= rings; ++r) {
+    const double polar = std::numbers::pi * r / rings;
+    for (int s = 0; s < segments; ++s) {
+      const double a = 2.0 * std::numbers::pi * s / segments;
+      m.vertices.emplace_back(radius * std::sin(polar) * std::cos(a), radius * std::sin(polar) * std::sin(a),
+                              radius * std::cos(polar));
+    }
+  }
+  for (int r = 0; r < rings; ++r) {
+    for (int s = 0; s < segments; ++s) {
+      const int a = r * segments + s, b = r * segments + (s + 1) % segments;
+      m.triangles.emplace_back(a, a + segments, b);
+      m.triangles.emplace_back(b, a + segments, b + segments);
+    }
+  }
+  return m;
+}
+
+robot::TriangleMesh shape_mesh(const robot::Shape& shape) {
+  switch (shape.kind) {
+    case robot::Shape::Kind::kBox: return box_mesh(shape.box_size);
+    case robot::Shape::Kind::kCylinder: return cylinder_mesh(shape.radius, shape.length);
+    case robot::Shape::Kind::kSphere: return sphere_mesh(shape.radius);
+    case robot::Shape::Kind::kMesh: return shape.mesh;
+  }
+  return {};
+}
+
+void check(RTCDevice device, const char* what) {
+  if (rtcGetDeviceError(device) != RTC_ERROR_NONE) throw std::runtime_error(std::string("Embree: ") + what);
+}
+
+}  // namespace
+
+struct EmbreeScene::Impl {
+  RTCDevice device = nullptr;
+  RTCScene top = nullptr;
+  std::vector<RTCScene> scenes;  // released at the end
+  const World* world = nullptr;
+  const robot::RobotModel* robot = nullptr;
+
+  // Per top-level instance: what it is.
+  struct Instance {
+    RTCGeometry geometry = nullptr;
+    int object = -1;        // moving object index into World::moving_objects(), or -1
+    int robot_body = -1;    // RobotModel::bodies index, or -1
+    int material = -1;
+    Eigen::Matrix3f rotation = Eigen::Matrix3f::Identity();  // object to world, for normals
+  };
+  std::vector<Instance> instances;
+  unsigned static_instance = 0;
+  std::vector<std::uint16_t> static_material;
+  std::vector<std::int32_t> static_object;
+
+  RTCScene make_scene(const robot::TriangleMesh& mesh, RTCBuildQuality quality) {
+    RTCScene scene = rtcNewScene(device);
+    rtcSetSceneBuildQuality(scene, quality);
+    RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    // Embree's own buffers: they come with the padding its SIMD loads need past the end.
+    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                                 3 * sizeof(float), mesh.vertices.size()));
+    auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                   3 * sizeof(unsigned), mesh.triangles.size()));
+    check(device, "cannot allocate geometry buffers");
+    for (std::size_t i = 0; i < mesh.vertices.size(); ++i) std::memcpy(vertices + 3 * i, mesh.vertices[i].data(), 12);
+    for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+      for (int k = 0; k < 3; ++k) indices[3 * i + k] = static_cast<unsigned>(mesh.triangles[i][k]);
+    }
+    rtcCommitGeometry(geometry);
+    rtcAttachGeometry(scene, geometry);
+    rtcReleaseGeometry(geometry);
+    rtcCommitScene(scene);
+    check(device, "cannot build scene");
+    scenes.push_back(scene);
+    return scene;
+  }
+
+  unsigned add_instance(RTCScene scene, const Instance& info) {
+    RTCGeometry instance = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_INSTANCE);
+    rtcSetGeometryInstancedScene(instance, scene);
+    rtcSetGeometryTransform(instance, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, Eigen::Matrix<float, 3, 4>::Identity().eval().data());
+    rtcCommitGeometry(instance);
+    const unsigned id = rtcAttachGeometry(top, instance);
+    if (id >= instances.size()) instances.resize(id + 1);
+    instances[id] = info;
+    instances[id].geometry = instance;
+    return id;
+  }
+
+  static void set_transform(Instance& instance, const Eigen::Isometry3d& T) {
+    const Eigen::Matrix<float, 3, 4> m = T.matrix().topRows<3>().cast<float>();
+    rtcSetGeometryTransform(instance.geometry, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, m.data());
+    rtcCommitGeometry(instance.geometry);
+    instance.rotation = m.leftCols<3>();
+  }
+};
+
+EmbreeScene::EmbreeScene(const World& world, const robot::RobotModel& robot) : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  s.world = &world;
+  s.robot = &robot;
+  s.device = rtcNewDevice("threads=1");
+  if (s.device == nullptr) throw std::runtime_error("Embree: cannot create a device");
+  s.top = rtcNewScene(s.device);
+  // LOW builds 2.5x faster than MEDIUM and traces terrain as fast (measured, DESIGN.md).
+  RTCScene statics = s.make_scene(world.static_mesh(), RTC_BUILD_QUALITY_LOW);
+  s.static_instance = s.add_instance(statics, {});
+  for (std::size_t i = 0; i < world.moving_objects().size(); ++i) {
+    const MovingObject& m = world.moving_objects()[i];
+    s.add_instance(s.make_scene(m.mesh, RTC_BUILD_QUALITY_MEDIUM), {nullptr, static_cast<int>(i), -1, m.material});
+  }
+  for (std::size_t b = 0; b < robot.bodies.size(); ++b) {
+    robot::TriangleMesh mesh;
+    for (const auto& c : robot.bodies[b].collisions) mesh.append(shape_mesh(c.shape), c.T_body_shape);
+    if (mesh.empty()) continue;
+    s.add_instance(s.make_scene(mesh, RTC_BUILD_QUALITY_MEDIUM), {nullptr, -1, static_cast<int>(b), robot_material()});
+  }
+  update(0, Eigen::Isometry3d::Identity(), std::vector<double>(robot.wheels.size(), 0.0));
+}
+
+EmbreeScene::~EmbreeScene() {
+  Impl& s = *impl_;
+  rtcReleaseScene(s.top);
+  for (RTCScene scene : s.scenes) rtcReleaseScene(scene);
+  rtcReleaseDevice(s.device);
+}
+
+int EmbreeScene::robot_material() const { return static_cast<int>(impl_->world->materials().size()); }
+
+void EmbreeScene::update(robot::TimeNs t, const Eigen::Isometry3d& T_world_base, const std::vector<double>& wheel_angles) {
+  Impl& s = *impl_;
+  for (auto& instance : s.instances) {
+    if (instance.geometry == nullptr) continue;
+    if (instance.object >= 0) {
+      Impl::set_transform(instance,
+                          s.world->moving_objects()[instance.object].T_world_object(t, s.world->terrain()));
+    } else if (instance.robot_body >= 0) {
+      const robot::Body& body = s.robot->bodies[instance.robot_body];
+      Eigen::Isometry3d T = T_world_base;
+      if (body.parent >= 0) {
+        double angle = 0.0;
+        for (std::size_t w = 0; w < s.robot->wheels.size(); ++w) {
+          if (s.robot->wheels[w].body == instance.robot_body && w < wheel_angles.size()) angle = wheel_angles[w];
+        }
+        T = T * body.T_parent_body * Eigen::AngleAxisd(angle, body.axis_body);
+      }
+      Impl::set_transform(instance, T);
+    }
+  }
+  rtcCommitScene(s.top);
+}
+
+void EmbreeScene::trace(const std::vector<Ray>& rays, std::vector<Hit>& hits, std::size_t begin, std::size_t end) const {
+  const Impl& s = *impl_;
+  // Rays go to Embree as one stream in emission order with the COHERENT flag: neighbouring
+  // pulses of a scanner cross the same BVH nodes, and rtcIntersect1M on such streams traced
+  // 3.6x faster than single rays here, while 8/16-wide packets gained only 1.2-1.4x.
+  constexpr std::size_t kChunk = 256;
+  RTCRayHit batch[kChunk];
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  for (std::size_t first = begin; first < end; first += kChunk) {
+    const std::size_t n = std::min(kChunk, end - first);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Ray& r = rays[first + i];
+      RTCRayHit& q = batch[i];
+      q.ray.org_x = r.origin.x();
+      q.ray.org_y = r.origin.y();
+      q.ray.org_z = r.origin.z();
+      q.ray.dir_x = r.direction.x();
+      q.ray.dir_y = r.direction.y();
+      q.ray.dir_z = r.direction.z();
+      q.ray.tnear = r.t_near;
+      q.ray.tfar = r.t_far;
+      q.ray.time = 0.f;
+      q.ray.mask = 0xFFFFFFFFu;  // Debian's Embree checks masks: 0 would hit nothing
+      q.ray.id = static_cast<unsigned>(i);
+      q.ray.flags = 0;
+      q.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      q.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect1M(s.top, &context, batch, static_cast<unsigned>(n), sizeof(RTCRayHit));
+    for (std::size_t i = 0; i < n; ++i) {
+      const RTCRayHit& q = batch[i];
+      Hit& h = hits[first + i];
+      h = Hit{};
+      if (q.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
+      const unsigned inst = q.hit.instID[0];
+      const Impl::Instance& info = s.instances[inst];
+      // Embree gives the normal in the instanced scene's frame: turn it into the world's.
+      Eigen::Vector3f n = info.rotation * Eigen::Vector3f(q.hit.Ng_x, q.hit.Ng_y, q.hit.Ng_z);
+      n.normalize();
+      const Eigen::Vector3f d = rays[first + i].direction;
+      if (n.dot(d) > 0.f) n = -n;
+      h.range = q.ray.tfar;
+      h.normal = n;
+      if (inst == s.static_instance) {
+        h.material = s.world->triangle_material()[q.hit.primID];
+        h.object = s.world->triangle_object()[q.hit.primID];
+      } else {
+        h.material = info.material;
+        h.object = info.object >= 0 ? s.world->moving_objects()[info.object].object : -1;
+        h.robot = info.robot_body >= 0;
+      }
+    }
+  }
+}
+
+}  // namespace crossbench::sim::laser

@@ -1,0 +1,73 @@
+#pragma once
+// One laser scanner: a scan pattern cast from the sensor pose at each pulse's own time, and
+// what comes back: quantized noisy ranges, intensity, and the report's ways of not seeing
+// (critical incidence, dark surfaces out of reach, glitter, mixed pixels at depth jumps).
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "robot/messages.hpp"
+#include "sim/laser/embree_scene.hpp"
+#include "sim/laser/scan_pattern.hpp"
+#include "sim/random_stream.hpp"
+#include "sim/world_config.hpp"
+
+namespace crossbench::sim::laser {
+
+struct LaserConfig {
+  std::string name = "laser";
+  std::string mount_link = "laser_mount";
+  Eigen::Isometry3d T_mount_sensor = Eigen::Isometry3d::Identity();  // upside down: roll pi
+  std::shared_ptr<const ScanPattern> pattern;
+  int neighbour_stride = 1;  // pulses back to the spatial neighbour (channels for multi-beam)
+  double min_range_m = 0.0;
+  double max_range_m = 12.0;  // declared range, reached by a target of reference reflectivity
+  double reference_reflectivity = 0.9;
+  double resolution_m = 0.005;
+  // Range noise, one standard deviation: `sigma_near_m` up to `sigma_break_m`, then far.
+  double sigma_near_m = 0.025;
+  double sigma_far_m = 0.025;
+  double sigma_break_m = 1e9;
+  // A depth jump larger than this between neighbouring pulses makes a mixed pixel (a point
+  // between the two surfaces) with this probability.
+  double mixed_pixel_jump_m = 0.3;
+  double mixed_pixel_probability = 0.3;
+  bool noise = true;
+  bool quantize = true;
+  bool mixed_pixels = true;
+};
+
+// The presets of the two seeds and a spinning multi-beam scanner.
+LaserConfig helpmate_spiral(const SpiralConfig& pattern = {});
+LaserConfig rotating_utm30(const RotatingFanConfig& pattern = {});
+LaserConfig multi_beam16(const MultiBeamConfig& pattern = {});
+
+class LaserModel {
+ public:
+  // `robot_material` is the reflectivity and angles of the robot's own body.
+  LaserModel(LaserConfig config, std::vector<Material> materials, Material robot_material, std::uint64_t seed);
+
+  // Casts the pulses of [t0, t1) from the sensor pose interpolated between T0 (at t0) and
+  // T1 (at t1) and appends one return per pulse, in emission order.
+  void scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3d& T_world_sensor0,
+            const Eigen::Isometry3d& T_world_sensor1, const EmbreeScene& scene, int threads,
+            std::vector<robot::LaserReturn>& out);
+  // The true hit of every pulse of the last scan() call (range 0 for none), for ground truth.
+  const std::vector<Hit>& last_hits() const { return hits_; }
+  const std::vector<Ray>& last_rays() const { return rays_; }
+  const LaserConfig& config() const { return config_; }
+
+ private:
+  LaserConfig config_;
+  std::vector<Material> materials_;  // the world's, then the robot's
+  RandomStream noise_, mixing_;
+  std::vector<Pulse> pulses_;
+  std::vector<Ray> rays_;
+  std::vector<Hit> hits_;
+  // The previous scan's last ranges, so that neighbours across calls are seen too.
+  std::vector<float> tail_;
+};
+
+}  // namespace crossbench::sim::laser

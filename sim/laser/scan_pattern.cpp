@@ -1,0 +1,212 @@
+#include "sim/laser/scan_pattern.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "robot/input_error.hpp"
+
+namespace crossbench::sim::laser {
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+// Pulse k of a fixed-rate emitter leaves at round(k * 1e9 / rate) ns: exact integers, and
+// the same pulse has the same time however the time windows are cut.
+robot::TimeNs emission_time(std::uint64_t k, double rate_hz) {
+  return static_cast<robot::TimeNs>(std::llround(static_cast<double>(k) * 1e9 / rate_hz));
+}
+
+// First k with emission_time(k) >= t.
+std::uint64_t first_at_or_after(robot::TimeNs t, double rate_hz) {
+  if (t <= 0) return 0;
+  auto k = static_cast<std::uint64_t>(std::floor(static_cast<double>(t) * rate_hz / 1e9));
+  while (k > 0 && emission_time(k - 1, rate_hz) >= t) --k;
+  while (emission_time(k, rate_hz) < t) ++k;
+  return k;
+}
+
+double wrap_angle(double a) { return std::remainder(a, kTwoPi); }
+
+class Spiral : public ScanPattern {
+ public:
+  explicit Spiral(const SpiralConfig& c) : c_(c) {}
+  void pulses(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& out) const override {
+    const double rev_per_s = c_.rpm / 60.0;
+    const double nod_s = c_.revolutions_per_nod / rev_per_s;
+    for (std::uint64_t k = first_at_or_after(t0, c_.pulse_rate_hz);; ++k) {
+      const robot::TimeNs t = emission_time(k, c_.pulse_rate_hz);
+      if (t >= t1) break;
+      const double s = robot::to_seconds(t);
+      // The azimuth from the pulse count (exact spacing), the nod as a triangle wave.
+      const double azimuth = kTwoPi * rev_per_s * static_cast<double>(k) / c_.pulse_rate_hz;
+      const double phase = std::fmod(s, nod_s) / nod_s;
+      const double elevation = -c_.nod_depth * (phase < 0.5 ? 2.0 * phase : 2.0 * (1.0 - phase));
+      out.push_back({k, t, static_cast<float>(wrap_angle(azimuth)), static_cast<float>(elevation), 0});
+    }
+  }
+  robot::TimeNs slice_period() const override {
+    return robot::from_seconds(60.0 / c_.rpm / c_.slices_per_revolution);
+  }
+  robot::TimeNs scan_period() const override { return robot::from_seconds(c_.revolutions_per_nod * 60.0 / c_.rpm); }
+
+ private:
+  SpiralConfig c_;
+};
+
+class RotatingFan : public ScanPattern {
+ public:
+  explicit RotatingFan(const RotatingFanConfig& c) : c_(c) {
+    axis_ = Eigen3{c.mount_axis_x, c.mount_axis_y, c.mount_axis_z};
+    const double n = std::sqrt(axis_[0] * axis_[0] + axis_[1] * axis_[1] + axis_[2] * axis_[2]);
+    for (double& v : axis_) v /= n;
+    // The head's forward direction at mount angle 0: the sensor x axis made orthogonal to
+    // the mount axis (the sensor y axis if x is the mount axis).
+    Eigen3 f{1.0, 0.0, 0.0};
+    if (std::abs(axis_[0]) > 0.9) f = {0.0, 1.0, 0.0};
+    const double d = f[0] * axis_[0] + f[1] * axis_[1] + f[2] * axis_[2];
+    for (int i = 0; i < 3; ++i) forward_[i] = f[i] - d * axis_[i];
+    const double m = std::sqrt(forward_[0] * forward_[0] + forward_[1] * forward_[1] + forward_[2] * forward_[2]);
+    for (double& v : forward_) v /= m;
+    side_ = cross(axis_, forward_);
+  }
+
+  void pulses(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& out) const override {
+    // The mirror turns once per line; the fan is the `field_of_view` of that turn centred
+    // on the head's forward direction, so a line's beams take that fraction of the line.
+    const double line_s = 1.0 / c_.lines_per_second;
+    const double step = c_.field_of_view / (c_.beams - 1);
+    const auto line_start = [&](std::uint64_t line) { return emission_time(line, c_.lines_per_second); };
+    std::uint64_t line = t0 <= 0 ? 0 : static_cast<std::uint64_t>(robot::to_seconds(t0) * c_.lines_per_second);
+    if (line > 0) --line;
+    for (;; ++line) {
+      const robot::TimeNs start = line_start(line);
+      if (start >= t1) break;
+      for (int b = 0; b < c_.beams; ++b) {
+        const double fan = -0.5 * c_.field_of_view + b * step;
+        // The mirror starts a line pointing backwards: beam b leaves (pi + fan) / 2 pi
+        // into the line.
+        const robot::TimeNs t = start + robot::from_seconds(line_s * (std::numbers::pi + fan) / kTwoPi);
+        if (t < t0) continue;
+        if (t >= t1) break;
+        const double mount = kTwoPi * c_.mount_rev_per_s * robot::to_seconds(t);
+        // Head forward u at the mount angle, fan in the plane of u and the mount axis.
+        double u[3], d[3];
+        for (int i = 0; i < 3; ++i) u[i] = std::cos(mount) * forward_[i] + std::sin(mount) * side_[i];
+        for (int i = 0; i < 3; ++i) d[i] = std::cos(fan) * u[i] + std::sin(fan) * axis_[i];
+        out.push_back({line * static_cast<std::uint64_t>(c_.beams) + b, t, static_cast<float>(std::atan2(d[1], d[0])),
+                       static_cast<float>(std::asin(std::clamp(d[2], -1.0, 1.0))), static_cast<std::uint32_t>(b)});
+      }
+    }
+  }
+  robot::TimeNs slice_period() const override { return robot::from_seconds(1.0 / c_.lines_per_second); }
+  robot::TimeNs scan_period() const override { return robot::from_seconds(0.5 / c_.mount_rev_per_s); }
+
+ private:
+  using Eigen3 = std::array<double, 3>;
+  static Eigen3 cross(const Eigen3& a, const Eigen3& b) {
+    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  }
+  RotatingFanConfig c_;
+  Eigen3 axis_{}, forward_{}, side_{};
+};
+
+class MultiBeam : public ScanPattern {
+ public:
+  explicit MultiBeam(const MultiBeamConfig& c) : c_(c), firing_rate_(c.rev_per_s * kTwoPi / c.azimuth_step) {}
+  void pulses(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& out) const override {
+    for (std::uint64_t f = first_at_or_after(t0, firing_rate_);; ++f) {
+      const robot::TimeNs t = emission_time(f, firing_rate_);
+      if (t >= t1) break;
+      const double azimuth = wrap_angle(static_cast<double>(f) * c_.azimuth_step);
+      for (int ch = 0; ch < c_.channels; ++ch) {
+        const double elevation =
+            c_.channels == 1 ? c_.min_elevation
+                             : c_.min_elevation + ch * (c_.max_elevation - c_.min_elevation) / (c_.channels - 1);
+        out.push_back({f * static_cast<std::uint64_t>(c_.channels) + ch, t, static_cast<float>(azimuth),
+                       static_cast<float>(elevation), static_cast<std::uint32_t>(ch)});
+      }
+    }
+  }
+  robot::TimeNs slice_period() const override { return robot::from_seconds(1.0 / c_.rev_per_s / c_.slices_per_revolution); }
+  robot::TimeNs scan_period() const override { return robot::from_seconds(1.0 / c_.rev_per_s); }
+
+ private:
+  MultiBeamConfig c_;
+  double firing_rate_;
+};
+
+class CsvPattern : public ScanPattern {
+ public:
+  struct Row {
+    robot::TimeNs time;
+    float azimuth, elevation;
+  };
+  CsvPattern(std::vector<Row> rows, robot::TimeNs period, int slices)
+      : rows_(std::move(rows)), period_(period), slices_(slices) {}
+  void pulses(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& out) const override {
+    const std::uint64_t n = rows_.size();
+    std::uint64_t cycle = t0 <= 0 ? 0 : static_cast<std::uint64_t>(t0 / period_);
+    for (;; ++cycle) {
+      const robot::TimeNs base = static_cast<robot::TimeNs>(cycle) * period_;
+      if (base >= t1) break;
+      for (std::uint64_t r = 0; r < n; ++r) {
+        const robot::TimeNs t = base + rows_[r].time;
+        if (t < t0) continue;
+        if (t >= t1) return;
+        out.push_back({cycle * n + r, t, rows_[r].azimuth, rows_[r].elevation, static_cast<std::uint32_t>(r)});
+      }
+    }
+  }
+  robot::TimeNs slice_period() const override { return period_ / slices_; }
+  robot::TimeNs scan_period() const override { return period_; }
+
+ private:
+  std::vector<Row> rows_;
+  robot::TimeNs period_;
+  int slices_;
+};
+
+}  // namespace
+
+std::unique_ptr<ScanPattern> make_spiral(const SpiralConfig& config) { return std::make_unique<Spiral>(config); }
+std::unique_ptr<ScanPattern> make_rotating_fan(const RotatingFanConfig& config) {
+  return std::make_unique<RotatingFan>(config);
+}
+std::unique_ptr<ScanPattern> make_multi_beam(const MultiBeamConfig& config) { return std::make_unique<MultiBeam>(config); }
+
+std::unique_ptr<ScanPattern> make_csv_pattern(const std::filesystem::path& file, double period_s, int slices_per_period) {
+  std::ifstream in(file);
+  if (!in) throw robot::InputError(robot::InputProblem{file.string(), 0, 0, "", "cannot read scan pattern"});
+  std::vector<CsvPattern::Row> rows;
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty() || line[0] == '#') continue;
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream fields(line);
+    double t, az, el;
+    if (!(fields >> t >> az >> el)) {
+      if (rows.empty() && number == 1) continue;  // a header line
+      throw robot::InputError(robot::InputProblem{file.string(), number, 0, "", "expected: time_s, azimuth_deg, elevation_deg"});
+    }
+    const robot::TimeNs time = robot::from_seconds(t);
+    if (!std::isfinite(t + az + el) || t < 0 || (!rows.empty() && time <= rows.back().time)) {
+      throw robot::InputError(robot::InputProblem{file.string(), number, 0, "", "times must be finite and increasing from 0"});
+    }
+    rows.push_back({time, static_cast<float>(az * std::numbers::pi / 180.0), static_cast<float>(el * std::numbers::pi / 180.0)});
+  }
+  if (rows.size() < 2) throw robot::InputError(robot::InputProblem{file.string(), 0, 0, "", "a pattern needs at least 2 pulses"});
+  robot::TimeNs period = robot::from_seconds(period_s);
+  if (period_s <= 0.0) period = rows.back().time + (rows.back().time - rows[rows.size() - 2].time);
+  if (period <= rows.back().time) {
+    throw robot::InputError(robot::InputProblem{file.string(), 0, 0, "", "period must be longer than the last pulse time"});
+  }
+  return std::make_unique<CsvPattern>(std::move(rows), period, std::max(1, slices_per_period));
+}
+
+}  // namespace crossbench::sim::laser

@@ -1,0 +1,272 @@
+// The laser model against geometry that can be computed by hand.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "sim/laser/embree_scene.hpp"
+#include "sim/laser/laser_model.hpp"
+#include "tests/test_support.hpp"
+
+namespace crossbench::test {
+namespace {
+
+using namespace crossbench::sim::laser;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// The rover parked far below the terrain, out of every ray's way.
+const Eigen::Isometry3d kRobotAway(Eigen::Translation3d(0, 0, -100));
+
+Eigen::Isometry3d at(double x, double y, double z) { return Eigen::Isometry3d(Eigen::Translation3d(x, y, z)); }
+
+LaserConfig exact(LaserConfig c) {
+  c.noise = false;
+  c.quantize = false;
+  c.mixed_pixels = false;
+  return c;
+}
+
+// A CSV pattern of pulses straight ahead (azimuth 0, elevation 0), one per millisecond.
+std::shared_ptr<const ScanPattern> straight_ahead(int pulses) {
+  const auto file = std::filesystem::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / "ahead.csv";
+  std::filesystem::create_directories(file.parent_path());
+  std::ofstream out(file);
+  out << "time_s,azimuth_deg,elevation_deg\n";
+  for (int i = 0; i < pulses; ++i) out << i * 1e-3 << ",0,0\n";
+  out.close();
+  return make_csv_pattern(file);
+}
+
+struct Bench {
+  explicit Bench(sim::WorldConfig config) : world(sim::World::build(config, 1)), rover(load_rover()), scene(world, rover) {
+    scene.update(0, kRobotAway, std::vector<double>(rover.wheels.size(), 0.0));
+  }
+  std::vector<robot::LaserReturn> scan(LaserModel& laser, robot::TimeNs t1, const Eigen::Isometry3d& T0,
+                                       const Eigen::Isometry3d& T1, int threads = 1) {
+    std::vector<robot::LaserReturn> out;
+    laser.scan(0, t1, T0, T1, scene, threads, out);
+    return out;
+  }
+  sim::World world;
+  robot::RobotModel rover;
+  EmbreeScene scene;
+};
+
+sim::Material robot_material() { return sim::Material{"robot", 0.5, 0.0, 0.5, 1.4}; }
+
+TEST(Laser, RangeToAPlaneIsTheAnalyticOneAndGrazingBeamsGetNoEcho) {
+  sim::WorldConfig config = world_with(sim::FlatTerrain{}, 40.0);
+  config.materials[0].reflectivity = 0.9;
+  config.materials[0].critical_incidence = 70.0 * kDeg;
+  Bench bench(config);
+  LaserModel laser(exact(helpmate_spiral()), bench.world.materials(), robot_material(), 1);
+  const double h = 1.0;
+  const auto returns = bench.scan(laser, robot::from_seconds(0.8), at(0.3, -0.2, h), at(0.3, -0.2, h));
+  ASSERT_EQ(returns.size(), 20000u);  // one nod cycle at 25 kHz
+  int seen = 0, grazing = 0;
+  for (const auto& r : returns) {
+    const double down = -r.elevation;
+    // Incidence on the ground is 90 deg - depression; beyond 70 deg nothing comes back.
+    if (down < 20.0 * kDeg - 1e-4) {
+      EXPECT_EQ(r.range, 0.f) << r.elevation;
+      grazing += 1;
+      continue;
+    }
+    if (down < 20.0 * kDeg + 1e-4) continue;  // the boundary itself
+    const double expected = h / std::sin(down);
+    if (expected > 12.0) continue;
+    ASSERT_GT(r.range, 0.f) << r.elevation;
+    EXPECT_NEAR(r.range, expected, 1e-3);
+    ++seen;
+  }
+  EXPECT_GT(seen, 5000);
+  EXPECT_GT(grazing, 5000);
+}
+
+TEST(Laser, DarkSurfacesGoUnseenPastTheirReducedRangeWhileBrightOnesAreSeenTo12m) {
+  const auto range_to_wall = [](double distance, double reflectivity) {
+    sim::WorldConfig config = world_with(sim::FlatTerrain{-5.0}, 60.0, 1.0);
+    config.materials.push_back(sim::Material{"wall", 0.8, 0.02, reflectivity, 1.4});
+    sim::ObjectConfig wall;
+    wall.box_size = Eigen::Vector3d(0.2, 10.0, 10.0);
+    wall.position = Eigen::Vector3d(distance + 0.1, 0.0, 0.0);
+    wall.z = 0.0;
+    wall.material = "wall";
+    config.objects.push_back(wall);
+    Bench bench(config);
+    LaserConfig c = exact(helpmate_spiral());
+    c.pattern = straight_ahead(5);
+    LaserModel laser(c, bench.world.materials(), robot_material(), 1);
+    return bench.scan(laser, robot::from_seconds(0.005), at(0, 0, 0), at(0, 0, 0)).front().range;
+  };
+  // Model: seen while rho cos(incidence) / r^2 >= 0.9 / 12^2, i.e. to 12 sqrt(rho / 0.9).
+  EXPECT_NEAR(range_to_wall(11.9, 0.9), 11.9, 1e-3);  // bright: the declared 12 m
+  EXPECT_NEAR(range_to_wall(3.9, 0.1), 3.9, 1e-3);    // dark (10 %): still seen at 3.9 m
+  EXPECT_EQ(range_to_wall(4.1, 0.1), 0.f);            // ... but not past 4 m, as the report found
+  EXPECT_NEAR(range_to_wall(6.0, 0.9), 6.0, 1e-3);
+  EXPECT_EQ(range_to_wall(6.0, 0.1), 0.f);
+}
+
+TEST(Laser, GlitteringSurfacesReturnOnlyNearNormalIncidence) {
+  const auto echo_at = [](double yaw_deg) {
+    sim::WorldConfig config = world_with(sim::FlatTerrain{-5.0}, 40.0, 1.0);
+    sim::Material steel{"steel", 0.5, 0.01, 0.9, 1.4};
+    steel.specular = true;
+    steel.specular_cone = 5.0 * kDeg;
+    config.materials.push_back(steel);
+    sim::ObjectConfig plate;
+    plate.box_size = Eigen::Vector3d(0.05, 4.0, 4.0);
+    plate.position = Eigen::Vector3d(3.0, 0.0, 0.0);
+    plate.z = 0.0;  // centred on the beam
+    plate.rpy = Eigen::Vector3d(0, 0, yaw_deg * kDeg);
+    plate.material = "steel";
+    config.objects.push_back(plate);
+    Bench bench(config);
+    LaserConfig c = exact(helpmate_spiral());
+    c.pattern = straight_ahead(2);
+    LaserModel laser(c, bench.world.materials(), robot_material(), 1);
+    return bench.scan(laser, robot::from_seconds(0.001), at(0, 0, 0), at(0, 0, 0)).front().range;
+  };
+  EXPECT_GT(echo_at(0.0), 0.f);
+  EXPECT_GT(echo_at(4.0), 0.f);
+  EXPECT_EQ(echo_at(10.0), 0.f);
+}
+
+TEST(Laser, SpiralAt750RpmHasTable1sSpacingAndNod) {
+  auto pattern = make_spiral(SpiralConfig{});
+  std::vector<Pulse> second;
+  pattern->pulses(0, robot::kNsPerSecond, second);
+  EXPECT_EQ(second.size(), 25000u);
+  std::vector<Pulse> revolution;
+  pattern->pulses(0, robot::from_seconds(0.08), revolution);
+  ASSERT_EQ(revolution.size(), 2000u);
+  for (std::size_t i = 1; i < revolution.size(); ++i) {
+    const double step = std::remainder(revolution[i].azimuth - revolution[i - 1].azimuth, 2 * std::numbers::pi);
+    ASSERT_NEAR(step, 0.18 * kDeg, 1e-6);
+  }
+  // One nod cycle of 10 revolutions: down from 0 to -45 deg in 5, back in 5, so 9 deg per
+  // revolution.
+  std::vector<Pulse> nod;
+  pattern->pulses(0, robot::from_seconds(0.8), nod);
+  float lowest = 0.f, highest = -1.f;
+  for (const auto& p : nod) {
+    lowest = std::min(lowest, p.elevation);
+    highest = std::max(highest, p.elevation);
+  }
+  EXPECT_NEAR(lowest, -45.0 * kDeg, 1e-3);
+  EXPECT_NEAR(highest, 0.0, 1e-6);
+  for (int rev = 0; rev <= 5; ++rev) EXPECT_NEAR(nod[rev * 2000].elevation, -9.0 * rev * kDeg, 1e-4) << rev;
+  EXPECT_EQ(pattern->scan_period(), robot::from_seconds(0.8));
+  EXPECT_EQ(pattern->slice_period(), robot::from_seconds(0.008));
+  // Windows cut anywhere give the same pulses.
+  std::vector<Pulse> a, b;
+  pattern->pulses(0, 777777, a);
+  pattern->pulses(777777, robot::from_seconds(0.08), a);
+  pattern->pulses(0, robot::from_seconds(0.08), b);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].time, b[i].time);
+}
+
+TEST(Laser, RotatingUtmClosesAScanOfAbout43000ReturnsEveryHalfTurn) {
+  auto pattern = make_rotating_fan(RotatingFanConfig{});
+  std::vector<Pulse> scan;
+  pattern->pulses(0, pattern->scan_period(), scan);
+  EXPECT_EQ(pattern->scan_period(), robot::kNsPerSecond);
+  EXPECT_EQ(scan.size(), 40u * 1081u);
+  EXPECT_EQ(pattern->slice_period(), robot::from_seconds(0.025));
+}
+
+TEST(Laser, DrivingTowardsAWallSkewsTheSweepAsThePerPulsePosesPredict) {
+  sim::WorldConfig config = world_with(sim::FlatTerrain{-5.0}, 60.0, 1.0);
+  config.materials[0].reflectivity = 0.9;
+  sim::ObjectConfig wall;
+  wall.box_size = Eigen::Vector3d(0.2, 40.0, 20.0);
+  wall.position = Eigen::Vector3d(5.1, 0.0, 0.0);
+  wall.z = 0.0;
+  config.objects.push_back(wall);
+  config.materials[0].critical_incidence = 89.0 * kDeg;
+  Bench bench(config);
+  LaserModel laser(exact(helpmate_spiral()), bench.world.materials(), robot_material(), 1);
+  // One revolution (80 ms) at 1 m/s towards the wall at x = 5.
+  const double duration = 0.08;
+  const auto returns = bench.scan(laser, robot::from_seconds(duration), at(0, 0, 0), at(duration, 0, 0));
+  int checked = 0;
+  double largest_skew = 0.0;
+  for (const auto& r : returns) {
+    const double dx = std::cos(r.elevation) * std::cos(r.azimuth);
+    if (r.range <= 0.f || dx < 0.5) continue;
+    const double x = robot::to_seconds(r.stamp);  // where the sensor was when this pulse left
+    const double expected = (5.0 - x) / dx;
+    if (expected > 11.0) continue;
+    EXPECT_NEAR(r.range, expected, 1e-3);
+    largest_skew = std::max(largest_skew, std::abs(r.range - 5.0 / dx));
+    ++checked;
+  }
+  EXPECT_GT(checked, 100);
+  EXPECT_GT(largest_skew, 0.05);  // a single pose for the sweep would be off by centimetres
+}
+
+TEST(Laser, RangeNoiseHasTheConfiguredStandardDeviation) {
+  sim::WorldConfig config = world_with(sim::FlatTerrain{}, 40.0);
+  config.materials[0].reflectivity = 0.9;
+  Bench bench(config);
+  LaserConfig c = helpmate_spiral();
+  c.quantize = false;
+  c.mixed_pixels = false;
+  LaserModel laser(c, bench.world.materials(), robot_material(), 7);
+  const double h = 1.5;
+  const auto returns = bench.scan(laser, robot::from_seconds(1.6), at(0, 0, h), at(0, 0, h));
+  double sum = 0, sum2 = 0;
+  int n = 0;
+  for (const auto& r : returns) {
+    if (r.range <= 0.f || -r.elevation < 15.0 * kDeg) continue;
+    const double e = r.range - h / std::sin(-r.elevation);
+    sum += e;
+    sum2 += e * e;
+    ++n;
+  }
+  ASSERT_GT(n, 10000);
+  const double mean = sum / n, sigma = std::sqrt(sum2 / n - mean * mean);
+  // 10,000 draws estimate a standard deviation to 0.7 %: 3 % is over 4 of those.
+  EXPECT_NEAR(sigma, 0.025, 0.03 * 0.025);
+  EXPECT_NEAR(mean, 0.0, 4 * 0.025 / std::sqrt(n));
+}
+
+TEST(Laser, ReturnsAreIdenticalWithOneOrTwoThreads) {
+  sim::WorldConfig config = world_with(sim::FractalTerrain{0.2, 0.7, 0.5, 8.0}, 30.0);
+  config.materials[0].reflectivity = 0.9;
+  Bench bench(config);
+  LaserModel one(helpmate_spiral(), bench.world.materials(), robot_material(), 3);
+  LaserModel two(helpmate_spiral(), bench.world.materials(), robot_material(), 3);
+  const auto a = bench.scan(one, robot::from_seconds(0.4), at(0, 0, 1), at(0.2, 0, 1), 1);
+  const auto b = bench.scan(two, robot::from_seconds(0.4), at(0, 0, 1), at(0.2, 0, 1), 2);
+  ASSERT_EQ(a.size(), b.size());
+  int hits = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].range, b[i].range) << i;
+    ASSERT_EQ(a[i].intensity, b[i].intensity);
+    hits += a[i].range > 0.f;
+  }
+  EXPECT_GT(hits, 1000);
+}
+
+TEST(Laser, TheScannerSeesItsOwnMastAndChassis) {
+  sim::WorldConfig config = world_with(sim::FlatTerrain{}, 20.0);
+  sim::World world = sim::World::build(config, 1);
+  const robot::RobotModel rover = load_rover();
+  EmbreeScene scene(world, rover);
+  const Eigen::Isometry3d T_world_base = at(0, 0, 0.17);
+  scene.update(0, T_world_base, std::vector<double>(4, 0.0));
+  LaserModel laser(exact(helpmate_spiral()), world.materials(), robot_material(), 1);
+  std::vector<robot::LaserReturn> out;
+  const Eigen::Isometry3d T_world_sensor = T_world_base * rover.T_base_link("laser_mount").value();
+  laser.scan(0, robot::from_seconds(0.8), T_world_sensor, T_world_sensor, scene, 1, out);
+  int self = 0;
+  for (const auto& h : laser.last_hits()) self += h.robot;
+  EXPECT_GT(self, 100);  // looking down past 30 deg behind, it sees the chassis
+}
+
+}  // namespace
+}  // namespace crossbench::test
