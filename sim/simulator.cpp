@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace crossbench::sim {
 namespace {
@@ -24,6 +25,55 @@ struct Simulator::Impl {
         state(physics.vehicle_state()),
         odometry(r, c.odometry, c.start_xy_yaw, state.T_world_base.translation().z()) {
     previous_imu_velocity = imu_point_velocity();
+    if (!c.lasers.empty()) scene = std::make_unique<laser::EmbreeScene>(w, r);
+    for (const auto& lc : c.lasers) {
+      const auto mount = r.T_base_link(lc.mount_link);
+      if (!mount) throw std::invalid_argument("laser " + lc.name + ": no link " + lc.mount_link);
+      Sensor sensor{laser::LaserModel(lc, w.materials(), c.robot_material, c.seed), *mount * lc.T_mount_sensor, {}, {}, -1};
+      sensor.T_world_sensor = state.T_world_base * sensor.T_base_sensor;
+      sensors.push_back(std::move(sensor));
+    }
+  }
+
+  struct Sensor {
+    laser::LaserModel model;
+    Eigen::Isometry3d T_base_sensor;
+    Eigen::Isometry3d T_world_sensor;  // at the end of the last step
+    robot::LaserScan slice;            // being filled
+    std::int64_t slice_index;
+  };
+
+  // Casts this step's pulses of every scanner and hands out each slice once it is complete.
+  void scan_lasers(robot::TimeNs t0, robot::TimeNs t1, robot::Autonomy& autonomy, SimulatorObserver* observer) {
+    if (sensors.empty()) return;
+    scene->update(t1, state.T_world_base, state.wheel_angles);
+    for (Sensor& s : sensors) {
+      const Eigen::Isometry3d T1 = state.T_world_base * s.T_base_sensor;
+      returns.clear();
+      s.model.scan(t0, t1, s.T_world_sensor, T1, *scene, config.threads, returns);
+      s.T_world_sensor = T1;
+      const robot::TimeNs period = s.model.config().pattern->slice_period();
+      for (const auto& r : returns) {
+        const std::int64_t index = r.stamp / period;
+        if (index != s.slice_index && !s.slice.returns.empty()) publish(s, autonomy, observer);
+        if (s.slice.returns.empty()) {
+          s.slice.stamp = r.stamp;
+          s.slice_index = index;
+        }
+        s.slice.returns.push_back(r);
+        ++metrics.laser_pulses;
+        metrics.laser_returns += r.range > 0.f;
+      }
+    }
+  }
+
+  void publish(Sensor& s, robot::Autonomy& autonomy, SimulatorObserver* observer) {
+    s.slice.sensor = s.model.config().name;
+    s.slice.frame = s.model.config().name;
+    autonomy.on_laser_scan(s.slice);
+    if (observer != nullptr) observer->on_laser_scan(s.slice);
+    ++s.slice.sequence;
+    s.slice.returns.clear();
   }
 
   Eigen::Vector3d imu_point_velocity() const {
@@ -33,6 +83,10 @@ struct Simulator::Impl {
 
   const World& world;
   const robot::RobotModel& robot;
+  std::unique_ptr<laser::EmbreeScene> scene;
+  std::vector<Sensor> sensors;
+  std::vector<robot::LaserReturn> returns;
+  SimulatorObserver* observer = nullptr;
   SimulatorConfig config;
   PhysicsWorld physics;
   ImuModel imu;
@@ -101,6 +155,7 @@ EndReason Simulator::step(robot::Autonomy& autonomy) {
   s.physics.step(s.now + dt);
   s.now += dt;
   s.state = s.physics.vehicle_state();
+  s.scan_lasers(s.now - dt, s.now, autonomy, s.observer);
 
   const Eigen::Vector3d imu_velocity = s.imu_point_velocity();
   const Eigen::Vector3d imu_acceleration =
@@ -151,6 +206,7 @@ RunOutcome Simulator::outcome() const {
 RunOutcome Simulator::run(robot::Autonomy& autonomy, SimulatorObserver* observer,
                           const std::atomic<bool>* stop) {
   Impl& s = *impl_;
+  s.observer = observer;
   const auto record = [&] {
     if (observer == nullptr) return;
     TrajectorySample sample;

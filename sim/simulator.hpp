@@ -11,6 +11,7 @@
 #include "robot/autonomy.hpp"
 #include "robot/robot_model.hpp"
 #include "sim/imu_model.hpp"
+#include "sim/laser/laser_model.hpp"
 #include "sim/physics_world.hpp"
 #include "sim/verdicts.hpp"
 #include "sim/wheel_odometry.hpp"
@@ -36,6 +37,10 @@ struct SimulatorConfig {
   // from the lateral friction of four equally loaded tyres.
   std::optional<double> drive_track_scale;
   double trajectory_rate_hz = 40.0;
+  // Laser scanners on the robot; their slices reach the autonomy as LaserScan messages.
+  std::vector<laser::LaserConfig> lasers;
+  // Reflectivity and angles of the robot's own body, which the scanners see too.
+  Material robot_material{"robot", 0.5, 0.0, 0.5, 1.4};
 };
 
 struct TrajectorySample {
@@ -53,6 +58,8 @@ struct RunMetrics {
   double max_tilt_rad = 0.0;      // largest angle between base z and world z
   double mean_speed_mps = 0.0;
   double final_goal_distance_m = 0.0;
+  std::uint64_t laser_pulses = 0;
+  std::uint64_t laser_returns = 0;  // pulses with an echo
 };
 
 struct RunOutcome {
@@ -67,6 +74,7 @@ class SimulatorObserver {
  public:
   virtual ~SimulatorObserver() = default;
   virtual void on_sample(const TrajectorySample&) {}
+  virtual void on_laser_scan(const robot::LaserScan&) {}
 };
 
 class Simulator {

@@ -77,7 +77,7 @@ TEST(Laser, RangeToAPlaneIsTheAnalyticOneAndGrazingBeamsGetNoEcho) {
     if (down < 20.0 * kDeg + 1e-4) continue;  // the boundary itself
     const double expected = h / std::sin(down);
     if (expected > 12.0) continue;
-    ASSERT_GT(r.range, 0.f) << r.elevation;
+    ASSERT_GT(r.range, 0.f) << "elevation " << r.elevation << " azimuth " << r.azimuth;
     EXPECT_NEAR(r.range, expected, 1e-3);
     ++seen;
   }
@@ -132,6 +132,30 @@ TEST(Laser, GlitteringSurfacesReturnOnlyNearNormalIncidence) {
   EXPECT_GT(echo_at(0.0), 0.f);
   EXPECT_GT(echo_at(4.0), 0.f);
   EXPECT_EQ(echo_at(10.0), 0.f);
+}
+
+TEST(Laser, RaysAlongTheTerrainGridLinesDoNotFallThroughSharedEdges) {
+  sim::WorldConfig config = world_with(sim::FlatTerrain{}, 20.0, 0.1);
+  config.materials[0].reflectivity = 0.9;
+  Bench bench(config);
+  const auto file = std::filesystem::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / "grid_lines.csv";
+  {
+    std::ofstream out(file);
+    int i = 0;
+    for (int az = 0; az < 360; az += 45) {
+      for (int el = -80; el <= -20; el += 10) out << 1e-4 * i++ << "," << az << "," << el << "\n";
+    }
+  }
+  LaserConfig c = exact(helpmate_spiral());
+  c.pattern = make_csv_pattern(file);
+  LaserModel laser(c, bench.world.materials(), robot_material(), 1);
+  // Above a grid vertex: every ray runs in a plane of grid lines or diagonals, and lands on
+  // shared edges.
+  const auto returns = bench.scan(laser, robot::from_seconds(56e-4), at(0.3, 0.5, 1.0), at(0.3, 0.5, 1.0));
+  ASSERT_EQ(returns.size(), 56u);
+  for (const auto& r : returns) {
+    EXPECT_NEAR(r.range, 1.0 / std::sin(-r.elevation), 1e-3) << r.azimuth << " " << r.elevation;
+  }
 }
 
 TEST(Laser, SpiralAt750RpmHasTable1sSpacingAndNod) {

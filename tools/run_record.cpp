@@ -66,6 +66,8 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
       {"mean_speed_mps", m.mean_speed_mps},
       {"final_goal_distance_m", m.final_goal_distance_m},
       {"waypoints_reached", s.outcome.waypoints_reached},
+      {"laser_pulses", m.laser_pulses},
+      {"laser_returns", m.laser_returns},
   };
   if (s.outcome.collided_object >= 0) j["metrics"]["collided_object"] = s.outcome.collided_object;
   if (!s.problems.empty()) {

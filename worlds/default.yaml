@@ -28,6 +28,10 @@ robot:
   start: {x: -8, y: 0, yaw_deg: 0}
   laser_mount: laser_mount
 
+# The mapping paper's scanner: a Hokuyo UTM-30LX-EW turning about the vertical at 0.5 rev/s.
+sensors:
+  - {preset: rotating_utm30, name: utm30}
+
 mission:
   goal: {x: 8, y: 0}
   tolerance_m: 0.5

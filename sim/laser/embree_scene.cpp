@@ -69,6 +69,10 @@ struct EmbreeScene::Impl {
   RTCScene make_scene(const robot::TriangleMesh& mesh, RTCBuildQuality quality) {
     RTCScene scene = rtcNewScene(device);
     rtcSetSceneBuildQuality(scene, quality);
+    // Robust mode keeps the triangle test watertight: a scanner's rays run along grid lines
+    // of the terrain (x = const from a sensor on a grid line) and would fall through the
+    // shared edges otherwise.
+    rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
     RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
     // Embree's own buffers: they come with the padding its SIMD loads need past the end.
     auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
@@ -116,6 +120,7 @@ EmbreeScene::EmbreeScene(const World& world, const robot::RobotModel& robot) : i
   s.device = rtcNewDevice("threads=1");
   if (s.device == nullptr) throw std::runtime_error("Embree: cannot create a device");
   s.top = rtcNewScene(s.device);
+  rtcSetSceneFlags(s.top, RTC_SCENE_FLAG_ROBUST);
   // LOW builds 2.5x faster than MEDIUM and traces terrain as fast (measured, DESIGN.md).
   RTCScene statics = s.make_scene(world.static_mesh(), RTC_BUILD_QUALITY_LOW);
   s.static_instance = s.add_instance(statics, {});

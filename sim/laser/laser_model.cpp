@@ -49,6 +49,10 @@ LaserModel::LaserModel(LaserConfig config, std::vector<Material> materials, Mate
       noise_(seed, "laser." + config_.name + ".noise"),
       mixing_(seed, "laser." + config_.name + ".mixing") {
   materials_.push_back(robot_material);
+  for (const auto& m : materials_) {
+    cos_critical_.push_back(std::cos(m.critical_incidence));
+    cos_specular_.push_back(std::cos(m.specular_cone));
+  }
 }
 
 void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3d& T_world_sensor0,
@@ -63,17 +67,22 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
 
   // Each pulse leaves from the pose of its own moment: the motion during a sweep skews it
   // exactly as it skews a real one.
-  const Eigen::Quaterniond q0(T_world_sensor0.linear()), q1(T_world_sensor1.linear());
+  // Within one physics step the sensor turns by milliradians: a normalized linear blend of
+  // the two quaternions is slerp to 1e-7 there, at a fraction of the cost.
+  const Eigen::Quaternionf q0(T_world_sensor0.linear().cast<float>());
+  Eigen::Quaternionf q1(T_world_sensor1.linear().cast<float>());
+  if (q0.dot(q1) < 0.f) q1.coeffs() = -q1.coeffs();
+  const Eigen::Vector3f o0 = T_world_sensor0.translation().cast<float>();
+  const Eigen::Vector3f o1 = T_world_sensor1.translation().cast<float>();
   const double span = static_cast<double>(t1 - t0);
   for (std::size_t i = 0; i < n; ++i) {
     const Pulse& p = pulses_[i];
-    const double a = span > 0 ? static_cast<double>(p.time - t0) / span : 0.0;
-    const Eigen::Matrix3d R = q0.slerp(a, q1).toRotationMatrix();
-    const Eigen::Vector3d origin = (1.0 - a) * T_world_sensor0.translation() + a * T_world_sensor1.translation();
-    const double ce = std::cos(p.elevation);
-    const Eigen::Vector3d d_sensor(ce * std::cos(p.azimuth), ce * std::sin(p.azimuth), std::sin(p.elevation));
-    rays_[i].origin = origin.cast<float>();
-    rays_[i].direction = (R * d_sensor).cast<float>();
+    const float a = span > 0 ? static_cast<float>(static_cast<double>(p.time - t0) / span) : 0.f;
+    Eigen::Quaternionf q;
+    q.coeffs() = (1.f - a) * q0.coeffs() + a * q1.coeffs();
+    q.normalize();
+    rays_[i].origin = (1.f - a) * o0 + a * o1;
+    rays_[i].direction = q * Eigen::Vector3f(p.direction[0], p.direction[1], p.direction[2]);
     rays_[i].t_near = static_cast<float>(config_.min_range_m);
     rays_[i].t_far = static_cast<float>(config_.max_range_m);
   }
@@ -106,13 +115,13 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
     r.range = 0.f;
     r.intensity = 0.f;
     if (h.range <= 0.f) continue;
-    const Material& m = materials_[static_cast<std::size_t>(h.material)];
+    const std::size_t mi = static_cast<std::size_t>(h.material);
+    const Material& m = materials_[mi];
     const double cos_incidence = std::clamp(static_cast<double>(-h.normal.dot(rays_[i].direction)), 0.0, 1.0);
-    const double incidence = std::acos(cos_incidence);
     // Beyond the critical angle the beam slides off; a glittering surface mirrors it away
-    // unless it meets it nearly head on.
-    if (incidence > m.critical_incidence) continue;
-    if (m.specular && incidence > m.specular_cone) continue;
+    // unless it meets it nearly head on. (Compared as cosines: no acos per pulse.)
+    if (cos_incidence < cos_critical_[mi]) continue;
+    if (m.specular && cos_incidence < cos_specular_[mi]) continue;
     // Lidar equation: the echo falls as reflectivity x cos(incidence) / range^2; the
     // detector needs what a reference target gives at the declared range. So a target of
     // reflectivity rho is seen to max_range sqrt(rho cos / ref): 12 m bright, 4 m at 0.1.

@@ -62,6 +62,7 @@ class LaserModel {
  private:
   LaserConfig config_;
   std::vector<Material> materials_;  // the world's, then the robot's
+  std::vector<double> cos_critical_, cos_specular_;
   RandomStream noise_, mixing_;
   std::vector<Pulse> pulses_;
   std::vector<Ray> rays_;

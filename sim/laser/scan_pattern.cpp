@@ -31,6 +31,15 @@ std::uint64_t first_at_or_after(robot::TimeNs t, double rate_hz) {
 
 double wrap_angle(double a) { return std::remainder(a, kTwoPi); }
 
+Pulse make_pulse(std::uint64_t index, robot::TimeNs t, double azimuth, double elevation, std::uint32_t beam) {
+  Pulse p{index, t, static_cast<float>(azimuth), static_cast<float>(elevation), beam, {}};
+  const double ce = std::cos(elevation);
+  p.direction[0] = static_cast<float>(ce * std::cos(azimuth));
+  p.direction[1] = static_cast<float>(ce * std::sin(azimuth));
+  p.direction[2] = static_cast<float>(std::sin(elevation));
+  return p;
+}
+
 class Spiral : public ScanPattern {
  public:
   explicit Spiral(const SpiralConfig& c) : c_(c) {}
@@ -45,7 +54,7 @@ class Spiral : public ScanPattern {
       const double azimuth = kTwoPi * rev_per_s * static_cast<double>(k) / c_.pulse_rate_hz;
       const double phase = std::fmod(s, nod_s) / nod_s;
       const double elevation = -c_.nod_depth * (phase < 0.5 ? 2.0 * phase : 2.0 * (1.0 - phase));
-      out.push_back({k, t, static_cast<float>(wrap_angle(azimuth)), static_cast<float>(elevation), 0});
+      out.push_back(make_pulse(k, t, wrap_angle(azimuth), elevation, 0));
     }
   }
   robot::TimeNs slice_period() const override {
@@ -72,6 +81,11 @@ class RotatingFan : public ScanPattern {
     const double m = std::sqrt(forward_[0] * forward_[0] + forward_[1] * forward_[1] + forward_[2] * forward_[2]);
     for (double& v : forward_) v /= m;
     side_ = cross(axis_, forward_);
+    for (int b = 0; b < c.beams; ++b) {
+      const double fan = -0.5 * c.field_of_view + b * c.field_of_view / (c.beams - 1);
+      fan_cos_.push_back(std::cos(fan));
+      fan_sin_.push_back(std::sin(fan));
+    }
   }
 
   void pulses(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& out) const override {
@@ -87,6 +101,7 @@ class RotatingFan : public ScanPattern {
       if (start >= t1) break;
       for (int b = 0; b < c_.beams; ++b) {
         const double fan = -0.5 * c_.field_of_view + b * step;
+        const double cos_fan = fan_cos_[b], sin_fan = fan_sin_[b];
         // The mirror starts a line pointing backwards: beam b leaves (pi + fan) / 2 pi
         // into the line.
         const robot::TimeNs t = start + robot::from_seconds(line_s * (std::numbers::pi + fan) / kTwoPi);
@@ -96,9 +111,11 @@ class RotatingFan : public ScanPattern {
         // Head forward u at the mount angle, fan in the plane of u and the mount axis.
         double u[3], d[3];
         for (int i = 0; i < 3; ++i) u[i] = std::cos(mount) * forward_[i] + std::sin(mount) * side_[i];
-        for (int i = 0; i < 3; ++i) d[i] = std::cos(fan) * u[i] + std::sin(fan) * axis_[i];
-        out.push_back({line * static_cast<std::uint64_t>(c_.beams) + b, t, static_cast<float>(std::atan2(d[1], d[0])),
-                       static_cast<float>(std::asin(std::clamp(d[2], -1.0, 1.0))), static_cast<std::uint32_t>(b)});
+        for (int i = 0; i < 3; ++i) d[i] = cos_fan * u[i] + sin_fan * axis_[i];
+        Pulse p{line * static_cast<std::uint64_t>(c_.beams) + b, t, static_cast<float>(std::atan2(d[1], d[0])),
+                static_cast<float>(std::asin(std::clamp(d[2], -1.0, 1.0))), static_cast<std::uint32_t>(b), {}};
+        for (int i = 0; i < 3; ++i) p.direction[i] = static_cast<float>(d[i]);
+        out.push_back(p);
       }
     }
   }
@@ -112,6 +129,7 @@ class RotatingFan : public ScanPattern {
   }
   RotatingFanConfig c_;
   Eigen3 axis_{}, forward_{}, side_{};
+  std::vector<double> fan_cos_, fan_sin_;
 };
 
 class MultiBeam : public ScanPattern {
@@ -126,8 +144,8 @@ class MultiBeam : public ScanPattern {
         const double elevation =
             c_.channels == 1 ? c_.min_elevation
                              : c_.min_elevation + ch * (c_.max_elevation - c_.min_elevation) / (c_.channels - 1);
-        out.push_back({f * static_cast<std::uint64_t>(c_.channels) + ch, t, static_cast<float>(azimuth),
-                       static_cast<float>(elevation), static_cast<std::uint32_t>(ch)});
+        out.push_back(make_pulse(f * static_cast<std::uint64_t>(c_.channels) + ch, t, azimuth, elevation,
+                                 static_cast<std::uint32_t>(ch)));
       }
     }
   }
@@ -157,7 +175,7 @@ class CsvPattern : public ScanPattern {
         const robot::TimeNs t = base + rows_[r].time;
         if (t < t0) continue;
         if (t >= t1) return;
-        out.push_back({cycle * n + r, t, rows_[r].azimuth, rows_[r].elevation, static_cast<std::uint32_t>(r)});
+        out.push_back(make_pulse(cycle * n + r, t, rows_[r].azimuth, rows_[r].elevation, static_cast<std::uint32_t>(r)));
       }
     }
   }

@@ -17,6 +17,7 @@ struct Pulse {
   float azimuth = 0.f;    // [rad], counter-clockwise from x about z
   float elevation = 0.f;  // [rad], up from the x-y plane
   std::uint32_t beam = 0;
+  float direction[3] = {1.f, 0.f, 0.f};  // the same as a unit vector in the sensor frame
 };
 
 class ScanPattern {
