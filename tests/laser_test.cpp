@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "sim/laser/embree_scene.hpp"
+#include "robot/input_error.hpp"
 #include "sim/laser/laser_model.hpp"
 #include "tests/test_support.hpp"
 
@@ -290,6 +291,99 @@ TEST(Laser, TheScannerSeesItsOwnMastAndChassis) {
   int self = 0;
   for (const auto& h : laser.last_hits()) self += h.robot;
   EXPECT_GT(self, 100);  // looking down past 30 deg behind, it sees the chassis
+}
+
+}  // namespace
+}  // namespace crossbench::test
+
+namespace crossbench::test {
+namespace {
+
+using namespace crossbench::sim::laser;
+
+// Collects the slices the simulator hands to the autonomy.
+class ScanLog : public robot::Autonomy {
+ public:
+  std::string name() const override { return "scan_log"; }
+  void start(const robot::MissionGoal&) override {}
+  void on_laser_scan(const robot::LaserScan& scan) override { scans.push_back(scan); }
+  robot::DriveCommand command(robot::TimeNs) override { return {}; }
+  std::vector<robot::LaserScan> scans;
+};
+
+TEST(LaserInTheLoop, TheRotatingUtmSendsOneSliceperLineWithPerPulseStamps) {
+  const robot::RobotModel rover = load_rover();
+  const sim::World world = sim::World::build(world_with(sim::FlatTerrain{}, 20.0), 1);
+  sim::SimulatorConfig config;
+  config.mission.time_limit_s = 1.0;
+  config.lasers.push_back(rotating_utm30());
+  sim::Simulator sim(world, rover, config);
+  ScanLog log;
+  sim.run(log);
+  // 40 lines in the first second; the last may still be open when the run ends.
+  ASSERT_GE(log.scans.size(), 39u);
+  for (std::size_t i = 0; i + 1 < log.scans.size(); ++i) {
+    const robot::LaserScan& s = log.scans[i];
+    EXPECT_EQ(s.sequence, i);
+    ASSERT_EQ(s.returns.size(), 1081u) << i;
+    EXPECT_EQ(s.stamp, s.returns.front().stamp);
+    const robot::TimeNs line = robot::from_seconds(0.025);
+    for (const auto& r : s.returns) {
+      ASSERT_GE(r.stamp, static_cast<robot::TimeNs>(i) * line);
+      ASSERT_LT(r.stamp, static_cast<robot::TimeNs>(i + 1) * line);
+    }
+    for (std::size_t k = 1; k < s.returns.size(); ++k) ASSERT_GT(s.returns[k].stamp, s.returns[k - 1].stamp);
+  }
+}
+
+TEST(Laser, DepthJumpsMakeMixedPixelsBetweenTheSurfacesOnlyWhenEnabled) {
+  sim::WorldConfig config = world_with(sim::FlatTerrain{-5.0}, 40.0, 1.0);
+  config.materials[0].reflectivity = 0.9;
+  sim::ObjectConfig post, wall;
+  post.box_size = Eigen::Vector3d(0.2, 0.5, 10.0);  // a post at 3 m before a wall at 8 m
+  post.position = Eigen::Vector3d(3.0, 0.0, 0.0);
+  post.z = 0.0;
+  wall.box_size = Eigen::Vector3d(0.2, 30.0, 10.0);
+  wall.position = Eigen::Vector3d(8.1, 0.0, 0.0);
+  wall.z = 0.0;
+  config.objects = {post, wall};
+  const sim::World world = sim::World::build(config, 1);
+  const robot::RobotModel rover = load_rover();
+  EmbreeScene scene(world, rover);
+  scene.update(0, Eigen::Isometry3d(Eigen::Translation3d(0, 0, -100)), std::vector<double>(4, 0.0));
+  const auto count_between = [&](bool mixed) {
+    SpiralConfig flat;
+    flat.nod_depth = 0.0;  // a level ring: 2000 pulses per revolution sweep the post's edges
+    LaserConfig c = helpmate_spiral(flat);
+    c.noise = false;
+    c.mixed_pixels = mixed;
+    LaserModel laser(c, world.materials(), sim::Material{}, 1);
+    std::vector<robot::LaserReturn> out;
+    const Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    laser.scan(0, robot::from_seconds(0.8), T, T, scene, 1, out);
+    int between = 0;
+    for (const auto& r : out) between += r.range > 3.2f && r.range < 7.9f && std::abs(r.azimuth) < 0.2f;
+    return between;
+  };
+  EXPECT_EQ(count_between(false), 0);
+  // Ten revolutions cross the two edges of the post 20 times; at probability 0.3 about six
+  // of those crossings blend. At least one, in a deterministic stream.
+  EXPECT_GT(count_between(true), 0);
+}
+
+TEST(Laser, CsvPatternErrorsNameTheLine) {
+  const auto file = std::filesystem::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / "bad_pattern.csv";
+  {
+    std::ofstream out(file);
+    out << "time_s,azimuth_deg,elevation_deg\n0,0,0\n0.001,1,0\n0.0005,2,0\n";
+  }
+  try {
+    make_csv_pattern(file);
+    ADD_FAILURE();
+  } catch (const robot::InputError& e) {
+    ASSERT_EQ(e.problems().size(), 1u);
+    EXPECT_EQ(e.problems()[0].line, 4);
+  }
 }
 
 }  // namespace
