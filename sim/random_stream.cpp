@@ -43,6 +43,21 @@ double RandomStream::gaussian(std::uint64_t index) const {
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
 }
 
+void RandomStream::gaussian_pair(std::uint64_t pair, double out[2]) const {
+  const double u1 = 1.0 - uniform(2 * pair);
+  const double u2 = uniform(2 * pair + 1);
+  const double r = std::sqrt(-2.0 * std::log(u1));
+  const double a = 2.0 * std::numbers::pi * u2;
+  out[0] = r * std::cos(a);
+  out[1] = r * std::sin(a);
+}
+
+double RandomStream::paired_gaussian(std::uint64_t index) const {
+  double z[2];
+  gaussian_pair(index / 2, z);
+  return z[index % 2];
+}
+
 RandomStream RandomStream::child(std::uint64_t key) const {
   return RandomStream(mix(key_ + mix(key)));
 }

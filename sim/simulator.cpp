@@ -29,7 +29,11 @@ struct Simulator::Impl {
     for (const auto& lc : c.lasers) {
       const auto mount = r.T_base_link(lc.mount_link);
       if (!mount) throw std::invalid_argument("laser " + lc.name + ": no link " + lc.mount_link);
-      Sensor sensor{laser::LaserModel(lc, w.materials(), c.robot_material, c.seed), *mount * lc.T_mount_sensor, {}, {}, -1};
+      Sensor sensor{laser::LaserModel(lc, w.materials(), c.robot_material, c.seed),
+                    *mount * lc.T_mount_sensor,
+                    {},
+                    {},
+                    -1};
       sensor.T_world_sensor = state.T_world_base * sensor.T_base_sensor;
       sensors.push_back(std::move(sensor));
     }
@@ -44,7 +48,8 @@ struct Simulator::Impl {
   };
 
   // Casts this step's pulses of every scanner and hands out each slice once it is complete.
-  void scan_lasers(robot::TimeNs t0, robot::TimeNs t1, robot::Autonomy& autonomy, SimulatorObserver* observer) {
+  void scan_lasers(robot::TimeNs t0, robot::TimeNs t1, robot::Autonomy& autonomy,
+                   SimulatorObserver* observer) {
     if (sensors.empty()) return;
     scene->update(t1, state.T_world_base, state.wheel_angles);
     for (Sensor& s : sensors) {

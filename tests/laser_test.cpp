@@ -6,8 +6,8 @@
 #include <fstream>
 #include <numbers>
 
-#include "sim/laser/embree_scene.hpp"
 #include "robot/input_error.hpp"
+#include "sim/laser/embree_scene.hpp"
 #include "sim/laser/laser_model.hpp"
 #include "tests/test_support.hpp"
 
@@ -20,7 +20,9 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 // The rover parked far below the terrain, out of every ray's way.
 const Eigen::Isometry3d kRobotAway(Eigen::Translation3d(0, 0, -100));
 
-Eigen::Isometry3d at(double x, double y, double z) { return Eigen::Isometry3d(Eigen::Translation3d(x, y, z)); }
+Eigen::Isometry3d at(double x, double y, double z) {
+  return Eigen::Isometry3d(Eigen::Translation3d(x, y, z));
+}
 
 LaserConfig exact(LaserConfig c) {
   c.noise = false;
@@ -41,11 +43,13 @@ std::shared_ptr<const ScanPattern> straight_ahead(int pulses) {
 }
 
 struct Bench {
-  explicit Bench(sim::WorldConfig config) : world(sim::World::build(config, 1)), rover(load_rover()), scene(world, rover) {
+  explicit Bench(sim::WorldConfig config)
+      : world(sim::World::build(config, 1)), rover(load_rover()), scene(world, rover) {
     scene.update(0, kRobotAway, std::vector<double>(rover.wheels.size(), 0.0));
   }
-  std::vector<robot::LaserReturn> scan(LaserModel& laser, robot::TimeNs t1, const Eigen::Isometry3d& T0,
-                                       const Eigen::Isometry3d& T1, int threads = 1) {
+  std::vector<robot::LaserReturn> scan(LaserModel& laser, robot::TimeNs t1,
+                                       const Eigen::Isometry3d& T0, const Eigen::Isometry3d& T1,
+                                       int threads = 1) {
     std::vector<robot::LaserReturn> out;
     laser.scan(0, t1, T0, T1, scene, threads, out);
     return out;
@@ -64,7 +68,8 @@ TEST(Laser, RangeToAPlaneIsTheAnalyticOneAndGrazingBeamsGetNoEcho) {
   Bench bench(config);
   LaserModel laser(exact(helpmate_spiral()), bench.world.materials(), robot_material(), 1);
   const double h = 1.0;
-  const auto returns = bench.scan(laser, robot::from_seconds(0.8), at(0.3, -0.2, h), at(0.3, -0.2, h));
+  const auto returns =
+      bench.scan(laser, robot::from_seconds(0.8), at(0.3, -0.2, h), at(0.3, -0.2, h));
   ASSERT_EQ(returns.size(), 20000u);  // one nod cycle at 25 kHz
   int seen = 0, grazing = 0;
   for (const auto& r : returns) {
@@ -152,7 +157,8 @@ TEST(Laser, RaysAlongTheTerrainGridLinesDoNotFallThroughSharedEdges) {
   LaserModel laser(c, bench.world.materials(), robot_material(), 1);
   // Above a grid vertex: every ray runs in a plane of grid lines or diagonals, and lands on
   // shared edges.
-  const auto returns = bench.scan(laser, robot::from_seconds(56e-4), at(0.3, 0.5, 1.0), at(0.3, 0.5, 1.0));
+  const auto returns =
+      bench.scan(laser, robot::from_seconds(56e-4), at(0.3, 0.5, 1.0), at(0.3, 0.5, 1.0));
   ASSERT_EQ(returns.size(), 56u);
   for (const auto& r : returns) {
     EXPECT_NEAR(r.range, 1.0 / std::sin(-r.elevation), 1e-3) << r.azimuth << " " << r.elevation;
@@ -168,7 +174,8 @@ TEST(Laser, SpiralAt750RpmHasTable1sSpacingAndNod) {
   pattern->pulses(0, robot::from_seconds(0.08), revolution);
   ASSERT_EQ(revolution.size(), 2000u);
   for (std::size_t i = 1; i < revolution.size(); ++i) {
-    const double step = std::remainder(revolution[i].azimuth - revolution[i - 1].azimuth, 2 * std::numbers::pi);
+    const double step =
+        std::remainder(revolution[i].azimuth - revolution[i - 1].azimuth, 2 * std::numbers::pi);
     ASSERT_NEAR(step, 0.18 * kDeg, 1e-6);
   }
   // One nod cycle of 10 revolutions: down from 0 to -45 deg in 5, back in 5, so 9 deg per
@@ -182,7 +189,8 @@ TEST(Laser, SpiralAt750RpmHasTable1sSpacingAndNod) {
   }
   EXPECT_NEAR(lowest, -45.0 * kDeg, 1e-3);
   EXPECT_NEAR(highest, 0.0, 1e-6);
-  for (int rev = 0; rev <= 5; ++rev) EXPECT_NEAR(nod[rev * 2000].elevation, -9.0 * rev * kDeg, 1e-4) << rev;
+  for (int rev = 0; rev <= 5; ++rev)
+    EXPECT_NEAR(nod[rev * 2000].elevation, -9.0 * rev * kDeg, 1e-4) << rev;
   EXPECT_EQ(pattern->scan_period(), robot::from_seconds(0.8));
   EXPECT_EQ(pattern->slice_period(), robot::from_seconds(0.008));
   // Windows cut anywhere give the same pulses.
@@ -216,7 +224,8 @@ TEST(Laser, DrivingTowardsAWallSkewsTheSweepAsThePerPulsePosesPredict) {
   LaserModel laser(exact(helpmate_spiral()), bench.world.materials(), robot_material(), 1);
   // One revolution (80 ms) at 1 m/s towards the wall at x = 5.
   const double duration = 0.08;
-  const auto returns = bench.scan(laser, robot::from_seconds(duration), at(0, 0, 0), at(duration, 0, 0));
+  const auto returns =
+      bench.scan(laser, robot::from_seconds(duration), at(0, 0, 0), at(duration, 0, 0));
   int checked = 0;
   double largest_skew = 0.0;
   for (const auto& r : returns) {
@@ -332,7 +341,8 @@ TEST(LaserInTheLoop, TheRotatingUtmSendsOneSliceperLineWithPerPulseStamps) {
       ASSERT_GE(r.stamp, static_cast<robot::TimeNs>(i) * line);
       ASSERT_LT(r.stamp, static_cast<robot::TimeNs>(i + 1) * line);
     }
-    for (std::size_t k = 1; k < s.returns.size(); ++k) ASSERT_GT(s.returns[k].stamp, s.returns[k - 1].stamp);
+    for (std::size_t k = 1; k < s.returns.size(); ++k)
+      ASSERT_GT(s.returns[k].stamp, s.returns[k - 1].stamp);
   }
 }
 
@@ -362,7 +372,8 @@ TEST(Laser, DepthJumpsMakeMixedPixelsBetweenTheSurfacesOnlyWhenEnabled) {
     const Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     laser.scan(0, robot::from_seconds(0.8), T, T, scene, 1, out);
     int between = 0;
-    for (const auto& r : out) between += r.range > 3.2f && r.range < 7.9f && std::abs(r.azimuth) < 0.2f;
+    for (const auto& r : out)
+      between += r.range > 3.2f && r.range < 7.9f && std::abs(r.azimuth) < 0.2f;
     return between;
   };
   EXPECT_EQ(count_between(false), 0);

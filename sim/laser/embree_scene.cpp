@@ -16,8 +16,8 @@ robot::TriangleMesh sphere_mesh(double radius, int rings = 8, int segments = 16)
     const double polar = std::numbers::pi * r / rings;
     for (int s = 0; s < segments; ++s) {
       const double a = 2.0 * std::numbers::pi * s / segments;
-      m.vertices.emplace_back(radius * std::sin(polar) * std::cos(a), radius * std::sin(polar) * std::sin(a),
-                              radius * std::cos(polar));
+      m.vertices.emplace_back(radius * std::sin(polar) * std::cos(a),
+                              radius * std::sin(polar) * std::sin(a), radius * std::cos(polar));
     }
   }
   for (int r = 0; r < rings; ++r) {
@@ -32,16 +32,21 @@ robot::TriangleMesh sphere_mesh(double radius, int rings = 8, int segments = 16)
 
 robot::TriangleMesh shape_mesh(const robot::Shape& shape) {
   switch (shape.kind) {
-    case robot::Shape::Kind::kBox: return box_mesh(shape.box_size);
-    case robot::Shape::Kind::kCylinder: return cylinder_mesh(shape.radius, shape.length);
-    case robot::Shape::Kind::kSphere: return sphere_mesh(shape.radius);
-    case robot::Shape::Kind::kMesh: return shape.mesh;
+    case robot::Shape::Kind::kBox:
+      return box_mesh(shape.box_size);
+    case robot::Shape::Kind::kCylinder:
+      return cylinder_mesh(shape.radius, shape.length);
+    case robot::Shape::Kind::kSphere:
+      return sphere_mesh(shape.radius);
+    case robot::Shape::Kind::kMesh:
+      return shape.mesh;
   }
   return {};
 }
 
 void check(RTCDevice device, const char* what) {
-  if (rtcGetDeviceError(device) != RTC_ERROR_NONE) throw std::runtime_error(std::string("Embree: ") + what);
+  if (rtcGetDeviceError(device) != RTC_ERROR_NONE)
+    throw std::runtime_error(std::string("Embree: ") + what);
 }
 
 }  // namespace
@@ -56,8 +61,8 @@ struct EmbreeScene::Impl {
   // Per top-level instance: what it is.
   struct Instance {
     RTCGeometry geometry = nullptr;
-    int object = -1;        // moving object index into World::moving_objects(), or -1
-    int robot_body = -1;    // RobotModel::bodies index, or -1
+    int object = -1;      // moving object index into World::moving_objects(), or -1
+    int robot_body = -1;  // RobotModel::bodies index, or -1
     int material = -1;
     Eigen::Matrix3f rotation = Eigen::Matrix3f::Identity();  // object to world, for normals
   };
@@ -75,12 +80,15 @@ struct EmbreeScene::Impl {
     rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
     RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
     // Embree's own buffers: they come with the padding its SIMD loads need past the end.
-    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                                 3 * sizeof(float), mesh.vertices.size()));
-    auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                                   3 * sizeof(unsigned), mesh.triangles.size()));
+    auto* vertices = static_cast<float*>(
+        rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                3 * sizeof(float), mesh.vertices.size()));
+    auto* indices = static_cast<unsigned*>(
+        rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                3 * sizeof(unsigned), mesh.triangles.size()));
     check(device, "cannot allocate geometry buffers");
-    for (std::size_t i = 0; i < mesh.vertices.size(); ++i) std::memcpy(vertices + 3 * i, mesh.vertices[i].data(), 12);
+    for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
+      std::memcpy(vertices + 3 * i, mesh.vertices[i].data(), 12);
     for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
       for (int k = 0; k < 3; ++k) indices[3 * i + k] = static_cast<unsigned>(mesh.triangles[i][k]);
     }
@@ -96,7 +104,8 @@ struct EmbreeScene::Impl {
   unsigned add_instance(RTCScene scene, const Instance& info) {
     RTCGeometry instance = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_INSTANCE);
     rtcSetGeometryInstancedScene(instance, scene);
-    rtcSetGeometryTransform(instance, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, Eigen::Matrix<float, 3, 4>::Identity().eval().data());
+    rtcSetGeometryTransform(instance, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR,
+                            Eigen::Matrix<float, 3, 4>::Identity().eval().data());
     rtcCommitGeometry(instance);
     const unsigned id = rtcAttachGeometry(top, instance);
     if (id >= instances.size()) instances.resize(id + 1);
@@ -113,7 +122,8 @@ struct EmbreeScene::Impl {
   }
 };
 
-EmbreeScene::EmbreeScene(const World& world, const robot::RobotModel& robot) : impl_(std::make_unique<Impl>()) {
+EmbreeScene::EmbreeScene(const World& world, const robot::RobotModel& robot)
+    : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
   s.world = &world;
   s.robot = &robot;
@@ -126,13 +136,16 @@ EmbreeScene::EmbreeScene(const World& world, const robot::RobotModel& robot) : i
   s.static_instance = s.add_instance(statics, {});
   for (std::size_t i = 0; i < world.moving_objects().size(); ++i) {
     const MovingObject& m = world.moving_objects()[i];
-    s.add_instance(s.make_scene(m.mesh, RTC_BUILD_QUALITY_MEDIUM), {nullptr, static_cast<int>(i), -1, m.material});
+    s.add_instance(s.make_scene(m.mesh, RTC_BUILD_QUALITY_MEDIUM),
+                   {nullptr, static_cast<int>(i), -1, m.material});
   }
   for (std::size_t b = 0; b < robot.bodies.size(); ++b) {
     robot::TriangleMesh mesh;
-    for (const auto& c : robot.bodies[b].collisions) mesh.append(shape_mesh(c.shape), c.T_body_shape);
+    for (const auto& c : robot.bodies[b].collisions)
+      mesh.append(shape_mesh(c.shape), c.T_body_shape);
     if (mesh.empty()) continue;
-    s.add_instance(s.make_scene(mesh, RTC_BUILD_QUALITY_MEDIUM), {nullptr, -1, static_cast<int>(b), robot_material()});
+    s.add_instance(s.make_scene(mesh, RTC_BUILD_QUALITY_MEDIUM),
+                   {nullptr, -1, static_cast<int>(b), robot_material()});
   }
   update(0, Eigen::Isometry3d::Identity(), std::vector<double>(robot.wheels.size(), 0.0));
 }
@@ -144,22 +157,26 @@ EmbreeScene::~EmbreeScene() {
   rtcReleaseDevice(s.device);
 }
 
-int EmbreeScene::robot_material() const { return static_cast<int>(impl_->world->materials().size()); }
+int EmbreeScene::robot_material() const {
+  return static_cast<int>(impl_->world->materials().size());
+}
 
-void EmbreeScene::update(robot::TimeNs t, const Eigen::Isometry3d& T_world_base, const std::vector<double>& wheel_angles) {
+void EmbreeScene::update(robot::TimeNs t, const Eigen::Isometry3d& T_world_base,
+                         const std::vector<double>& wheel_angles) {
   Impl& s = *impl_;
   for (auto& instance : s.instances) {
     if (instance.geometry == nullptr) continue;
     if (instance.object >= 0) {
-      Impl::set_transform(instance,
-                          s.world->moving_objects()[instance.object].T_world_object(t, s.world->terrain()));
+      Impl::set_transform(instance, s.world->moving_objects()[instance.object].T_world_object(
+                                        t, s.world->terrain()));
     } else if (instance.robot_body >= 0) {
       const robot::Body& body = s.robot->bodies[instance.robot_body];
       Eigen::Isometry3d T = T_world_base;
       if (body.parent >= 0) {
         double angle = 0.0;
         for (std::size_t w = 0; w < s.robot->wheels.size(); ++w) {
-          if (s.robot->wheels[w].body == instance.robot_body && w < wheel_angles.size()) angle = wheel_angles[w];
+          if (s.robot->wheels[w].body == instance.robot_body && w < wheel_angles.size())
+            angle = wheel_angles[w];
         }
         T = T * body.T_parent_body * Eigen::AngleAxisd(angle, body.axis_body);
       }
@@ -169,7 +186,8 @@ void EmbreeScene::update(robot::TimeNs t, const Eigen::Isometry3d& T_world_base,
   rtcCommitScene(s.top);
 }
 
-void EmbreeScene::trace(const std::vector<Ray>& rays, std::vector<Hit>& hits, std::size_t begin, std::size_t end) const {
+void EmbreeScene::trace(const std::vector<Ray>& rays, std::vector<Hit>& hits, std::size_t begin,
+                        std::size_t end) const {
   const Impl& s = *impl_;
   // Rays go to Embree as one stream in emission order with the COHERENT flag: neighbouring
   // pulses of a scanner cross the same BVH nodes, and rtcIntersect1M on such streams traced

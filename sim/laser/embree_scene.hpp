@@ -22,7 +22,7 @@ struct Ray {
 };
 
 struct Hit {
-  float range = 0.f;  // 0: nothing hit
+  float range = 0.f;                                  // 0: nothing hit
   Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();  // unit, world frame, facing the ray
   int material = -1;  // World::materials() index; robot_material() for the robot itself
   int object = -1;    // WorldConfig::objects index; -1 for terrain and robot
@@ -38,9 +38,11 @@ class EmbreeScene {
 
   // Moves the instances to time `t` and the robot to its pose; then re-commits the small
   // top-level scene (microseconds), never the static one.
-  void update(robot::TimeNs t, const Eigen::Isometry3d& T_world_base, const std::vector<double>& wheel_angles);
+  void update(robot::TimeNs t, const Eigen::Isometry3d& T_world_base,
+              const std::vector<double>& wheel_angles);
   // Traces rays given in emission order; hits[i] answers rays[i]. Thread-safe.
-  void trace(const std::vector<Ray>& rays, std::vector<Hit>& hits, std::size_t begin, std::size_t end) const;
+  void trace(const std::vector<Ray>& rays, std::vector<Hit>& hits, std::size_t begin,
+             std::size_t end) const;
   int robot_material() const;
 
  private:

@@ -56,8 +56,8 @@ LaserModel::LaserModel(LaserConfig config, std::vector<Material> materials, Mate
 }
 
 void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3d& T_world_sensor0,
-                      const Eigen::Isometry3d& T_world_sensor1, const EmbreeScene& scene, int threads,
-                      std::vector<robot::LaserReturn>& out) {
+                      const Eigen::Isometry3d& T_world_sensor1, const EmbreeScene& scene,
+                      int threads, std::vector<robot::LaserReturn>& out) {
   pulses_.clear();
   config_.pattern->pulses(t0, t1, pulses_);
   const std::size_t n = pulses_.size();
@@ -104,6 +104,9 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
   const std::size_t first = out.size();
   out.resize(first + n);
   const double ref = config_.reference_reflectivity;
+  // Pulses come in order, so each Box-Muller draw serves two consecutive pulses.
+  std::uint64_t cached_pair = ~std::uint64_t{0};
+  double pair_noise[2] = {0.0, 0.0};
   for (std::size_t i = 0; i < n; ++i) {
     const Pulse& p = pulses_[i];
     const Hit& h = hits_[i];
@@ -117,7 +120,8 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
     if (h.range <= 0.f) continue;
     const std::size_t mi = static_cast<std::size_t>(h.material);
     const Material& m = materials_[mi];
-    const double cos_incidence = std::clamp(static_cast<double>(-h.normal.dot(rays_[i].direction)), 0.0, 1.0);
+    const double cos_incidence =
+        std::clamp(static_cast<double>(-h.normal.dot(rays_[i].direction)), 0.0, 1.0);
     // Beyond the critical angle the beam slides off; a glittering surface mirrors it away
     // unless it meets it nearly head on. (Compared as cosines: no acos per pulse.)
     if (cos_incidence < cos_critical_[mi]) continue;
@@ -130,10 +134,16 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
     if (h.range > reach) continue;
     double range = h.range;
     if (config_.noise) {
-      const double sigma = range <= config_.sigma_break_m ? config_.sigma_near_m : config_.sigma_far_m;
-      range += sigma * noise_.gaussian(p.index);
+      const double sigma =
+          range <= config_.sigma_break_m ? config_.sigma_near_m : config_.sigma_far_m;
+      if (p.index / 2 != cached_pair) {
+        cached_pair = p.index / 2;
+        noise_.gaussian_pair(cached_pair, pair_noise);
+      }
+      range += sigma * pair_noise[p.index % 2];
     }
-    if (config_.quantize && config_.resolution_m > 0.0) range = std::round(range / config_.resolution_m) * config_.resolution_m;
+    if (config_.quantize && config_.resolution_m > 0.0)
+      range = std::round(range / config_.resolution_m) * config_.resolution_m;
     if (range < config_.min_range_m || range > config_.max_range_m) continue;
     r.range = static_cast<float>(range);
     r.intensity = static_cast<float>(std::min(1.0, echo / (ref * std::max(1.0, range * range))));
@@ -159,7 +169,8 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
       r.range = static_cast<float>(neighbour + u * (r.range - neighbour));
     }
     tail_.clear();
-    for (std::size_t i = n > stride ? n - stride : 0; i < n; ++i) tail_.push_back(out[first + i].range);
+    for (std::size_t i = n > stride ? n - stride : 0; i < n; ++i)
+      tail_.push_back(out[first + i].range);
   }
 }
 

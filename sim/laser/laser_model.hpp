@@ -47,7 +47,8 @@ LaserConfig multi_beam16(const MultiBeamConfig& pattern = {});
 class LaserModel {
  public:
   // `robot_material` is the reflectivity and angles of the robot's own body.
-  LaserModel(LaserConfig config, std::vector<Material> materials, Material robot_material, std::uint64_t seed);
+  LaserModel(LaserConfig config, std::vector<Material> materials, Material robot_material,
+             std::uint64_t seed);
 
   // Casts the pulses of [t0, t1) from the sensor pose interpolated between T0 (at t0) and
   // T1 (at t1) and appends one return per pulse, in emission order.

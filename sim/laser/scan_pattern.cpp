@@ -31,7 +31,8 @@ std::uint64_t first_at_or_after(robot::TimeNs t, double rate_hz) {
 
 double wrap_angle(double a) { return std::remainder(a, kTwoPi); }
 
-Pulse make_pulse(std::uint64_t index, robot::TimeNs t, double azimuth, double elevation, std::uint32_t beam) {
+Pulse make_pulse(std::uint64_t index, robot::TimeNs t, double azimuth, double elevation,
+                 std::uint32_t beam) {
   Pulse p{index, t, static_cast<float>(azimuth), static_cast<float>(elevation), beam, {}};
   const double ce = std::cos(elevation);
   p.direction[0] = static_cast<float>(ce * std::cos(azimuth));
@@ -42,28 +43,48 @@ Pulse make_pulse(std::uint64_t index, robot::TimeNs t, double azimuth, double el
 
 class Spiral : public ScanPattern {
  public:
-  explicit Spiral(const SpiralConfig& c) : c_(c) {}
+  explicit Spiral(const SpiralConfig& c) : c_(c) {
+    // When a nod cycle holds a whole number of pulses (25 kHz at 750 rpm: 20,000), the
+    // pattern repeats exactly and its directions are tabulated once: no trigonometry per
+    // pulse in the hot loop.
+    const double per_nod = c.pulse_rate_hz * 60.0 / c.rpm * c.revolutions_per_nod;
+    if (std::abs(per_nod - std::round(per_nod)) < 1e-9 && per_nod <= 1e7) {
+      table_.reserve(static_cast<std::size_t>(std::llround(per_nod)));
+      for (std::uint64_t k = 0; k < static_cast<std::uint64_t>(std::llround(per_nod)); ++k)
+        table_.push_back(compute(k));
+    }
+  }
   void pulses(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& out) const override {
-    const double rev_per_s = c_.rpm / 60.0;
-    const double nod_s = c_.revolutions_per_nod / rev_per_s;
     for (std::uint64_t k = first_at_or_after(t0, c_.pulse_rate_hz);; ++k) {
       const robot::TimeNs t = emission_time(k, c_.pulse_rate_hz);
       if (t >= t1) break;
-      const double s = robot::to_seconds(t);
-      // The azimuth from the pulse count (exact spacing), the nod as a triangle wave.
-      const double azimuth = kTwoPi * rev_per_s * static_cast<double>(k) / c_.pulse_rate_hz;
-      const double phase = std::fmod(s, nod_s) / nod_s;
-      const double elevation = -c_.nod_depth * (phase < 0.5 ? 2.0 * phase : 2.0 * (1.0 - phase));
-      out.push_back(make_pulse(k, t, wrap_angle(azimuth), elevation, 0));
+      Pulse p = table_.empty() ? compute(k) : table_[k % table_.size()];
+      p.index = k;
+      p.time = t;
+      out.push_back(p);
     }
   }
   robot::TimeNs slice_period() const override {
     return robot::from_seconds(60.0 / c_.rpm / c_.slices_per_revolution);
   }
-  robot::TimeNs scan_period() const override { return robot::from_seconds(c_.revolutions_per_nod * 60.0 / c_.rpm); }
+  robot::TimeNs scan_period() const override {
+    return robot::from_seconds(c_.revolutions_per_nod * 60.0 / c_.rpm);
+  }
 
  private:
+  Pulse compute(std::uint64_t k) const {
+    const double rev_per_s = c_.rpm / 60.0;
+    const double nod_s = c_.revolutions_per_nod / rev_per_s;
+    const double s = static_cast<double>(k) / c_.pulse_rate_hz;
+    // The azimuth from the pulse count (exact spacing), the nod as a triangle wave.
+    const double azimuth = kTwoPi * rev_per_s * s;
+    const double phase = std::fmod(s, nod_s) / nod_s;
+    const double elevation = -c_.nod_depth * (phase < 0.5 ? 2.0 * phase : 2.0 * (1.0 - phase));
+    return make_pulse(k, emission_time(k, c_.pulse_rate_hz), wrap_angle(azimuth), elevation, 0);
+  }
+
   SpiralConfig c_;
+  std::vector<Pulse> table_;
 };
 
 class RotatingFan : public ScanPattern {
@@ -78,49 +99,65 @@ class RotatingFan : public ScanPattern {
     if (std::abs(axis_[0]) > 0.9) f = {0.0, 1.0, 0.0};
     const double d = f[0] * axis_[0] + f[1] * axis_[1] + f[2] * axis_[2];
     for (int i = 0; i < 3; ++i) forward_[i] = f[i] - d * axis_[i];
-    const double m = std::sqrt(forward_[0] * forward_[0] + forward_[1] * forward_[1] + forward_[2] * forward_[2]);
+    const double m = std::sqrt(forward_[0] * forward_[0] + forward_[1] * forward_[1] +
+                               forward_[2] * forward_[2]);
     for (double& v : forward_) v /= m;
     side_ = cross(axis_, forward_);
+    const double line_s = 1.0 / c.lines_per_second;
     for (int b = 0; b < c.beams; ++b) {
       const double fan = -0.5 * c.field_of_view + b * c.field_of_view / (c.beams - 1);
       fan_cos_.push_back(std::cos(fan));
       fan_sin_.push_back(std::sin(fan));
+      // The mirror starts a line pointing backwards: beam b leaves (pi + fan) / 2 pi into it.
+      const robot::TimeNs offset = robot::from_seconds(line_s * (std::numbers::pi + fan) / kTwoPi);
+      beam_offset_.push_back(offset);
+      const double advance = kTwoPi * c.mount_rev_per_s * robot::to_seconds(offset);
+      advance_cos_.push_back(std::cos(advance));
+      advance_sin_.push_back(std::sin(advance));
     }
   }
 
   void pulses(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& out) const override {
     // The mirror turns once per line; the fan is the `field_of_view` of that turn centred
     // on the head's forward direction, so a line's beams take that fraction of the line.
-    const double line_s = 1.0 / c_.lines_per_second;
-    const double step = c_.field_of_view / (c_.beams - 1);
-    const auto line_start = [&](std::uint64_t line) { return emission_time(line, c_.lines_per_second); };
-    std::uint64_t line = t0 <= 0 ? 0 : static_cast<std::uint64_t>(robot::to_seconds(t0) * c_.lines_per_second);
+    std::uint64_t line =
+        t0 <= 0 ? 0 : static_cast<std::uint64_t>(robot::to_seconds(t0) * c_.lines_per_second);
     if (line > 0) --line;
     for (;; ++line) {
-      const robot::TimeNs start = line_start(line);
+      const robot::TimeNs start = emission_time(line, c_.lines_per_second);
       if (start >= t1) break;
+      // The mount angle at the line's start; each beam adds its own tabulated advance.
+      const double mount0 = kTwoPi * c_.mount_rev_per_s * robot::to_seconds(start);
+      const double c0 = std::cos(mount0), s0 = std::sin(mount0);
       for (int b = 0; b < c_.beams; ++b) {
-        const double fan = -0.5 * c_.field_of_view + b * step;
-        const double cos_fan = fan_cos_[b], sin_fan = fan_sin_[b];
-        // The mirror starts a line pointing backwards: beam b leaves (pi + fan) / 2 pi
-        // into the line.
-        const robot::TimeNs t = start + robot::from_seconds(line_s * (std::numbers::pi + fan) / kTwoPi);
+        const robot::TimeNs t = start + beam_offset_[b];
         if (t < t0) continue;
         if (t >= t1) break;
-        const double mount = kTwoPi * c_.mount_rev_per_s * robot::to_seconds(t);
+        const double cm = c0 * advance_cos_[b] - s0 * advance_sin_[b];
+        const double sm = s0 * advance_cos_[b] + c0 * advance_sin_[b];
         // Head forward u at the mount angle, fan in the plane of u and the mount axis.
-        double u[3], d[3];
-        for (int i = 0; i < 3; ++i) u[i] = std::cos(mount) * forward_[i] + std::sin(mount) * side_[i];
-        for (int i = 0; i < 3; ++i) d[i] = cos_fan * u[i] + sin_fan * axis_[i];
-        Pulse p{line * static_cast<std::uint64_t>(c_.beams) + b, t, static_cast<float>(std::atan2(d[1], d[0])),
-                static_cast<float>(std::asin(std::clamp(d[2], -1.0, 1.0))), static_cast<std::uint32_t>(b), {}};
+        double d[3];
+        for (int i = 0; i < 3; ++i)
+          d[i] = fan_cos_[b] * (cm * forward_[i] + sm * side_[i]) + fan_sin_[b] * axis_[i];
+        Pulse p{line * static_cast<std::uint64_t>(c_.beams) + b,
+                t,
+                0.f,
+                0.f,
+                static_cast<std::uint32_t>(b),
+                {}};
         for (int i = 0; i < 3; ++i) p.direction[i] = static_cast<float>(d[i]);
+        p.azimuth = static_cast<float>(std::atan2(d[1], d[0]));
+        p.elevation = static_cast<float>(std::asin(std::clamp(d[2], -1.0, 1.0)));
         out.push_back(p);
       }
     }
   }
-  robot::TimeNs slice_period() const override { return robot::from_seconds(1.0 / c_.lines_per_second); }
-  robot::TimeNs scan_period() const override { return robot::from_seconds(0.5 / c_.mount_rev_per_s); }
+  robot::TimeNs slice_period() const override {
+    return robot::from_seconds(1.0 / c_.lines_per_second);
+  }
+  robot::TimeNs scan_period() const override {
+    return robot::from_seconds(0.5 / c_.mount_rev_per_s);
+  }
 
  private:
   using Eigen3 = std::array<double, 3>;
@@ -129,12 +166,14 @@ class RotatingFan : public ScanPattern {
   }
   RotatingFanConfig c_;
   Eigen3 axis_{}, forward_{}, side_{};
-  std::vector<double> fan_cos_, fan_sin_;
+  std::vector<double> fan_cos_, fan_sin_, advance_cos_, advance_sin_;
+  std::vector<robot::TimeNs> beam_offset_;
 };
 
 class MultiBeam : public ScanPattern {
  public:
-  explicit MultiBeam(const MultiBeamConfig& c) : c_(c), firing_rate_(c.rev_per_s * kTwoPi / c.azimuth_step) {}
+  explicit MultiBeam(const MultiBeamConfig& c)
+      : c_(c), firing_rate_(c.rev_per_s * kTwoPi / c.azimuth_step) {}
   void pulses(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& out) const override {
     for (std::uint64_t f = first_at_or_after(t0, firing_rate_);; ++f) {
       const robot::TimeNs t = emission_time(f, firing_rate_);
@@ -142,14 +181,17 @@ class MultiBeam : public ScanPattern {
       const double azimuth = wrap_angle(static_cast<double>(f) * c_.azimuth_step);
       for (int ch = 0; ch < c_.channels; ++ch) {
         const double elevation =
-            c_.channels == 1 ? c_.min_elevation
-                             : c_.min_elevation + ch * (c_.max_elevation - c_.min_elevation) / (c_.channels - 1);
-        out.push_back(make_pulse(f * static_cast<std::uint64_t>(c_.channels) + ch, t, azimuth, elevation,
-                                 static_cast<std::uint32_t>(ch)));
+            c_.channels == 1
+                ? c_.min_elevation
+                : c_.min_elevation + ch * (c_.max_elevation - c_.min_elevation) / (c_.channels - 1);
+        out.push_back(make_pulse(f * static_cast<std::uint64_t>(c_.channels) + ch, t, azimuth,
+                                 elevation, static_cast<std::uint32_t>(ch)));
       }
     }
   }
-  robot::TimeNs slice_period() const override { return robot::from_seconds(1.0 / c_.rev_per_s / c_.slices_per_revolution); }
+  robot::TimeNs slice_period() const override {
+    return robot::from_seconds(1.0 / c_.rev_per_s / c_.slices_per_revolution);
+  }
   robot::TimeNs scan_period() const override { return robot::from_seconds(1.0 / c_.rev_per_s); }
 
  private:
@@ -175,7 +217,8 @@ class CsvPattern : public ScanPattern {
         const robot::TimeNs t = base + rows_[r].time;
         if (t < t0) continue;
         if (t >= t1) return;
-        out.push_back(make_pulse(cycle * n + r, t, rows_[r].azimuth, rows_[r].elevation, static_cast<std::uint32_t>(r)));
+        out.push_back(make_pulse(cycle * n + r, t, rows_[r].azimuth, rows_[r].elevation,
+                                 static_cast<std::uint32_t>(r)));
       }
     }
   }
@@ -190,15 +233,22 @@ class CsvPattern : public ScanPattern {
 
 }  // namespace
 
-std::unique_ptr<ScanPattern> make_spiral(const SpiralConfig& config) { return std::make_unique<Spiral>(config); }
+std::unique_ptr<ScanPattern> make_spiral(const SpiralConfig& config) {
+  return std::make_unique<Spiral>(config);
+}
 std::unique_ptr<ScanPattern> make_rotating_fan(const RotatingFanConfig& config) {
   return std::make_unique<RotatingFan>(config);
 }
-std::unique_ptr<ScanPattern> make_multi_beam(const MultiBeamConfig& config) { return std::make_unique<MultiBeam>(config); }
+std::unique_ptr<ScanPattern> make_multi_beam(const MultiBeamConfig& config) {
+  return std::make_unique<MultiBeam>(config);
+}
 
-std::unique_ptr<ScanPattern> make_csv_pattern(const std::filesystem::path& file, double period_s, int slices_per_period) {
+std::unique_ptr<ScanPattern> make_csv_pattern(const std::filesystem::path& file, double period_s,
+                                              int slices_per_period) {
   std::ifstream in(file);
-  if (!in) throw robot::InputError(robot::InputProblem{file.string(), 0, 0, "", "cannot read scan pattern"});
+  if (!in)
+    throw robot::InputError(
+        robot::InputProblem{file.string(), 0, 0, "", "cannot read scan pattern"});
   std::vector<CsvPattern::Row> rows;
   std::string line;
   int number = 0;
@@ -210,19 +260,25 @@ std::unique_ptr<ScanPattern> make_csv_pattern(const std::filesystem::path& file,
     double t, az, el;
     if (!(fields >> t >> az >> el)) {
       if (rows.empty() && number == 1) continue;  // a header line
-      throw robot::InputError(robot::InputProblem{file.string(), number, 0, "", "expected: time_s, azimuth_deg, elevation_deg"});
+      throw robot::InputError(robot::InputProblem{file.string(), number, 0, "",
+                                                  "expected: time_s, azimuth_deg, elevation_deg"});
     }
     const robot::TimeNs time = robot::from_seconds(t);
     if (!std::isfinite(t + az + el) || t < 0 || (!rows.empty() && time <= rows.back().time)) {
-      throw robot::InputError(robot::InputProblem{file.string(), number, 0, "", "times must be finite and increasing from 0"});
+      throw robot::InputError(robot::InputProblem{file.string(), number, 0, "",
+                                                  "times must be finite and increasing from 0"});
     }
-    rows.push_back({time, static_cast<float>(az * std::numbers::pi / 180.0), static_cast<float>(el * std::numbers::pi / 180.0)});
+    rows.push_back({time, static_cast<float>(az * std::numbers::pi / 180.0),
+                    static_cast<float>(el * std::numbers::pi / 180.0)});
   }
-  if (rows.size() < 2) throw robot::InputError(robot::InputProblem{file.string(), 0, 0, "", "a pattern needs at least 2 pulses"});
+  if (rows.size() < 2)
+    throw robot::InputError(
+        robot::InputProblem{file.string(), 0, 0, "", "a pattern needs at least 2 pulses"});
   robot::TimeNs period = robot::from_seconds(period_s);
   if (period_s <= 0.0) period = rows.back().time + (rows.back().time - rows[rows.size() - 2].time);
   if (period <= rows.back().time) {
-    throw robot::InputError(robot::InputProblem{file.string(), 0, 0, "", "period must be longer than the last pulse time"});
+    throw robot::InputError(robot::InputProblem{file.string(), 0, 0, "",
+                                                "period must be longer than the last pulse time"});
   }
   return std::make_unique<CsvPattern>(std::move(rows), period, std::max(1, slices_per_period));
 }

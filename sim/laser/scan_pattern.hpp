@@ -46,7 +46,7 @@ struct RotatingFanConfig {
   double lines_per_second = 40.0;
   int beams = 1081;
   double field_of_view = 4.71238898038469;  // [rad], 270 deg
-  double mount_rev_per_s = 0.5;  // a 3D scan closes every half rotation
+  double mount_rev_per_s = 0.5;             // a 3D scan closes every half rotation
   double mount_axis_x = 0.0, mount_axis_y = 0.0, mount_axis_z = 1.0;  // in the sensor frame
 };
 
@@ -65,7 +65,7 @@ std::unique_ptr<ScanPattern> make_rotating_fan(const RotatingFanConfig& config);
 std::unique_ptr<ScanPattern> make_multi_beam(const MultiBeamConfig& config);
 // Rows "time_s, azimuth_deg, elevation_deg" (a header line allowed), repeated every
 // `period_s` (0: the last time plus the last spacing). Throws InputError with file and line.
-std::unique_ptr<ScanPattern> make_csv_pattern(const std::filesystem::path& file, double period_s = 0.0,
-                                              int slices_per_period = 10);
+std::unique_ptr<ScanPattern> make_csv_pattern(const std::filesystem::path& file,
+                                              double period_s = 0.0, int slices_per_period = 10);
 
 }  // namespace crossbench::sim::laser

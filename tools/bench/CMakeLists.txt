@@ -6,3 +6,8 @@ pkg_check_modules(BULLET_BENCH REQUIRED IMPORTED_TARGET bullet)
 add_executable(physics_bench physics_bench.cpp)
 target_link_libraries(physics_bench PRIVATE crossbench_sim crossbench_warnings benchmark::benchmark PkgConfig::BULLET_BENCH)
 target_compile_definitions(physics_bench PRIVATE CROSSBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+find_package(embree 3 REQUIRED)
+add_executable(laser_bench laser_bench.cpp)
+target_link_libraries(laser_bench PRIVATE crossbench_sim crossbench_warnings benchmark::benchmark embree)
+target_compile_definitions(laser_bench PRIVATE CROSSBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -3,9 +3,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <fstream>
-#include <tuple>
 #include <numbers>
 #include <sstream>
+#include <tuple>
 
 #include "robot/input_error.hpp"
 #include "tools/scenario/overrides.hpp"
@@ -304,28 +304,36 @@ class ScenarioParser {
     m.finish();
   }
 
-  sim::laser::LaserConfig read_laser(MapReader m, std::size_t index, const std::string& default_mount) {
+  sim::laser::LaserConfig read_laser(MapReader m, std::size_t index,
+                                     const std::string& default_mount) {
     namespace laser = sim::laser;
-    const std::string preset =
-        m.choice("preset", "helpmate_spiral", {"helpmate_spiral", "rotating_utm30", "multi_beam16", "csv"});
+    const std::string preset = m.choice(
+        "preset", "helpmate_spiral", {"helpmate_spiral", "rotating_utm30", "multi_beam16", "csv"});
     laser::LaserConfig c;
     if (preset == "helpmate_spiral") {
       laser::SpiralConfig p;
       p.pulse_rate_hz = m.number("pulse_rate_hz", p.pulse_rate_hz, Range::between(100.0, 1e7));
       p.rpm = m.number("rpm", p.rpm, Range::between(200.0, 900.0));
       p.nod_depth = m.angle_deg("nod_depth_deg", 45.0, Range::between(0.0, 90.0));
-      p.revolutions_per_nod = m.integer("revolutions_per_nod", p.revolutions_per_nod, Range::between(1, 1000));
-      p.slices_per_revolution = m.integer("slices_per_revolution", p.slices_per_revolution, Range::between(1, 1000));
+      p.revolutions_per_nod =
+          m.integer("revolutions_per_nod", p.revolutions_per_nod, Range::between(1, 1000));
+      p.slices_per_revolution =
+          m.integer("slices_per_revolution", p.slices_per_revolution, Range::between(1, 1000));
       c = laser::helpmate_spiral(p);
     } else if (preset == "rotating_utm30") {
       laser::RotatingFanConfig p;
-      p.lines_per_second = m.number("lines_per_second", p.lines_per_second, Range::between(1.0, 1000.0));
+      p.lines_per_second =
+          m.number("lines_per_second", p.lines_per_second, Range::between(1.0, 1000.0));
       p.beams = m.integer("beams", p.beams, Range::between(2, 100000));
       p.field_of_view = m.angle_deg("field_of_view_deg", 270.0, Range::between(1.0, 359.0));
-      p.mount_rev_per_s = m.number("mount_rev_per_s", p.mount_rev_per_s, Range::between(0.01, 100.0));
+      p.mount_rev_per_s =
+          m.number("mount_rev_per_s", p.mount_rev_per_s, Range::between(0.01, 100.0));
       if (auto axis = m.vector("mount_axis", 3)) {
-        if (axis->norm() < 1e-9) m.error("mount_axis", "must not be zero");
-        else std::tie(p.mount_axis_x, p.mount_axis_y, p.mount_axis_z) = std::tuple((*axis)[0], (*axis)[1], (*axis)[2]);
+        if (axis->norm() < 1e-9)
+          m.error("mount_axis", "must not be zero");
+        else
+          std::tie(p.mount_axis_x, p.mount_axis_y, p.mount_axis_z) =
+              std::tuple((*axis)[0], (*axis)[1], (*axis)[2]);
       }
       c = laser::rotating_utm30(p);
     } else if (preset == "multi_beam16") {
@@ -342,7 +350,8 @@ class ScenarioParser {
       c = laser::helpmate_spiral();
       c.name = "csv";
       try {
-        if (file.empty()) throw robot::InputError(InputProblem{d_.file(), 0, 0, "", "a csv pattern needs a file"});
+        if (file.empty())
+          throw robot::InputError(InputProblem{d_.file(), 0, 0, "", "a csv pattern needs a file"});
         c.pattern = laser::make_csv_pattern(relative(file), period);
       } catch (const InputError& e) {
         m.error("file", e.what());
@@ -357,23 +366,27 @@ class ScenarioParser {
     mount.finish();
     // Upside down, as the report mounted the spiral scanner to look at the ground.
     const bool upside_down = m.boolean("upside_down", false);
-    c.T_mount_sensor = Eigen::Translation3d(x, y, z) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-                       Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-                       Eigen::AngleAxisd(roll + (upside_down ? M_PI : 0.0), Eigen::Vector3d::UnitX());
+    c.T_mount_sensor =
+        Eigen::Translation3d(x, y, z) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+        Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+        Eigen::AngleAxisd(roll + (upside_down ? M_PI : 0.0), Eigen::Vector3d::UnitX());
     c.min_range_m = m.number("min_range_m", c.min_range_m, Range::non_negative());
     c.max_range_m = m.number("max_range_m", c.max_range_m, Range::positive());
     if (c.max_range_m <= c.min_range_m) m.error("max_range_m", "must be greater than min_range_m");
-    c.reference_reflectivity = m.number("reference_reflectivity", c.reference_reflectivity, Range::between(0.01, 1.0));
+    c.reference_reflectivity =
+        m.number("reference_reflectivity", c.reference_reflectivity, Range::between(0.01, 1.0));
     c.resolution_m = m.number("resolution_m", c.resolution_m, Range::non_negative());
     c.sigma_near_m = m.number("sigma_m", c.sigma_near_m, Range::non_negative());
     c.sigma_far_m = m.number("sigma_far_m", c.sigma_far_m, Range::non_negative());
     c.sigma_break_m = m.number("sigma_break_m", c.sigma_break_m, Range::positive());
     c.mixed_pixel_jump_m = m.number("mixed_pixel_jump_m", c.mixed_pixel_jump_m, Range::positive());
-    c.mixed_pixel_probability = m.number("mixed_pixel_probability", c.mixed_pixel_probability, Range::between(0.0, 1.0));
+    c.mixed_pixel_probability =
+        m.number("mixed_pixel_probability", c.mixed_pixel_probability, Range::between(0.0, 1.0));
     c.noise = m.boolean("noise", c.noise);
     c.quantize = m.boolean("quantize", c.quantize);
     c.mixed_pixels = m.boolean("mixed_pixels", c.mixed_pixels);
-    mount_nodes_.push_back({"sensors[" + std::to_string(index) + "].mount_link", m.at("mount_link"), c.mount_link});
+    mount_nodes_.push_back(
+        {"sensors[" + std::to_string(index) + "].mount_link", m.at("mount_link"), c.mount_link});
     m.finish();
     return c;
   }
@@ -407,7 +420,8 @@ class ScenarioParser {
       return;
     }
     for (const auto& [key, node, link] : mount_nodes_) {
-      if (!s.robot.frames.count(link)) d_.error(node, key, "link '" + link + "' is not in " + s.urdf.string());
+      if (!s.robot.frames.count(link))
+        d_.error(node, key, "link '" + link + "' is not in " + s.urdf.string());
     }
     if (!s.robot.frames.count(s.laser_mount)) {
       d_.error(laser_node_, "robot.laser_mount",

@@ -1,0 +1,227 @@
+// Laser benchmark: pulses per second of the whole laser model (pattern, per-pulse poses,
+// tracing, noise, materials) against raw Embree tracing of the very same rays on the same
+// kind of two-level scene, in its fastest call pattern (rtcIntersect1M, COHERENT), in the
+// same run. Scene: 100 x 100 m of rough terrain at 0.1 m (2,000,000 triangles) and 300
+// objects; the sensor 1 m above the ground at the centre.
+#include <benchmark/benchmark.h>
+#include <embree3/rtcore.h>
+
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <string>
+
+#include "robot/robot_model.hpp"
+#include "sim/laser/embree_scene.hpp"
+#include "sim/laser/laser_model.hpp"
+#include "sim/random_stream.hpp"
+#include "sim/world.hpp"
+
+namespace {
+
+using namespace crossbench;
+
+struct Fixture {
+  Fixture()
+      : world(make_world()),
+        rover(robot::load_robot_model(std::string(CROSSBENCH_SOURCE_DIR) +
+                                      "/robot/models/field_rover.urdf")),
+        scene(world, rover) {
+    // The rover itself is left out (far below): the baseline traces the world alone.
+    scene.update(0, Eigen::Isometry3d(Eigen::Translation3d(0, 0, -1000)),
+                 std::vector<double>(rover.wheels.size(), 0.0));
+    T_world_sensor =
+        Eigen::Isometry3d(Eigen::Translation3d(0, 0, world.terrain().height(0, 0) + 1.0));
+    build_raw_scene();
+  }
+  ~Fixture() {
+    rtcReleaseScene(raw_top);
+    rtcReleaseScene(raw_static);
+    rtcReleaseDevice(device);
+  }
+
+  static sim::World make_world() {
+    sim::WorldConfig config;
+    config.terrain.size_x_m = 100.0;
+    config.terrain.size_y_m = 100.0;
+    config.terrain.resolution_m = 0.1;
+    config.terrain.generators.push_back(sim::FractalTerrain{0.15, 0.8, 0.4, 32.0});
+    config.terrain.generators.push_back(sim::RockTerrain{2000, 0.08, 0.3, 0.6});
+    config.materials[0].reflectivity = 0.6;
+    const sim::RandomStream random(1, "bench.objects");
+    for (int i = 0; i < 300; ++i) {
+      sim::ObjectConfig o;
+      o.kind = i % 2 ? sim::ObjectConfig::Kind::kBox : sim::ObjectConfig::Kind::kCylinder;
+      o.box_size = Eigen::Vector3d(0.5 + random.uniform(4 * i), 0.5 + random.uniform(4 * i + 1),
+                                   0.4 + random.uniform(4 * i + 2));
+      o.radius_m = 0.2 + 0.3 * random.uniform(4 * i + 3);
+      o.position = Eigen::Vector3d(random.uniform(8 * i + 5, -48.0, 48.0),
+                                   random.uniform(8 * i + 6, -48.0, 48.0), 0.0);
+      config.objects.push_back(o);
+    }
+    return sim::World::build(config, 1);
+  }
+
+  void build_raw_scene() {
+    device = rtcNewDevice("threads=1");
+    raw_static = rtcNewScene(device);
+    rtcSetSceneBuildQuality(raw_static, RTC_BUILD_QUALITY_LOW);
+    rtcSetSceneFlags(raw_static, RTC_SCENE_FLAG_ROBUST);
+    const auto& mesh = world.static_mesh();
+    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12, mesh.vertices.size()));
+    auto* t = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, mesh.triangles.size()));
+    for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
+      std::memcpy(v + 3 * i, mesh.vertices[i].data(), 12);
+    for (std::size_t i = 0; i < mesh.triangles.size(); ++i)
+      std::memcpy(t + 3 * i, mesh.triangles[i].data(), 12);
+    rtcCommitGeometry(g);
+    rtcAttachGeometry(raw_static, g);
+    rtcReleaseGeometry(g);
+    rtcCommitScene(raw_static);
+    raw_top = rtcNewScene(device);
+    rtcSetSceneFlags(raw_top, RTC_SCENE_FLAG_ROBUST);
+    RTCGeometry instance = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_INSTANCE);
+    rtcSetGeometryInstancedScene(instance, raw_static);
+    const float identity[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+    rtcSetGeometryTransform(instance, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, identity);
+    rtcCommitGeometry(instance);
+    rtcAttachGeometry(raw_top, instance);
+    rtcReleaseGeometry(instance);
+    rtcCommitScene(raw_top);
+  }
+
+  sim::World world;
+  robot::RobotModel rover;
+  sim::laser::EmbreeScene scene;
+  Eigen::Isometry3d T_world_sensor;
+  RTCDevice device = nullptr;
+  RTCScene raw_static = nullptr, raw_top = nullptr;
+};
+
+Fixture& fixture() {
+  static Fixture f;
+  return f;
+}
+
+sim::laser::LaserConfig preset(int which) {
+  return which == 0 ? sim::laser::helpmate_spiral() : sim::laser::rotating_utm30();
+}
+
+constexpr robot::TimeNs kStep =
+    6'250'000;  // the simulator's physics step: pulses come in these windows
+
+// The model as the simulator runs it: one call per physics step over one full 3D scan.
+void BM_LaserModel(benchmark::State& state) {
+  Fixture& f = fixture();
+  sim::laser::LaserModel laser(preset(static_cast<int>(state.range(0))), f.world.materials(),
+                               sim::Material{}, 1);
+  const robot::TimeNs scan = laser.config().pattern->scan_period();
+  std::vector<robot::LaserReturn> out;
+  std::size_t pulses = 0, hits = 0;
+  for (auto _ : state) {
+    out.clear();
+    for (robot::TimeNs t = 0; t < scan; t += kStep)
+      laser.scan(t, t + kStep, f.T_world_sensor, f.T_world_sensor, f.scene, 1, out);
+    pulses += out.size();
+  }
+  for (const auto& r : out) hits += r.range > 0.f;
+  state.counters["pulses_per_s"] =
+      benchmark::Counter(static_cast<double>(pulses), benchmark::Counter::kIsRate);
+  state.counters["return_fraction"] = static_cast<double>(hits) / static_cast<double>(out.size());
+  state.SetLabel(state.range(0) == 0 ? "helpmate_spiral" : "rotating_utm30");
+}
+
+// Raw Embree on the same rays: one stream per physics step, as the model traces them.
+void BM_RawEmbree(benchmark::State& state) {
+  Fixture& f = fixture();
+  sim::laser::LaserModel laser(preset(static_cast<int>(state.range(0))), f.world.materials(),
+                               sim::Material{}, 1);
+  const robot::TimeNs scan = laser.config().pattern->scan_period();
+  std::vector<std::vector<RTCRayHit>> batches;
+  std::vector<robot::LaserReturn> out;
+  for (robot::TimeNs t = 0; t < scan; t += kStep) {
+    laser.scan(t, t + kStep, f.T_world_sensor, f.T_world_sensor, f.scene, 1, out);
+    std::vector<RTCRayHit> batch(laser.last_rays().size());
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+      const auto& r = laser.last_rays()[i];
+      RTCRayHit& q = batch[i];
+      q.ray.org_x = r.origin.x(), q.ray.org_y = r.origin.y(), q.ray.org_z = r.origin.z();
+      q.ray.dir_x = r.direction.x(), q.ray.dir_y = r.direction.y(), q.ray.dir_z = r.direction.z();
+      q.ray.tnear = r.t_near, q.ray.tfar = r.t_far, q.ray.time = 0.f, q.ray.mask = 0xFFFFFFFFu;
+      q.ray.id = static_cast<unsigned>(i), q.ray.flags = 0;
+      q.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    }
+    batches.push_back(std::move(batch));
+  }
+  std::vector<std::vector<RTCRayHit>> work = batches;
+  std::size_t rays = 0, hits = 0;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  for (auto _ : state) {
+    state.PauseTiming();
+    work = batches;  // fresh tfar and hit ids every time
+    state.ResumeTiming();
+    for (auto& batch : work) {
+      rtcIntersect1M(f.raw_top, &context, batch.data(), static_cast<unsigned>(batch.size()),
+                     sizeof(RTCRayHit));
+      rays += batch.size();
+    }
+  }
+  for (const auto& b : work) {
+    for (const auto& q : b) hits += q.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+  }
+  state.counters["rays_per_s"] =
+      benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
+  state.counters["hit_fraction"] =
+      static_cast<double>(hits) /
+      static_cast<double>(rays / std::max<std::size_t>(1, state.iterations()));
+  state.SetLabel(state.range(0) == 0 ? "helpmate_spiral" : "rotating_utm30");
+}
+
+BENCHMARK(BM_RawEmbree)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_LaserModel)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const auto& r : runs) {
+      const std::string name = r.benchmark_name();
+      const auto it =
+          r.counters.find(name.find("Raw") != std::string::npos ? "rays_per_s" : "pulses_per_s");
+      if (it != r.counters.end()) rate_[name] = it->second.value;
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  void Finalize() override {
+    ConsoleReporter::Finalize();
+    std::printf("\nscene: %zu triangles, 300 objects, sensor 1 m above the ground; one thread\n",
+                fixture().world.static_mesh().triangles.size());
+    for (const char* arg : {"0", "1"}) {
+      const double model = rate_[std::string("BM_LaserModel/") + arg + "/min_time:1.000"];
+      const double raw = rate_[std::string("BM_RawEmbree/") + arg + "/min_time:1.000"];
+      if (model > 0 && raw > 0) {
+        std::printf(
+            "%s: model %.2f M pulses/s, raw Embree %.2f M rays/s: the model keeps %.0f %%\n",
+            std::string(arg) == "0" ? "helpmate_spiral" : "rotating_utm30", model / 1e6, raw / 1e6,
+            100.0 * model / raw);
+      }
+    }
+  }
+
+ private:
+  std::map<std::string, double> rate_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}
