@@ -114,6 +114,24 @@ TEST(Cli, InvalidInputIsAnErrorWithExitCodeTwoAndASummary) {
   EXPECT_EQ(run({"run", kWorld, "--threads", "zero"}), 2);
 }
 
+TEST(Cli, ScanWritesTheReturnsAndTheTrueHitsAsPly) {
+  const fs::path dir = run_dir("scan");
+  ASSERT_EQ(run({"scan", kWorld, "--out", dir.string()}), 0);
+  for (const char* name : {"utm30.ply", "utm30_truth.ply"}) {
+    const std::string ply = read(dir / name);
+    const auto count_at = ply.find("element vertex ");
+    ASSERT_NE(count_at, std::string::npos);
+    const std::size_t vertices = std::stoul(ply.substr(count_at + 15));
+    const std::size_t body = ply.size() - (ply.find("end_header\n") + 11);
+    EXPECT_EQ(body, vertices * (3 * 4 + 8 + 4 + 1)) << name;  // x y z, time, intensity, status
+    // One scan of the UTM is 43,240 pulses; the lower half of the fan sees the ground.
+    EXPECT_GT(vertices, 10000u) << name;
+    EXPECT_LT(vertices, 43240u) << name;
+  }
+  EXPECT_EQ(
+      run({"scan", source_dir() + "/worlds/flat.yaml", "--out", run_dir("scan_none").string()}), 2);
+}
+
 TEST(Cli, InterruptEndsTheRunCleanlyWithItsFilesWritten) {
   const fs::path dir = run_dir("interrupted");
   const pid_t pid = fork();

@@ -15,10 +15,12 @@ configure_file(build_info.hpp.in ${PROJECT_BINARY_DIR}/generated/tools/build_inf
 # Everything the CLI does, as a library so that tests drive the same code.
 add_library(crossbench_tools
   go_to_goal.cpp
+  point_cloud_file.cpp
   progress.cpp
   provenance.cpp
   run_command.cpp
   run_record.cpp
+  scan_command.cpp
   scenario/overrides.cpp
   scenario/scenario.cpp
   scenario/yaml_reader.cpp

@@ -8,17 +8,21 @@
 
 #include "tools/provenance.hpp"
 #include "tools/run_command.hpp"
+#include "tools/scan_command.hpp"
 
 namespace {
 
 constexpr const char* kUsage =
     "usage: crossbench run SCENARIO [--out DIR] [--seed N] [--threads N] [--set PATH=VALUE]... "
     "[--quiet]\n"
+    "       crossbench scan SCENARIO [--out DIR] [--set PATH=VALUE]...\n"
     "       crossbench version\n"
     "\n"
     "run      runs the closed-loop mission of SCENARIO (a YAML file, see worlds/README.md) and\n"
     "         writes summary.json, scenario.resolved.yaml, trajectory_gt.tum and odometry.tum\n"
     "         into DIR (default runs/<scenario>-<time>/). Exit 0 success, 1 failure, 2 error.\n"
+    "scan     one full 3D scan of each of the scenario's scanners from its start pose, written\n"
+    "         as DIR/<sensor>.ply (returns) and DIR/<sensor>_truth.ply (true hits).\n"
     "--set    overrides one scenario value: dots for keys, [i] for list items, e.g.\n"
     "         --set mission.time_limit_s=60 --set world.objects[2].pose.x=4\n";
 
@@ -51,6 +55,29 @@ int main(int argc, char** argv) {
     std::printf("crossbench %s (%s, %s, %s)\n", p.version.c_str(), p.commit.c_str(),
                 p.build_type.c_str(), p.compiler.c_str());
     return 0;
+  }
+  if (command == "scan") {
+    crossbench::tools::ScanOptions scan;
+    for (int i = 2; i < argc; ++i) {
+      const std::string arg = argv[i];
+      if ((arg == "--out" || arg == "--set") && i + 1 >= argc)
+        return usage_error(arg + " needs a value");
+      if (arg == "--out") {
+        scan.out = argv[++i];
+      } else if (arg == "--set") {
+        scan.overrides.push_back(argv[++i]);
+      } else if (arg == "--quiet") {
+        // scan prints no progress anyway
+      } else if (!arg.empty() && arg[0] == '-') {
+        return usage_error("unknown option '" + arg + "'");
+      } else if (scan.scenario.empty()) {
+        scan.scenario = arg;
+      } else {
+        return usage_error("more than one scenario given ('" + arg + "')");
+      }
+    }
+    if (scan.scenario.empty()) return usage_error("scan needs a scenario file");
+    return crossbench::tools::scan_command(scan);
   }
   if (command != "run") return usage_error("unknown command '" + command + "'");
   RunOptions options;
