@@ -67,22 +67,20 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
 
   // Each pulse leaves from the pose of its own moment: the motion during a sweep skews it
   // exactly as it skews a real one.
-  // Within one physics step the sensor turns by milliradians: a normalized linear blend of
-  // the two quaternions is slerp to 1e-7 there, at a fraction of the cost.
-  const Eigen::Quaternionf q0(T_world_sensor0.linear().cast<float>());
-  Eigen::Quaternionf q1(T_world_sensor1.linear().cast<float>());
-  if (q0.dot(q1) < 0.f) q1.coeffs() = -q1.coeffs();
+  // Within one physics step the sensor turns by milliradians: blending the directions that
+  // the two end poses give is the interpolated rotation to within theta^2 / 8 (1e-7 here),
+  // at two matrix-vector products a pulse and no normalization.
+  const Eigen::Matrix3f R0 = T_world_sensor0.linear().cast<float>();
+  const Eigen::Matrix3f R1 = T_world_sensor1.linear().cast<float>();
   const Eigen::Vector3f o0 = T_world_sensor0.translation().cast<float>();
   const Eigen::Vector3f o1 = T_world_sensor1.translation().cast<float>();
   const double span = static_cast<double>(t1 - t0);
   for (std::size_t i = 0; i < n; ++i) {
     const Pulse& p = pulses_[i];
     const float a = span > 0 ? static_cast<float>(static_cast<double>(p.time - t0) / span) : 0.f;
-    Eigen::Quaternionf q;
-    q.coeffs() = (1.f - a) * q0.coeffs() + a * q1.coeffs();
-    q.normalize();
+    const Eigen::Vector3f d(p.direction[0], p.direction[1], p.direction[2]);
     rays_[i].origin = (1.f - a) * o0 + a * o1;
-    rays_[i].direction = q * Eigen::Vector3f(p.direction[0], p.direction[1], p.direction[2]);
+    rays_[i].direction = (1.f - a) * (R0 * d) + a * (R1 * d);
     rays_[i].t_near = static_cast<float>(config_.min_range_m);
     rays_[i].t_far = static_cast<float>(config_.max_range_m);
   }
@@ -104,6 +102,7 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
   const std::size_t first = out.size();
   out.resize(first + n);
   const double ref = config_.reference_reflectivity;
+  const double max_range_sq = config_.max_range_m * config_.max_range_m;
   // Pulses come in order, so each Box-Muller draw serves two consecutive pulses.
   std::uint64_t cached_pair = ~std::uint64_t{0};
   double pair_noise[2] = {0.0, 0.0};
@@ -130,8 +129,7 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
     // detector needs what a reference target gives at the declared range. So a target of
     // reflectivity rho is seen to max_range sqrt(rho cos / ref): 12 m bright, 4 m at 0.1.
     const double echo = m.reflectivity * cos_incidence;
-    const double reach = config_.max_range_m * std::sqrt(echo / ref);
-    if (h.range > reach) continue;
+    if (static_cast<double>(h.range) * h.range * ref > max_range_sq * echo) continue;
     double range = h.range;
     if (config_.noise) {
       const double sigma =

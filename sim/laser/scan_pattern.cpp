@@ -17,7 +17,11 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 // Pulse k of a fixed-rate emitter leaves at round(k * 1e9 / rate) ns: exact integers, and
 // the same pulse has the same time however the time windows are cut.
 robot::TimeNs emission_time(std::uint64_t k, double rate_hz) {
-  return static_cast<robot::TimeNs>(std::llround(static_cast<double>(k) * 1e9 / rate_hz));
+  // A whole number of ns per pulse (25 kHz: 40,000) is integer arithmetic, and exact.
+  const double period = 1e9 / rate_hz;
+  if (period == std::floor(period))
+    return static_cast<robot::TimeNs>(k) * static_cast<robot::TimeNs>(period);
+  return static_cast<robot::TimeNs>(std::llround(static_cast<double>(k) * period));
 }
 
 // First k with emission_time(k) >= t.
