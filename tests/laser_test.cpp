@@ -32,8 +32,10 @@ LaserConfig exact(LaserConfig c) {
 }
 
 // A CSV pattern of pulses straight ahead (azimuth 0, elevation 0), one per millisecond.
+// Each test writes its own file: CTest runs the tests of this program in parallel.
 std::shared_ptr<const ScanPattern> straight_ahead(int pulses) {
-  const auto file = std::filesystem::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / "ahead.csv";
+  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const auto file = std::filesystem::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / ("ahead_" + test + ".csv");
   std::filesystem::create_directories(file.parent_path());
   std::ofstream out(file);
   out << "time_s,azimuth_deg,elevation_deg\n";
