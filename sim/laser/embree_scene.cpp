@@ -225,8 +225,10 @@ void EmbreeScene::trace(const std::vector<Ray>& rays, std::vector<Hit>& hits, st
       if (q.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
       const unsigned inst = q.hit.instID[0];
       const Impl::Instance& info = s.instances[inst];
-      // Embree gives the normal in the instanced scene's frame: turn it into the world's.
-      Eigen::Vector3f n = info.rotation * Eigen::Vector3f(q.hit.Ng_x, q.hit.Ng_y, q.hit.Ng_z);
+      // Embree gives the normal in the instanced scene's frame: turn it into the world's
+      // (the static scene is instanced with the identity).
+      Eigen::Vector3f n(q.hit.Ng_x, q.hit.Ng_y, q.hit.Ng_z);
+      if (inst != s.static_instance) n = info.rotation * n;
       n.normalize();
       const Eigen::Vector3f d = rays[first + i].direction;
       if (n.dot(d) > 0.f) n = -n;

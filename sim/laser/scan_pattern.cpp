@@ -59,10 +59,17 @@ class Spiral : public ScanPattern {
     }
   }
   void pulses(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& out) const override {
-    for (std::uint64_t k = first_at_or_after(t0, c_.pulse_rate_hz);; ++k) {
+    const std::uint64_t first = first_at_or_after(t0, c_.pulse_rate_hz);
+    std::size_t row = table_.empty() ? 0 : first % table_.size();  // one division per call
+    for (std::uint64_t k = first;; ++k) {
       const robot::TimeNs t = emission_time(k, c_.pulse_rate_hz);
       if (t >= t1) break;
-      Pulse p = table_.empty() ? compute(k) : table_[k % table_.size()];
+      if (table_.empty()) {
+        out.push_back(compute(k));
+        continue;
+      }
+      Pulse p = table_[row];
+      if (++row == table_.size()) row = 0;
       p.index = k;
       p.time = t;
       out.push_back(p);
