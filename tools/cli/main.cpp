@@ -15,7 +15,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: crossbench run SCENARIO [--out DIR] [--seed N] [--threads N] [--set PATH=VALUE]... "
     "[--quiet]\n"
-    "       crossbench scan SCENARIO [--out DIR] [--set PATH=VALUE]...\n"
+    "       crossbench scan SCENARIO [--out DIR] [--seed N] [--set PATH=VALUE]...\n"
     "       crossbench version\n"
     "\n"
     "run      runs the closed-loop mission of SCENARIO (a YAML file, see worlds/README.md) and\n"
@@ -56,30 +56,8 @@ int main(int argc, char** argv) {
                 p.build_type.c_str(), p.compiler.c_str());
     return 0;
   }
-  if (command == "scan") {
-    crossbench::tools::ScanOptions scan;
-    for (int i = 2; i < argc; ++i) {
-      const std::string arg = argv[i];
-      if ((arg == "--out" || arg == "--set") && i + 1 >= argc)
-        return usage_error(arg + " needs a value");
-      if (arg == "--out") {
-        scan.out = argv[++i];
-      } else if (arg == "--set") {
-        scan.overrides.push_back(argv[++i]);
-      } else if (arg == "--quiet") {
-        // scan prints no progress anyway
-      } else if (!arg.empty() && arg[0] == '-') {
-        return usage_error("unknown option '" + arg + "'");
-      } else if (scan.scenario.empty()) {
-        scan.scenario = arg;
-      } else {
-        return usage_error("more than one scenario given ('" + arg + "')");
-      }
-    }
-    if (scan.scenario.empty()) return usage_error("scan needs a scenario file");
-    return crossbench::tools::scan_command(scan);
-  }
-  if (command != "run") return usage_error("unknown command '" + command + "'");
+  if (command != "run" && command != "scan")
+    return usage_error("unknown command '" + command + "'");
   RunOptions options;
   for (int i = 2; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -116,6 +94,11 @@ int main(int argc, char** argv) {
       return usage_error("more than one scenario given ('" + arg + "')");
     }
   }
-  if (options.scenario.empty()) return usage_error("run needs a scenario file");
+  if (options.scenario.empty()) return usage_error(command + " needs a scenario file");
+  if (command == "scan") {
+    crossbench::tools::ScanOptions scan{options.scenario, options.out, options.overrides};
+    if (options.seed) scan.overrides.push_back("seed=" + std::to_string(*options.seed));
+    return crossbench::tools::scan_command(scan);
+  }
   return crossbench::tools::run_command(options);
 }
