@@ -46,6 +46,21 @@ TEST(Worlds, SlopeMissionClimbsToItsGoal) {
   EXPECT_GT(out.metrics.max_tilt_rad, 10.0 * M_PI / 180.0);  // it really climbed the 12 deg ramp
 }
 
+TEST(Worlds, LabScenarioCarriesTheSpiralAndItsGlitteringCabinet) {
+  const tools::Scenario s = tools::load_scenario(source_dir() + "/worlds/lab.yaml");
+  ASSERT_EQ(s.simulation.lasers.size(), 1u);
+  EXPECT_EQ(s.simulation.lasers[0].name, "spiral");
+  bool steel = false;
+  for (const auto& m : s.world.materials) {
+    if (m.name != "steel") continue;
+    steel = true;
+    EXPECT_TRUE(m.specular);
+    EXPECT_NEAR(m.specular_cone, 6.0 * M_PI / 180.0, 1e-12);
+  }
+  EXPECT_TRUE(steel);
+  EXPECT_EQ(run_world("lab").reason, sim::EndReason::kGoalReached);
+}
+
 TEST(Worlds, TrafficWalkerCrossesTheBlindRoversPath) {
   // The person (object 0) crosses x = 2 at 1.2 m/s, to and fro over 8 m: a rover at 0.6 m/s
   // from x = -8 arrives while the person is there, and nothing makes it wait.

@@ -60,6 +60,8 @@ class ScenarioParser {
       mat.reflectivity = m.number("reflectivity", mat.reflectivity, Range::between(0.0, 1.0));
       mat.critical_incidence =
           m.angle_deg("critical_incidence_deg", 80.0, Range::between(0.0, 90.0));
+      mat.specular = m.boolean("specular", mat.specular);
+      mat.specular_cone = m.angle_deg("specular_cone_deg", 5.7, Range::between(0.0, 90.0));
       m.finish();
       world.materials.push_back(mat);
     }

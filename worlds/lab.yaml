@@ -1,0 +1,27 @@
+# The seed report's indoor test field: carton boxes on a lab floor, seen by the spiral
+# scanner (Table 1) on the mast. A dark box and a glittering steel cabinet show the
+# report's failure modes: the dark one is seen only within about 4 m, the steel only head on.
+name: lab
+seed: 1
+world:
+  materials:
+    - {name: floor, friction: 0.8, rolling_resistance: 0.015, reflectivity: 0.5, critical_incidence_deg: 82}
+    - {name: carton, friction: 0.6, rolling_resistance: 0.1, reflectivity: 0.7, critical_incidence_deg: 75}
+    - {name: dark_carton, friction: 0.6, rolling_resistance: 0.1, reflectivity: 0.1, critical_incidence_deg: 75}
+    - {name: steel, friction: 0.4, rolling_resistance: 0.01, reflectivity: 0.9, specular: true, specular_cone_deg: 6}
+  terrain: {size_x_m: 20, size_y_m: 14, resolution_m: 0.1, material: floor, generators: [{type: flat}]}
+  objects:
+    - {name: carton1, shape: box, size_m: [0.6, 0.4, 0.4], material: carton, pose: {x: 0, y: 1.5, yaw_deg: 10}}
+    - {name: carton2, shape: box, size_m: [0.6, 0.4, 0.8], material: carton, pose: {x: 1.5, y: -1.8}}
+    - {name: dark_box, shape: box, size_m: [0.5, 0.5, 0.5], material: dark_carton, pose: {x: 3, y: 1.2, yaw_deg: 30}}
+    - {name: cabinet, shape: box, size_m: [0.6, 1.2, 1.8], material: steel, pose: {x: 5, y: -2.5}}
+    - {name: wall_north, shape: box, size_m: [20, 0.2, 2.5], material: carton, pose: {x: 0, y: 6.9}}
+    - {name: wall_south, shape: box, size_m: [20, 0.2, 2.5], material: carton, pose: {x: 0, y: -6.9}}
+sensors:
+  - {preset: helpmate_spiral, name: spiral, rpm: 750}
+robot:
+  urdf: ../robot/models/field_rover.urdf
+  start: {x: -6, y: 0}
+mission:
+  goal: {x: 7, y: 0}
+  time_limit_s: 60
