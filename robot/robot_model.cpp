@@ -3,6 +3,7 @@
 #include <console_bridge/console.h>
 
 #include <urdf_parser/urdf_parser.h>
+#include <algorithm>
 #include <cmath>
 
 #include "robot/input_error.hpp"
@@ -71,6 +72,13 @@ class Builder {
         throw problem(model_.bodies[i].name,
                       "rigid body has no mass: give it (or a link fixed to it) an <inertial>");
       }
+    }
+    const auto left = std::count_if(model_.wheels.begin(), model_.wheels.end(),
+                                    [](const Wheel& w) { return w.left; });
+    if (!model_.wheels.empty() && (left == 0 || left == static_cast<long>(model_.wheels.size()))) {
+      throw problem(
+          "",
+          "drive wheels on one side only: a skid-steer base needs wheels left (y > 0) and right");
     }
     if (model_.wheels.empty()) {
       throw problem("",

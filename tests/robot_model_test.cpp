@@ -163,6 +163,12 @@ TEST_F(BrokenUrdf, RobotWithoutWheelsIsAnError) {
   EXPECT_NE(error_of(file).find("no drive wheels"), std::string::npos);
 }
 
+TEST_F(BrokenUrdf, WheelsOnOneSideOnlyAreAnError) {
+  // kWheel sits at y = +0.2: a left wheel and nothing on the right.
+  const auto file = write("one_side.urdf", robot_with_base(R"(<box size="1 1 1"/>)"));
+  EXPECT_NE(error_of(file).find("one side only"), std::string::npos);
+}
+
 TEST_F(BrokenUrdf, UnknownPackageIsAnError) {
   ::setenv("ROS_PACKAGE_PATH", ros_ws().c_str(), 1);
   const auto file = write("bad_package.urdf",
