@@ -48,11 +48,13 @@ Pulse make_pulse(std::uint64_t index, robot::TimeNs t, double azimuth, double el
 class Spiral : public ScanPattern {
  public:
   explicit Spiral(const SpiralConfig& c) : c_(c) {
-    // When a nod cycle holds a whole number of pulses (25 kHz at 750 rpm: 20,000), the
-    // pattern repeats exactly and its directions are tabulated once: no trigonometry per
-    // pulse in the hot loop.
+    // When a nod cycle holds a whole number of pulses (25 kHz at 750 rpm: 20,000) of a
+    // whole number of ns each, the pattern repeats exactly and its directions are tabulated
+    // once: no trigonometry per pulse in the hot loop.
     const double per_nod = c.pulse_rate_hz * 60.0 / c.rpm * c.revolutions_per_nod;
-    if (std::abs(per_nod - std::round(per_nod)) < 1e-9 && per_nod <= 1e7) {
+    const double ns_per_pulse = 1e9 / c.pulse_rate_hz;
+    if (std::abs(per_nod - std::round(per_nod)) < 1e-9 && per_nod <= 1e7 &&
+        ns_per_pulse == std::floor(ns_per_pulse)) {
       table_.reserve(static_cast<std::size_t>(std::llround(per_nod)));
       for (std::uint64_t k = 0; k < static_cast<std::uint64_t>(std::llround(per_nod)); ++k)
         table_.push_back(compute(k));
@@ -60,19 +62,20 @@ class Spiral : public ScanPattern {
   }
   void pulses(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& out) const override {
     const std::uint64_t first = first_at_or_after(t0, c_.pulse_rate_hz);
-    std::size_t row = table_.empty() ? 0 : first % table_.size();  // one division per call
+    if (table_.empty()) {
+      for (std::uint64_t k = first; emission_time(k, c_.pulse_rate_hz) < t1; ++k) out.push_back(compute(k));
+      return;
+    }
+    // The tabulated case is the hot one: whole ns per pulse, one division per call.
+    const robot::TimeNs period = static_cast<robot::TimeNs>(1e9 / c_.pulse_rate_hz);
+    std::size_t row = first % table_.size();
     for (std::uint64_t k = first;; ++k) {
-      const robot::TimeNs t = emission_time(k, c_.pulse_rate_hz);
+      const robot::TimeNs t = static_cast<robot::TimeNs>(k) * period;
       if (t >= t1) break;
-      if (table_.empty()) {
-        out.push_back(compute(k));
-        continue;
-      }
-      Pulse p = table_[row];
+      out.push_back(table_[row]);
+      out.back().index = k;
+      out.back().time = t;
       if (++row == table_.size()) row = 0;
-      p.index = k;
-      p.time = t;
-      out.push_back(p);
     }
   }
   robot::TimeNs slice_period() const override {
