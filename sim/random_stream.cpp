@@ -52,12 +52,6 @@ void RandomStream::gaussian_pair(std::uint64_t pair, double out[2]) const {
   out[1] = r * std::sin(a);
 }
 
-double RandomStream::paired_gaussian(std::uint64_t index) const {
-  double z[2];
-  gaussian_pair(index / 2, z);
-  return z[index % 2];
-}
-
 RandomStream RandomStream::child(std::uint64_t key) const {
   return RandomStream(mix(key_ + mix(key)));
 }

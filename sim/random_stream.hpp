@@ -16,10 +16,8 @@ class RandomStream {
     return lo + (hi - lo) * uniform(index);
   }
   double gaussian(std::uint64_t index) const;  // standard normal
-  // Standard normal drawn in pairs: index 2m and 2m+1 share one Box-Muller draw (its cosine
-  // and sine halves), half the cost per number. A different stream from gaussian().
-  double paired_gaussian(std::uint64_t index) const;
-  // Both numbers of pair `pair` at once: paired_gaussian(2 pair) and (2 pair + 1).
+  // Two standard normals from one Box-Muller draw (its cosine and sine halves): half the
+  // cost per number where numbers are used in pairs. A different stream from gaussian().
   void gaussian_pair(std::uint64_t pair, double out[2]) const;
   // A sub-stream, e.g. one per object or per lattice point.
   RandomStream child(std::uint64_t key) const;

@@ -16,6 +16,7 @@
 #include "sim/laser/laser_model.hpp"
 #include "sim/random_stream.hpp"
 #include "sim/world.hpp"
+#include "tools/bench/bench_main.hpp"
 
 namespace {
 
@@ -219,9 +220,6 @@ class RatioReporter : public benchmark::ConsoleReporter {
 }  // namespace
 
 int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
   RatioReporter reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
-  return 0;
+  return crossbench::bench::run_benchmarks(argc, argv, reporter);
 }

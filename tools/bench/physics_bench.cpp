@@ -18,6 +18,7 @@
 #include "robot/robot_model.hpp"
 #include "sim/simulator.hpp"
 #include "sim/world.hpp"
+#include "tools/bench/bench_main.hpp"
 
 namespace {
 
@@ -173,9 +174,6 @@ class RatioReporter : public benchmark::ConsoleReporter {
 }  // namespace
 
 int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
   RatioReporter reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
-  return 0;
+  return crossbench::bench::run_benchmarks(argc, argv, reporter);
 }

@@ -25,7 +25,6 @@ class Diagnostics {
   void add_override(const std::string& key, const std::string& text) { overrides_[key] = text; }
   void add(robot::InputProblem problem) { problems_.push_back(std::move(problem)); }
   const std::vector<robot::InputProblem>& problems() const { return problems_; }
-  bool ok() const { return problems_.empty(); }
 
  private:
   std::string file_;
@@ -65,10 +64,8 @@ class MapReader {
   // Reports keys that no read asked for.
   void finish();
 
-  const std::string& path() const { return path_; }
   // The node of `key` when present, else this map's own node: where a problem with it points.
   YAML::Node at(const std::string& key) const { return has(key) ? YAML::Node(in_[key]) : in_; }
-  Diagnostics& diagnostics() { return diagnostics_; }
   std::string key_path(const std::string& key) const {
     return path_.empty() ? key : path_ + "." + key;
   }
