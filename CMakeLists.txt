@@ -21,5 +21,6 @@ enable_testing()
 
 add_subdirectory(robot)
 add_subdirectory(sim)
+add_subdirectory(mapping)
 add_subdirectory(tools)
 add_subdirectory(tests)

@@ -1,0 +1,62 @@
+#pragma once
+// The seed report's crossability maps, per heading. For heading k (k * 45 deg counter-
+// clockwise from the map's +x, so 0 is east and 2 north; k and k + 4 are opposite), a cell
+// is traversable when, over the robot's own baselines centred on the cell:
+//   - the slope along the heading, (h(+a) - h(-a)) / 2a with a half the wheelbase, is at
+//     most tan(climb) uphill and tan(descent) downhill;
+//   - the slope across it, over half the track either side, is at most tan(roll);
+//   - no rise between neighbouring cells along the heading within the wheelbase exceeds
+//     step_up, and no drop exceeds step_down;
+// non-traversable otherwise, and unknown if any cell used is unknown. Occluded cells count
+// with their estimated heights. So a ramp steeper than the roll limit is crossable up and
+// down but not across, and a step that may be descended but not climbed is crossable in one
+// direction only.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "mapping/elevation_map.hpp"
+#include "mapping/grid_window.hpp"
+
+namespace crossbench::mapping {
+
+struct CrossabilityLimits {
+  double climb_rad = 0.436;    // 25 deg
+  double descent_rad = 0.524;  // 30 deg
+  double roll_rad = 0.262;     // 15 deg
+  double step_up_m = 0.08;
+  double step_down_m = 0.2;
+  double baseline_along_m = 0.56;   // the wheelbase
+  double baseline_across_m = 0.74;  // the track
+};
+
+enum class Crossing : std::uint8_t { kUnknown = 0, kTraversable = 1, kBlocked = 2 };
+enum class CrossingSummary : std::uint8_t { kUnknown, kAllHeadings, kSomeHeadings, kNoHeading };
+constexpr int kHeadings = 8;
+
+class CrossabilityMap {
+ public:
+  CrossabilityMap(const GridWindow& window, const CrossabilityLimits& limits);
+  // Re-evaluates every cell whose baselines reach one of the `changed` cells of `heights`,
+  // after following the height grid's window if it scrolled.
+  void update(const HeightGrid& heights, std::span<const std::uint32_t> changed);
+  void update_all(const HeightGrid& heights);
+  Crossing at(CellIndex c, int heading) const {
+    if (!window_.contains(c)) return Crossing::kUnknown;
+    return static_cast<Crossing>((bits_[window_.index(c)] >> (2 * heading)) & 3);
+  }
+  CrossingSummary summary(CellIndex c) const;
+  const GridWindow& window() const { return window_; }
+  const CrossabilityLimits& limits() const { return limits_; }
+  // The crossability of one cell computed from scratch, for ground truth and tests.
+  static std::uint16_t evaluate(const HeightGrid& heights, CellIndex c,
+                                const CrossabilityLimits& limits);
+
+ private:
+  GridWindow window_;
+  CrossabilityLimits limits_;
+  std::vector<std::uint16_t> bits_;   // 2 bits per heading
+  std::vector<std::int64_t> blocks_;  // scratch: blocks to re-evaluate
+};
+
+}  // namespace crossbench::mapping

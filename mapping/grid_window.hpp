@@ -1,0 +1,79 @@
+#pragma once
+// A square window of cells onto the infinite grid of the map frame, stored as a circular
+// buffer (grid_map's idea): moving the window re-labels storage instead of copying it, and
+// only the rows and columns that scroll out are reset. A composite map is a window that
+// never moves. Cells are addressed by their global integer index (gx, gy); cell (gx, gy)
+// covers [gx * res, (gx + 1) * res) x [gy * res, (gy + 1) * res) in the map frame.
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+
+namespace crossbench::mapping {
+
+struct CellIndex {
+  std::int32_t x = 0;
+  std::int32_t y = 0;
+  bool operator==(const CellIndex&) const = default;
+};
+
+class GridWindow {
+ public:
+  GridWindow() = default;
+  // `cells` per side; the window starts centred on `centre` (map frame, metres).
+  GridWindow(double resolution, int cells, const Eigen::Vector2d& centre);
+
+  double resolution() const { return resolution_; }
+  int cells() const { return cells_; }
+  std::size_t cell_count() const { return static_cast<std::size_t>(cells_) * cells_; }
+  CellIndex origin() const { return origin_; }  // global index of the lower-left cell
+
+  CellIndex cell_of(double x, double y) const {
+    return {static_cast<std::int32_t>(std::floor(x * inverse_resolution_)),
+            static_cast<std::int32_t>(std::floor(y * inverse_resolution_))};
+  }
+  Eigen::Vector2d centre_of(CellIndex c) const {
+    return {(c.x + 0.5) * resolution_, (c.y + 0.5) * resolution_};
+  }
+  bool contains(CellIndex c) const {
+    return static_cast<std::uint32_t>(c.x - origin_.x) < static_cast<std::uint32_t>(cells_) &&
+           static_cast<std::uint32_t>(c.y - origin_.y) < static_cast<std::uint32_t>(cells_);
+  }
+  // Storage index of a contained cell.
+  std::size_t index(CellIndex c) const {
+    return static_cast<std::size_t>(wrap(c.y)) * cells_ + static_cast<std::size_t>(wrap(c.x));
+  }
+  // Global index of the cell stored at `storage` (the inverse of index()).
+  CellIndex cell_at_storage(std::size_t storage) const {
+    const int col = static_cast<int>(storage % cells_), row = static_cast<int>(storage / cells_);
+    int i = col - wrap(origin_.x), j = row - wrap(origin_.y);
+    if (i < 0) i += cells_;
+    if (j < 0) j += cells_;
+    return {origin_.x + i, origin_.y + j};
+  }
+  // Global index of the cell at window position (column i, row j), 0 <= i, j < cells.
+  CellIndex at(int i, int j) const { return {origin_.x + i, origin_.y + j}; }
+
+  // Moves the window so that `centre` is in its middle cell; calls `reset(storage_index)` for
+  // every cell that leaves (its storage is reused by a cell that enters). Returns whether the
+  // window moved.
+  bool move_to(const Eigen::Vector2d& centre, const std::function<void(std::size_t)>& reset) {
+    return move_origin(origin_for(centre), reset);
+  }
+  // The same with the lower-left cell given, to keep two windows in step.
+  bool move_origin(CellIndex target, const std::function<void(std::size_t)>& reset);
+
+ private:
+  int wrap(std::int32_t v) const {
+    const int m = static_cast<int>(v % cells_);
+    return m < 0 ? m + cells_ : m;
+  }
+  CellIndex origin_for(const Eigen::Vector2d& centre) const;
+
+  double resolution_ = 0.05;
+  double inverse_resolution_ = 20.0;
+  int cells_ = 0;
+  CellIndex origin_;
+};
+
+}  // namespace crossbench::mapping

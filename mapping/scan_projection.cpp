@@ -1,0 +1,84 @@
+#include "mapping/scan_projection.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace crossbench::mapping {
+
+namespace {
+// Returns of one chunk share one pose: at 40 lines/s a chunk of 32 UTM returns lasts 0.7 ms,
+// 0.7 mm of travel at 1 m/s, far below the range noise; one pose per return would cost more
+// than the maps themselves.
+constexpr std::size_t kChunk = 32;
+}  // namespace
+
+ScanProjection::ScanProjection(std::vector<SensorMount> mounts, SelfFilter self_filter,
+                               double ground_z_base, double max_range_m)
+    : mounts_(std::move(mounts)),
+      self_filter_(std::move(self_filter)),
+      ground_z_base_(ground_z_base),
+      max_range_m_(max_range_m) {}
+
+void ScanProjection::project(const robot::LaserScan& scan, const PoseBuffer& poses,
+                             std::vector<Beam>& out) {
+  const auto mount = std::find_if(mounts_.begin(), mounts_.end(),
+                                  [&](const SensorMount& m) { return m.name == scan.frame; });
+  if (mount == mounts_.end()) {
+    ++stats_.unknown_sensor;
+    return;
+  }
+  if (poses.empty()) {
+    ++stats_.no_pose;
+    return;
+  }
+  const Eigen::Isometry3d& T_base_sensor = mount->T_base_sensor;
+  const float origin_height = static_cast<float>(T_base_sensor.translation().z() - ground_z_base_);
+  const double range_var = mount->range_sigma_m * mount->range_sigma_m;
+  const double angle_var = mount->angle_sigma_rad * mount->angle_sigma_rad;
+  // Three range sigmas more than the filter's margin, or the noisy returns from the robot's
+  // own body that land just outside it would be mapped as an obstacle around the robot.
+  const double self_margin = self_filter_.margin() + 3.0 * mount->range_sigma_m;
+  const auto& returns = scan.returns;
+  for (std::size_t first = 0; first < returns.size(); first += kChunk) {
+    const std::size_t last = std::min(first + kChunk, returns.size());
+    const robot::TimeNs mid =
+        returns[first].stamp + (returns[last - 1].stamp - returns[first].stamp) / 2;
+    const Eigen::Isometry3d T_map_sensor = *poses.T_map_base(mid) * T_base_sensor;
+    const Eigen::Vector3f origin = T_map_sensor.translation().cast<float>();
+    for (std::size_t i = first; i < last; ++i) {
+      const robot::LaserReturn& r = returns[i];
+      if (!(r.range > 0.f)) {
+        ++stats_.no_returns;
+        continue;
+      }
+      if (r.range > max_range_m_) {
+        ++stats_.out_of_range;
+        continue;
+      }
+      const double ce = std::cos(r.elevation);
+      const Eigen::Vector3d u_sensor(ce * std::cos(r.azimuth), ce * std::sin(r.azimuth),
+                                     std::sin(r.elevation));
+      const Eigen::Vector3d p_sensor = u_sensor * double(r.range);
+      const Eigen::Vector3d p_base = T_base_sensor * p_sensor;
+      if (self_filter_.is_robot(p_base, self_margin)) {
+        ++stats_.self_hits;
+        continue;
+      }
+      const Eigen::Vector3d p_map = T_map_sensor * p_sensor;
+      // Vertical spread of the return: the range error along the beam's vertical component
+      // and the direction error across it.
+      const double uz = (p_map - T_map_sensor.translation()).z() / r.range;
+      const double var = range_var * uz * uz + angle_var * r.range * r.range * (1.0 - uz * uz);
+      Beam b;
+      b.origin = origin;
+      b.end = p_map.cast<float>();
+      b.origin_height = origin_height;
+      b.end_height = static_cast<float>(p_base.z() - ground_z_base_);
+      b.height_sigma = static_cast<float>(std::sqrt(var));
+      out.push_back(b);
+      ++stats_.returns;
+    }
+  }
+}
+
+}  // namespace crossbench::mapping
