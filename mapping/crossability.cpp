@@ -27,8 +27,10 @@ int reach_cells(double resolution, const CrossabilityLimits& limits) {
   int reach = 0;
   for (int a = 0; a < 4; ++a) {
     const AxisSamples s = samples_for(a, resolution, limits);
-    reach = std::max({reach, s.along * std::abs(kAxis[a][0]) + s.along * std::abs(kAxis[a][1]),
-                      s.across * std::abs(kAxis[a][0]) + s.across * std::abs(kAxis[a][1])});
+    // The profiles reach one cell beyond each baseline.
+    const int along = s.along + 1, across = s.across + 1;
+    reach = std::max({reach, along * (std::abs(kAxis[a][0]) + std::abs(kAxis[a][1])),
+                      across * (std::abs(kAxis[a][0]) + std::abs(kAxis[a][1]))});
   }
   return reach;
 }
@@ -47,35 +49,56 @@ CrossabilityMap::CrossabilityMap(const GridWindow& window, const CrossabilityLim
 std::uint16_t CrossabilityMap::evaluate(const HeightGrid& heights, CellIndex c,
                                         const CrossabilityLimits& limits) {
   const GridWindow& w = heights.window;
-  const auto height = [&](int x, int y, bool& known) {
-    const CellIndex q{x, y};
-    if (!w.contains(q) || heights.state[w.index(q)] == HeightState::kUnknown) {
-      known = false;
-      return 0.0;
+  // Heights at c + k (dx, dy), k = -n..n, into out[0..2n]; false if one is unknown.
+  const auto profile = [&](int dx, int dy, int n, double* out) {
+    for (int k = -n; k <= n; ++k) {
+      const CellIndex q{c.x + k * dx, c.y + k * dy};
+      if (!w.contains(q)) return false;
+      const std::size_t i = w.index(q);
+      if (heights.state[i] == HeightState::kUnknown) return false;
+      out[k + n] = heights.height[i];
     }
-    return double(heights.height[w.index(q)]);
+    return true;
+  };
+  // The attitude the robot would take over a profile of 2n + 1 samples `step` apart, sampled
+  // one cell beyond its baseline of 2(n - 1) steps: the difference of the mean heights under
+  // its two ends (three cells each, about a tyre's contact), over the baseline. A lone
+  // outlier then moves it a third as much as a single-cell difference would.
+  const auto slope = [](const double* h, int n, double step) {
+    const double high = (h[2 * n] + h[2 * n - 1] + h[2 * n - 2]) / 3.0;
+    const double low = (h[0] + h[1] + h[2]) / 3.0;
+    return (high - low) / (2 * (n - 1) * step);
   };
   const double tan_climb = std::tan(limits.climb_rad), tan_descent = std::tan(limits.descent_rad);
   const double tan_roll = std::tan(limits.roll_rad);
+  constexpr int kMaxSamples = 131;
+  double along_h[kMaxSamples], across_h[kMaxSamples], median[kMaxSamples];
   std::uint16_t bits = 0;
   for (int a = 0; a < 4; ++a) {
     const AxisSamples s = samples_for(a, w.resolution(), limits);
+    const int na = std::min(s.along, kMaxSamples / 2 - 1),
+              nc = std::min(s.across, kMaxSamples / 2 - 1);
     const int dx = kAxis[a][0], dy = kAxis[a][1];
-    bool known = true;
-    double rise = 0.0, drop = 0.0;  // along +axis
-    double previous = height(c.x - s.along * dx, c.y - s.along * dy, known);
-    const double first = previous;
-    for (int k = -s.along + 1; k <= s.along && known; ++k) {
-      const double h = height(c.x + k * dx, c.y + k * dy, known);
-      rise = std::max(rise, h - previous);
-      drop = std::max(drop, previous - h);
-      previous = h;
+    if (!profile(dx, dy, na + 1, along_h) || !profile(-dy, dx, nc + 1, across_h))
+      continue;  // unknown
+    const double along = slope(along_h, na + 1, s.step);
+    const double across = slope(across_h, nc + 1, s.step);
+    // Steps are judged on the profile's 3-median, which has no value at the two ends: a
+    // one-cell spike (range noise at an edge, a lone outlier) is not a step, while an edge,
+    // which is monotone, survives it.
+    const int count = 2 * na + 3;
+    for (int k = 1; k + 1 < count; ++k) {
+      const double p = along_h[k - 1], q = along_h[k], r = along_h[k + 1];
+      median[k] = std::max(std::min(p, q), std::min(std::max(p, q), r));
     }
-    const double left = height(c.x - s.across * dy, c.y + s.across * dx, known);
-    const double right = height(c.x + s.across * dy, c.y - s.across * dx, known);
-    if (!known) continue;  // both headings of the axis stay unknown
-    const double along = (previous - first) / (2 * s.along * s.step);
-    const double across = (left - right) / (2 * s.across * s.step);
+    const int window = std::max(1, static_cast<int>(std::lround(limits.step_window_m / s.step)));
+    double rise = 0.0, drop = 0.0;  // along +axis
+    for (int k = 1; k + 2 < count; ++k) {
+      for (int m = k + 1; m + 1 < count && m <= k + window; ++m) {
+        rise = std::max(rise, median[m] - median[k]);
+        drop = std::max(drop, median[k] - median[m]);
+      }
+    }
     const bool rolls = std::abs(across) > tan_roll;
     const bool forward_ok = !rolls && along <= tan_climb && -along <= tan_descent &&
                             rise <= limits.step_up_m && drop <= limits.step_down_m;

@@ -2,11 +2,15 @@
 // The seed report's crossability maps, per heading. For heading k (k * 45 deg counter-
 // clockwise from the map's +x, so 0 is east and 2 north; k and k + 4 are opposite), a cell
 // is traversable when, over the robot's own baselines centred on the cell:
-//   - the slope along the heading, (h(+a) - h(-a)) / 2a with a half the wheelbase, is at
-//     most tan(climb) uphill and tan(descent) downhill;
-//   - the slope across it, over half the track either side, is at most tan(roll);
-//   - no rise between neighbouring cells along the heading within the wheelbase exceeds
-//     step_up, and no drop exceeds step_down;
+//   - the slope along the heading, the difference of the mean heights (three cells each)
+//     under the two axles of a robot centred on the cell, over the wheelbase, is at most
+//     tan(climb) uphill and tan(descent) downhill;
+//   - the slope across it, the same under the two tracks over the track width, is at most
+//     tan(roll);
+//   - no rise over step_window along the heading, within the wheelbase, exceeds step_up,
+//     and no drop exceeds step_down (a window of a few cells, not neighbours: range noise
+//     spreads a sharp edge over two cells, and a 15 cm step must not pass as two of 7.5),
+//     on the profile's 3-median (a one-cell spike is noise, not a step);
 // non-traversable otherwise, and unknown if any cell used is unknown. Occluded cells count
 // with their estimated heights. So a ramp steeper than the roll limit is crossable up and
 // down but not across, and a step that may be descended but not climbed is crossable in one
@@ -26,6 +30,7 @@ struct CrossabilityLimits {
   double roll_rad = 0.262;     // 15 deg
   double step_up_m = 0.08;
   double step_down_m = 0.2;
+  double step_window_m = 0.1;       // a 20 deg ramp rises 3.6 cm over it
   double baseline_along_m = 0.56;   // the wheelbase
   double baseline_across_m = 0.74;  // the track
 };

@@ -11,6 +11,7 @@ namespace {
 constexpr float kNoBound = std::numeric_limits<float>::infinity();
 constexpr std::uint8_t kShadowed = 1;
 constexpr std::uint8_t kDirty = 2;
+constexpr std::uint8_t kRestarted = 4;  // the cell's estimate started afresh since projection
 
 int cells_for(double size_m, double resolution_m) {
   return static_cast<int>(std::ceil(size_m / resolution_m - 1e-9));
@@ -18,28 +19,44 @@ int cells_for(double size_m, double resolution_m) {
 
 enum class Update { kRejected, kFused, kReplaced };
 
-// The gated Kalman update shared by local and composite maps.
-Update gated_update(float& height, float& variance, HeightState& state, float z, float var,
-                    float gate_sigma) {
+// The gated Kalman update shared by local and composite maps. A return above the gate is
+// kept as a candidate; `confirm` consistent candidates in a row, with no return of the old
+// surface between them, replace the cell (something taller stands there now). With a 3 sigma
+// gate one return in 740 is above it: replacing on each, or on any two in a cell's lifetime,
+// left a few percent of well-observed cells 3 sigma high.
+Update gated_update(float& height, float& variance, HeightState& state, float& candidate,
+                    std::uint8_t& candidates, float z, float var, float gate_sigma, int confirm) {
   if (state != HeightState::kKnown) {
     height = z;
     variance = var;
     state = HeightState::kKnown;
+    candidates = 0;
     return Update::kReplaced;
   }
+  const float gate2 = gate_sigma * gate_sigma;
   const float d = z - height;
-  if (d * d <= gate_sigma * gate_sigma * (variance + var)) {
+  if (d * d <= gate2 * (variance + var)) {
     const float k = variance / (variance + var);
     height += k * d;
     variance *= 1.f - k;
+    candidates = 0;  // the surface is still there: the taller returns were outliers
     return Update::kFused;
   }
-  if (d > 0.f) {  // something taller stands here now
-    height = z;
-    variance = var;
-    return Update::kReplaced;
+  if (d < 0.f)
+    return Update::kRejected;  // lower than the surface seen: a side, or ground beside it
+  const float dc = z - candidate;
+  if (candidates > 0 && dc * dc <= gate2 * 2.f * var) {
+    candidate += dc / static_cast<float>(candidates + 1);
+    ++candidates;
+  } else {
+    candidate = z;
+    candidates = 1;
   }
-  return Update::kRejected;  // lower than the surface already seen: a side, or ground beside it
+  if (candidates < confirm) return Update::kRejected;
+  height = candidate;
+  variance = var / static_cast<float>(candidates);
+  candidates = 0;
+  return Update::kReplaced;
 }
 }  // namespace
 
@@ -61,6 +78,8 @@ LocalElevationMap::LocalElevationMap(const ElevationConfig& config, const Eigen:
       flags_(grid_.window.cell_count(), 0),
       new_info_(grid_.window.cell_count(), 0.f),
       new_weighted_(grid_.window.cell_count(), 0.f),
+      candidate_(grid_.window.cell_count(), 0.f),
+      candidates_(grid_.window.cell_count(), 0),
       changes_(grid_.window.cell_count()) {}
 
 void LocalElevationMap::move_to(const Eigen::Vector2d& centre) {
@@ -72,6 +91,7 @@ void LocalElevationMap::move_to(const Eigen::Vector2d& centre) {
     flags_[i] = 0;
     new_info_[i] = 0.f;
     new_weighted_[i] = 0.f;
+    candidates_[i] = 0;
     changes_.reset(i);
   });
 }
@@ -85,16 +105,19 @@ void LocalElevationMap::touch(std::size_t i) {
 
 void LocalElevationMap::fuse(std::size_t i, float z, float var) {
   const HeightState before = grid_.state[i];
-  const Update update = gated_update(grid_.height[i], grid_.variance[i], grid_.state[i], z, var,
-                                     static_cast<float>(config_.gate_sigma));
+  const Update update = gated_update(
+      grid_.height[i], grid_.variance[i], grid_.state[i], candidate_[i], candidates_[i], z, var,
+      static_cast<float>(config_.gate_sigma), config_.confirm_taller);
   if (update == Update::kRejected) return;
   if (update == Update::kReplaced) {
-    // What was fused before (if anything) no longer describes the cell.
-    new_info_[i] = 0.f;
-    new_weighted_[i] = 0.f;
+    // What was fused before (if anything) no longer describes the cell: the new surface is.
+    new_info_[i] = 1.f / grid_.variance[i];
+    new_weighted_[i] = grid_.height[i] / grid_.variance[i];
+    flags_[i] |= kRestarted;
+  } else {
+    new_info_[i] += 1.f / var;
+    new_weighted_[i] += z / var;
   }
-  new_info_[i] += 1.f / var;
-  new_weighted_[i] += z / var;
   touch(i);
   changes_.note(i, grid_.height[i], before != HeightState::kKnown,
                 static_cast<float>(config_.change_threshold_m));
@@ -103,11 +126,15 @@ void LocalElevationMap::fuse(std::size_t i, float z, float var) {
 void LocalElevationMap::insert(std::span<const Beam> beams) {
   const GridWindow& window = grid_.window;
   const float min_var = static_cast<float>(config_.min_height_sigma_m * config_.min_height_sigma_m);
+  // A cell on a slope spans heights: its own spread adds to each return's.
+  const float cell_var =
+      static_cast<float>(std::pow(config_.resolution_m * config_.cell_slope, 2) / 12.0);
   const bool bound_beams = config_.fill == OcclusionFill::kMinimum;
   for (const Beam& b : beams) {
     const CellIndex end_cell = window.cell_of(b.end.x(), b.end.y());
     if (window.contains(end_cell)) {
-      fuse(window.index(end_cell), b.end.z(), std::max(b.height_sigma * b.height_sigma, min_var));
+      fuse(window.index(end_cell), b.end.z(),
+           std::max(b.height_sigma * b.height_sigma + cell_var, min_var));
     }
     const double x0 = b.origin.x(), y0 = b.origin.y(), x1 = b.end.x(), y1 = b.end.y();
     const double z0 = b.origin.z(), z1 = b.end.z();
@@ -208,6 +235,8 @@ CompositeElevationMap::CompositeElevationMap(const ElevationConfig& config,
     : config_(config),
       grid_(GridWindow(config.resolution_m, cells_for(config.composite_size_m, config.resolution_m),
                        centre)),
+      info_(grid_.window.cell_count(), 0.f),
+      weighted_(grid_.window.cell_count(), 0.f),
       changes_(grid_.window.cell_count()) {}
 
 void CompositeElevationMap::project(LocalElevationMap& local) {
@@ -223,10 +252,31 @@ void CompositeElevationMap::project(LocalElevationMap& local) {
     const HeightState before = grid_.state[j];
     const HeightState local_state = local.grid_.state[i];
     if (local_state == HeightState::kKnown && local.new_info_[i] > 0.f) {
-      const float var = 1.f / local.new_info_[i];
-      const float z = local.new_weighted_[i] * var;
-      gated_update(grid_.height[j], grid_.variance[j], grid_.state[j], z, var,
-                   static_cast<float>(config_.gate_sigma));
+      const float info = local.new_info_[i], weighted = local.new_weighted_[i];
+      const bool restarted = local.flags_[i] & kRestarted;
+      if (before != HeightState::kKnown) {
+        info_[j] = info;
+        weighted_[j] = weighted;
+      } else if (!restarted) {
+        // Returns that the local map fused onto the surface it already had: it gated them.
+        info_[j] += info;
+        weighted_[j] += weighted;
+      } else {
+        // A new surface in the local cell (or the cell seen afresh after it scrolled out):
+        // the same gate as for returns, with the local estimate as one measurement.
+        const float d = weighted / info - weighted_[j] / info_[j];
+        const float gate = static_cast<float>(config_.gate_sigma);
+        if (d * d <= gate * gate * (1.f / info + 1.f / info_[j])) {
+          info_[j] += info;
+          weighted_[j] += weighted;
+        } else if (d > 0.f) {
+          info_[j] = info;
+          weighted_[j] = weighted;
+        }
+      }
+      grid_.state[j] = HeightState::kKnown;
+      grid_.height[j] = weighted_[j] / info_[j];
+      grid_.variance[j] = 1.f / info_[j];
     } else if (local_state == HeightState::kOccluded) {
       const float h = local.grid_.height[i];
       if (before == HeightState::kUnknown) {
@@ -239,6 +289,7 @@ void CompositeElevationMap::project(LocalElevationMap& local) {
     }
     local.new_info_[i] = 0.f;
     local.new_weighted_[i] = 0.f;
+    local.flags_[i] &= static_cast<std::uint8_t>(~kRestarted);
     changes_.note(j, grid_.height[j], grid_.state[j] != before, threshold);
   }
   local.dirty_.clear();

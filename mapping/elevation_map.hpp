@@ -5,7 +5,8 @@
 // Known heights carry a variance and are fused by a Kalman update, gated against outliers
 // as in elevation mapping for rough terrain: a return within gate_sigma of the cell's
 // estimate is fused; a higher one replaces it (something stands there: the top of an
-// obstacle wins over its sides and over the ground beside it); a lower one is ignored.
+// obstacle wins over its sides and over the ground beside it) once `confirm_taller` such
+// returns in a row agree; a lower one is ignored.
 //
 // Occluded cells get their height by one of the report's two methods:
 //  - kLinear ("linear progressing"): along the line from the sensor through the cell,
@@ -16,8 +17,11 @@
 // The composite map aggregates local maps by this rule base (local state -> composite state):
 //   local unknown                       -> composite unchanged
 //   local known,    composite not known -> known, the local cell's new returns
-//   local known,    composite known     -> the same gated Kalman update, with the local
-//                                          cell's new returns as one measurement
+//   local known,    composite known     -> the local cell's new returns added (the local
+//                                          map gated them); if the local cell started
+//                                          afresh (a taller surface, or seen again after
+//                                          scrolling out), its estimate goes through the
+//                                          same gate as a return
 //   local occluded, composite unknown   -> occluded, the local estimate
 //   local occluded, composite occluded  -> occluded, the lower estimate (both are upper
 //                                          bounds) for kMinimum, the newer for kLinear
@@ -42,7 +46,9 @@ struct ElevationConfig {
   double local_size_m = 24.0;
   double composite_size_m = 100.0;
   double gate_sigma = 3.0;
+  int confirm_taller = 2;             // consistent returns above the gate that replace a cell
   double min_height_sigma_m = 0.005;  // floor under a return's height spread
+  double cell_slope = 0.58;           // slope (tan) assumed within a cell, for its height spread
   // Returns this high above the robot's ground plane cast shadows (as the occupancy band).
   double shadow_min_height_m = 0.15;
   double shadow_max_range_m = 30.0;
@@ -109,10 +115,12 @@ class LocalElevationMap {
 
   ElevationConfig config_;
   HeightGrid grid_;
-  std::vector<float> bound_;          // lowest beam height over the cell
-  std::vector<std::uint8_t> flags_;   // shadowed, dirty
-  std::vector<float> new_info_;       // sum of 1/var of returns fused since projection
-  std::vector<float> new_weighted_;   // sum of z/var of the same
+  std::vector<float> bound_;         // lowest beam height over the cell
+  std::vector<std::uint8_t> flags_;  // shadowed, dirty
+  std::vector<float> new_info_;      // sum of 1/var of returns fused since projection
+  std::vector<float> new_weighted_;  // sum of z/var of the same
+  std::vector<float> candidate_;     // a taller surface waiting for confirmation
+  std::vector<std::uint8_t> candidates_;
   std::vector<std::uint32_t> dirty_;  // touched since the last projection
   ChangeLog changes_;
 };
@@ -127,6 +135,8 @@ class CompositeElevationMap {
  private:
   ElevationConfig config_;
   HeightGrid grid_;
+  std::vector<float> info_;      // sum of 1/var of the returns behind each known height
+  std::vector<float> weighted_;  // sum of z/var of the same
   ChangeLog changes_;
 };
 

@@ -24,6 +24,9 @@ struct MappingConfig {
   CrossabilityLimits limits;
   double self_filter_margin_m = 0.05;
   double max_range_m = 60.0;  // returns beyond are dropped
+  // Terrain slope (tan) assumed in a return's height spread: sideways errors on a slope are
+  // height errors. 0.58 is 30 deg, about the steepest ground worth mapping finely.
+  double noise_surface_slope = 0.58;
   double projection_period_s = 0.1;
 };
 

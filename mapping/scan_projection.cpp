@@ -13,11 +13,12 @@ constexpr std::size_t kChunk = 32;
 }  // namespace
 
 ScanProjection::ScanProjection(std::vector<SensorMount> mounts, SelfFilter self_filter,
-                               double ground_z_base, double max_range_m)
+                               double ground_z_base, double max_range_m, double surface_slope)
     : mounts_(std::move(mounts)),
       self_filter_(std::move(self_filter)),
       ground_z_base_(ground_z_base),
-      max_range_m_(max_range_m) {}
+      max_range_m_(max_range_m),
+      slope2_(surface_slope * surface_slope) {}
 
 void ScanProjection::project(const robot::LaserScan& scan, const PoseBuffer& poses,
                              std::vector<Beam>& out) {
@@ -65,10 +66,14 @@ void ScanProjection::project(const robot::LaserScan& scan, const PoseBuffer& pos
         continue;
       }
       const Eigen::Vector3d p_map = T_map_sensor * p_sensor;
-      // Vertical spread of the return: the range error along the beam's vertical component
-      // and the direction error across it.
+      // Height error of the return against the surface it hit: the range error moves the
+      // point along the beam (uz vertically, c sideways), the direction error across it (c
+      // vertically, uz sideways); on a surface of slope k a sideways error of d is a height
+      // error of k d. Without that term a ramp's returns fail the gate and lift it.
       const double uz = (p_map - T_map_sensor.translation()).z() / r.range;
-      const double var = range_var * uz * uz + angle_var * r.range * r.range * (1.0 - uz * uz);
+      const double c2 = 1.0 - uz * uz;
+      const double var = range_var * (uz * uz + slope2_ * c2) +
+                         angle_var * r.range * r.range * (c2 + slope2_ * uz * uz);
       Beam b;
       b.origin = origin;
       b.end = p_map.cast<float>();

@@ -27,7 +27,7 @@ struct Beam {
   // robot) of origin and end; the 2D occupancy map classifies returns by these.
   float origin_height = 0.f;
   float end_height = 0.f;
-  float height_sigma = 0.f;  // standard deviation of end.z from the sensor model
+  float height_sigma = 0.f;  // standard deviation of end.z against the surface hit
 };
 
 struct ProjectionStats {
@@ -41,9 +41,10 @@ struct ProjectionStats {
 
 class ScanProjection {
  public:
-  // `ground_z_base`: height of the wheel contact plane in the base frame.
+  // `ground_z_base`: height of the wheel contact plane in the base frame; `surface_slope`:
+  // the terrain slope (tan) assumed when turning a return's errors into a height spread.
   ScanProjection(std::vector<SensorMount> mounts, SelfFilter self_filter, double ground_z_base,
-                 double max_range_m);
+                 double max_range_m, double surface_slope = 0.0);
   // Appends the beams of one slice.
   void project(const robot::LaserScan& scan, const PoseBuffer& poses, std::vector<Beam>& out);
   const ProjectionStats& stats() const { return stats_; }
@@ -54,6 +55,7 @@ class ScanProjection {
   SelfFilter self_filter_;
   double ground_z_base_;
   double max_range_m_;
+  double slope2_;
   ProjectionStats stats_;
 };
 

@@ -3,6 +3,7 @@
 // through robot messages only, as the closed loop does. The rover stands where it is put, so
 // a map's expected content follows from the world's geometry alone.
 #include <cmath>
+#include <functional>
 #include <vector>
 
 #include "mapping/map_builder.hpp"
@@ -79,9 +80,13 @@ struct ScanRig {
 
   // Turns the rover on the spot at (x, y, z) through `turns` full turns in `seconds`, scanning
   // all the while, with per-slice poses and odometry as a turning robot would give them.
-  // Returns the sensor positions of every slice.
-  std::vector<Eigen::Vector3d> feed_turning(mapping::MapBuilder& maps, double x, double y, double z,
-                                            double seconds, double turns, double slice_s = 0.008) {
+  // `observe` sees each slice with the base poses at its start and end. Returns the sensor
+  // positions of every slice.
+  std::vector<Eigen::Vector3d> feed_turning(
+      mapping::MapBuilder& maps, double x, double y, double z, double seconds, double turns,
+      const std::function<void(const robot::LaserScan&, const Eigen::Isometry3d&,
+                               const Eigen::Isometry3d&)>& observe = {},
+      double slice_s = 0.008) {
     const double rate = turns * 2 * M_PI / seconds;
     const robot::TimeNs start = now, step = robot::from_seconds(slice_s);
     const auto pose_at = [&](robot::TimeNs t) {
@@ -101,6 +106,7 @@ struct ScanRig {
       laser.scan(now, now + step, T0 * T_base_sensor, T1 * T_base_sensor, scene, 1, s.returns);
       maps.on_odometry(odometry_at(now + step, T1));
       maps.on_laser_scan(s);
+      if (observe) observe(s, T0, T1);
       sensors.push_back((T0 * T_base_sensor).translation());
     }
     maps.update_composites();

@@ -1,0 +1,323 @@
+// The 2.5D elevation and crossability maps against terrain known by construction.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <sstream>
+
+#include "mapping/crossability.hpp"
+#include "mapping/drivability.hpp"
+#include "tests/mapping_support.hpp"
+
+namespace crossbench::test {
+namespace {
+
+using mapping::CellIndex;
+using mapping::Crossing;
+using mapping::HeightState;
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr int kEast = 0, kNorth = 2, kWest = 4, kSouth = 6;
+
+sim::laser::LaserConfig spiral(bool noise) {
+  auto c = sim::laser::helpmate_spiral();
+  c.noise = noise;
+  c.quantize = false;  // 5 mm range steps would add a uniform error of their own
+  c.mixed_pixels = false;
+  return c;
+}
+
+mapping::MapBuilder make_maps(const ScanRig& rig, mapping::SensorMount mount) {
+  return mapping::MapBuilder(mapping::MappingConfig{}, rig.rover, {std::move(mount)},
+                             Eigen::Vector2d::Zero());
+}
+
+double known_rmse(const mapping::HeightGrid& g, double max_distance, int* count = nullptr) {
+  double sum = 0.0;
+  int n = 0;
+  const int reach = static_cast<int>(max_distance / g.window.resolution());
+  for (int y = -reach; y <= reach; ++y) {
+    for (int x = -reach; x <= reach; ++x) {
+      const CellIndex c{x, y};
+      if (g.window.centre_of(c).norm() > max_distance || g.state_at(c) != HeightState::kKnown)
+        continue;
+      const double h = g.height[g.window.index(c)];
+      sum += h * h;
+      ++n;
+    }
+  }
+  if (count) *count = n;
+  return n ? std::sqrt(sum / n) : 0.0;
+}
+
+TEST(ElevationMap, PlanarFloorWithoutNoiseIsFlatToUnderOneCentimetre) {
+  ScanRig rig(world_with(sim::FlatTerrain{}, 20.0), spiral(false));
+  auto maps = make_maps(rig, rig.mount());
+  rig.feed_turning(maps, 0, 0, kAxleHeight, 8 * 0.8, 1.0);
+  int n = 0;
+  EXPECT_LT(known_rmse(maps.local_elevation().grid(), 4.0, &n), 0.01);
+  EXPECT_GT(n, 5000);  // half the annulus after 8 nod cycles
+  EXPECT_LT(known_rmse(maps.composite_elevation().grid(), 4.0), 0.01);
+}
+
+// With noise, a cell's fused height is the weighted mean of its n returns, so its error
+// falls like sigma / sqrt(n), sigma being each return's vertical spread (the range noise
+// times the sine of its elevation) and the weights the map's own. The spiral's beams, 10-45
+// deg down, move a noisy point up to 2 cm sideways, so which returns land in a cell depends
+// on their own noise, and a cell's returns share a bias (measured: twice sigma / sqrt(n) at
+// n > 64). So this scanner, a CSV pattern on a boom, aims one beam at the centre of each
+// floor cell within 0.25 m of the point below it: 3 sigma of sideways error (2 cm) keeps
+// every return in its cell, and n is the number of pattern periods.
+struct FloorFusion {
+  double rmse = 0.0, predicted = 0.0, mean_n = 0.0;
+  int cells = 0;
+};
+
+FloorFusion fuse_floor(int periods) {
+  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const auto file = std::filesystem::path(CROSSBENCH_BINARY_DIR) / "test_tmp" /
+                    ("downward_" + test + std::to_string(periods) + ".csv");
+  std::filesystem::create_directories(file.parent_path());
+  auto laser = sim::laser::helpmate_spiral();
+  laser.name = "downward";
+  laser.quantize = laser.mixed_pixels = false;
+  laser.T_mount_sensor = Eigen::Translation3d(1.5, 0.0, 0.0);  // on a boom, clear of the chassis
+  const Eigen::Vector3d sensor =
+      (base_pose(0, 0, kAxleHeight, 0) * load_rover().T_base_link(laser.mount_link).value() *
+       laser.T_mount_sensor)
+          .translation();
+  const double res = 0.05, radius = 0.25;
+  {
+    std::ofstream out(file);
+    out << "time_s,azimuth_deg,elevation_deg\n";
+    int row = 0;
+    for (int j = -10; j <= 10; ++j) {
+      for (int i = -10; i <= 10; ++i) {
+        const Eigen::Vector2d cell_centre((std::floor(sensor.x() / res) + i + 0.5) * res,
+                                          (j + 0.5) * res);
+        const Eigen::Vector2d d = cell_centre - sensor.head<2>();
+        if (d.norm() > radius) continue;
+        out << row++ * 2.5e-4 << "," << std::atan2(d.y(), d.x()) / kDeg << ","
+            << -std::atan2(sensor.z(), d.norm()) / kDeg << "\n";
+      }
+    }
+  }
+  laser.pattern = sim::laser::make_csv_pattern(file, 0.1);
+  ScanRig rig(world_with(sim::FlatTerrain{}, 20.0), laser);
+  mapping::SensorMount mount = rig.mount();
+  mount.angle_sigma_rad = 0.0;  // the simulated scanner has range noise only
+  auto maps = make_maps(rig, mount);
+  // The same projection as the maps', to count each cell's returns and their spreads.
+  mapping::ScanProjection projection({mount}, mapping::SelfFilter(rig.rover, 0.05),
+                                     mapping::ground_height_in_base(rig.rover), 60.0,
+                                     maps.config().noise_surface_slope);
+  mapping::PoseBuffer poses;
+  struct Cell {
+    int n = 0;
+    double w = 0, w2_var = 0, wz = 0;
+  };
+  std::map<std::pair<int, int>, Cell> cells;
+  const auto& ec = maps.config().elevation;
+  const double floor_var = std::pow(ec.min_height_sigma_m, 2);
+  const double cell_var = std::pow(ec.resolution_m * ec.cell_slope, 2) / 12.0;
+  const auto observe = [&](const robot::LaserScan& s, const Eigen::Isometry3d& T0,
+                           const Eigen::Isometry3d&) {
+    poses.add({s.stamp, T0});
+    std::vector<mapping::Beam> beams;
+    projection.project(s, poses, beams);
+    for (const auto& b : beams) {
+      const Eigen::Vector3f d = b.end - b.origin;
+      const double var = std::pow(laser.sigma_near_m * d.z() / d.norm(), 2);
+      const double w =
+          1.0 / std::max<double>(b.height_sigma * b.height_sigma + cell_var, floor_var);
+      Cell& c = cells[{static_cast<int>(std::floor(b.end.x() / res)),
+                       static_cast<int>(std::floor(b.end.y() / res))}];
+      ++c.n;
+      c.w += w;
+      c.w2_var += w * w * var;
+      c.wz += w * b.end.z();
+    }
+  };
+  rig.feed_turning(maps, 0, 0, kAxleHeight, periods * 0.1, 0.0, observe, 0.01);
+  const auto& g = maps.local_elevation().grid();
+  FloorFusion f;
+  for (const auto& [key, c] : cells) {
+    const CellIndex ci{key.first, key.second};
+    if (g.state_at(ci) != HeightState::kKnown) continue;
+    const double h = g.height[g.window.index(ci)];
+    f.rmse += h * h;
+    f.predicted += c.w2_var / (c.w * c.w);
+    f.mean_n += c.n;
+    ++f.cells;
+  }
+  f.rmse = std::sqrt(f.rmse / f.cells);
+  f.predicted = std::sqrt(f.predicted / f.cells);
+  f.mean_n /= f.cells;
+  return f;
+}
+
+TEST(ElevationMap, NoisyFloorErrorFallsLikeSigmaOverRootN) {
+  double previous = 1e9;
+  for (const int periods : {1, 4, 16, 64}) {
+    const FloorFusion f = fuse_floor(periods);
+    std::printf("%2d returns per cell: rmse %.2f mm, sigma/sqrt(n) %.2f mm over %d cells\n",
+                periods, 1e3 * f.rmse, 1e3 * f.predicted, f.cells);
+    SCOPED_TRACE(::testing::Message()
+                 << periods << " periods: " << f.cells << " cells, mean n " << f.mean_n << ", rmse "
+                 << f.rmse << " predicted " << f.predicted);
+    EXPECT_GT(f.cells, 70);
+    EXPECT_NEAR(f.mean_n, periods, 1e-9);  // one beam per cell
+    EXPECT_GT(f.rmse, f.predicted / 1.5);
+    EXPECT_LT(f.rmse, f.predicted * 1.5);
+    EXPECT_LT(f.rmse, previous / 1.5);  // four times the returns: about half the error
+    previous = f.rmse;
+  }
+}
+
+// Crossability on exact heights: a grid filled from a height function.
+mapping::HeightGrid exact_grid(const std::function<double(double, double)>& height) {
+  mapping::HeightGrid g(mapping::GridWindow(0.05, 200, Eigen::Vector2d::Zero()));
+  for (int j = 0; j < 200; ++j) {
+    for (int i = 0; i < 200; ++i) {
+      const CellIndex c = g.window.at(i, j);
+      const Eigen::Vector2d p = g.window.centre_of(c);
+      g.height[g.window.index(c)] = static_cast<float>(height(p.x(), p.y()));
+      g.state[g.window.index(c)] = HeightState::kKnown;
+    }
+  }
+  return g;
+}
+
+Crossing crossing(std::uint16_t bits, int heading) {
+  return static_cast<Crossing>((bits >> (2 * heading)) & 3);
+}
+
+const mapping::CrossabilityLimits kLimits{};  // climb 25, descent 30, roll 15 deg; steps 8 / 20 cm
+
+TEST(Crossability, ARampBetweenRollAndClimbLimitsIsCrossableAlongItButNotAcross) {
+  const double slope = std::tan(20 * kDeg);  // uphill to the north
+  const auto g = exact_grid([&](double, double y) { return slope * y; });
+  const auto bits = mapping::CrossabilityMap::evaluate(g, CellIndex{0, 0}, kLimits);
+  EXPECT_EQ(crossing(bits, kNorth), Crossing::kTraversable);
+  EXPECT_EQ(crossing(bits, kSouth), Crossing::kTraversable);
+  EXPECT_EQ(crossing(bits, kEast), Crossing::kBlocked);
+  EXPECT_EQ(crossing(bits, kWest), Crossing::kBlocked);
+  // Steeper than the climb limit but within the descent limit: down only.
+  const double steep = std::tan(28 * kDeg);
+  const auto s = mapping::CrossabilityMap::evaluate(
+      exact_grid([&](double, double y) { return steep * y; }), CellIndex{0, 0}, kLimits);
+  EXPECT_EQ(crossing(s, kNorth), Crossing::kBlocked);
+  EXPECT_EQ(crossing(s, kSouth), Crossing::kTraversable);
+}
+
+TEST(Crossability, AStepBetweenTheLimitsIsCrossableDownButNotUp) {
+  const auto g = exact_grid([](double, double y) { return y > 0.0 ? 0.15 : 0.0; });
+  for (int y = -5; y <= 5; ++y) {  // every cell whose wheelbase straddles the edge
+    const auto bits = mapping::CrossabilityMap::evaluate(g, CellIndex{0, y}, kLimits);
+    EXPECT_EQ(crossing(bits, kNorth), Crossing::kBlocked) << y;
+    EXPECT_EQ(crossing(bits, kSouth), Crossing::kTraversable) << y;
+    EXPECT_EQ(crossing(bits, kEast), Crossing::kTraversable) << y;
+  }
+  // A cell whose baselines touch an unknown cell is unknown.
+  auto holed = g;
+  holed.state[holed.window.index(CellIndex{2, 2})] = HeightState::kUnknown;
+  const auto bits = mapping::CrossabilityMap::evaluate(holed, CellIndex{0, 0}, kLimits);
+  EXPECT_EQ(crossing(bits, 1), Crossing::kUnknown);  // north-east: its wheelbase crosses it
+  EXPECT_EQ(crossing(bits, 5), Crossing::kUnknown);
+  EXPECT_EQ(crossing(bits, kNorth), Crossing::kBlocked);  // the baselines of N, S, E and W miss it
+  EXPECT_EQ(crossing(bits, kEast), Crossing::kTraversable);
+}
+
+// The same two worlds, mapped by the spiral scanner from a rover turning on the spot.
+struct Region {
+  double x0, x1, y0, y1;
+};
+
+void expect_region(const mapping::CrossabilityMap& map, const Region& r,
+                   const std::vector<std::pair<int, Crossing>>& expected, int min_cells) {
+  const double res = map.window().resolution();
+  int cells = 0, wrong = 0;
+  std::ostringstream first_wrong;
+  const char* names[] = {"unknown", "traversable", "blocked"};
+  for (int y = static_cast<int>(std::floor(r.y0 / res)); y < r.y1 / res; ++y) {
+    for (int x = static_cast<int>(std::floor(r.x0 / res)); x < r.x1 / res; ++x) {
+      ++cells;
+      for (const auto& [heading, value] : expected) {
+        const Crossing got = map.at(CellIndex{x, y}, heading);
+        if (got == value) continue;
+        if (wrong++ < 8) {
+          first_wrong << " (" << x << "," << y << ") heading " << heading << ": " << names[int(got)]
+                      << ";";
+        }
+      }
+    }
+  }
+  EXPECT_GE(cells, min_cells);
+  EXPECT_EQ(wrong, 0) << "of " << cells * expected.size() << " checks:" << first_wrong.str();
+}
+
+TEST(Crossability, MappedRampIsCrossableUpAndDownButNotAcross) {
+  sim::WorldConfig world =
+      world_with(sim::RampTerrain{90 * kDeg, 1.5, 1.5 + 1.0 / std::tan(20 * kDeg), 1.0}, 20.0);
+  ScanRig rig(world, spiral(true));
+  auto maps = make_maps(rig, rig.mount());
+  rig.feed_turning(maps, 0, 0, kAxleHeight, 48 * 0.8, 1.0);  // one turn in 48 nod cycles
+  // On the ramp, a wheelbase in from its foot; the sensor (0.93 m up) sees it to 3.5 m.
+  const Region ramp{-0.8, 0.8, 1.5 + 0.35, 2.8};
+  for (const auto* map : {&maps.local_crossability(), &maps.composite_crossability()}) {
+    SCOPED_TRACE(map == &maps.local_crossability() ? "local" : "composite");
+    expect_region(*map, ramp,
+                  {{kNorth, Crossing::kTraversable},
+                   {kSouth, Crossing::kTraversable},
+                   {kEast, Crossing::kBlocked},
+                   {kWest, Crossing::kBlocked}},
+                  500);
+  }
+}
+
+TEST(Crossability, MappedStepIsCrossableDownButNotUp) {
+  // A 15 cm platform from y = 2.5 m on: a step up for a robot going north.
+  sim::WorldConfig world = world_with(sim::FlatTerrain{}, 20.0);
+  sim::ObjectConfig platform;
+  platform.box_size = Eigen::Vector3d(4.0, 4.0, 0.15);
+  platform.position = Eigen::Vector3d(0.0, 4.5, 0.0);
+  world.objects.push_back(platform);
+  ScanRig rig(world, spiral(true));
+  auto maps = make_maps(rig, rig.mount());
+  rig.feed_turning(maps, 0, 0, kAxleHeight, 48 * 0.8, 1.0);  // one turn in 48 nod cycles
+  // Cells within 15 cm of the edge: their wheelbase (56 cm) straddles it.
+  const Region edge{-1.0, 1.0, 2.35, 2.65};
+  for (const auto* map : {&maps.local_crossability(), &maps.composite_crossability()}) {
+    SCOPED_TRACE(map == &maps.local_crossability() ? "local" : "composite");
+    expect_region(*map, edge, {{kNorth, Crossing::kBlocked}, {kSouth, Crossing::kTraversable}},
+                  200);
+  }
+  // Short of the edge both ways are fine: the baselines end 10 cm before it, where range
+  // noise has spread the step's face over a cell or two.
+  expect_region(maps.local_crossability(), Region{-1.0, 1.0, 1.6, 2.1},
+                {{kNorth, Crossing::kTraversable}, {kSouth, Crossing::kTraversable}}, 200);
+}
+
+TEST(Drivability, CostGrowsWithHeightDifferencesAndAStepIsLethal) {
+  mapping::DrivabilityConfig config;
+  const auto flat = exact_grid([](double, double) { return 0.0; });
+  const auto rough =
+      exact_grid([](double x, double y) { return 0.02 * std::sin(20 * x) * std::cos(20 * y); });
+  const auto step = exact_grid([](double, double y) { return y > 0.0 ? 0.15 : 0.0; });
+  const std::size_t centre = flat.window.index(CellIndex{0, 0});
+  EXPECT_EQ(mapping::drivability_cost(flat, config)[centre], 0.f);
+  const float r = mapping::drivability_cost(rough, config)[centre];
+  EXPECT_GT(r, 0.1f);
+  EXPECT_LT(r, 1.0f);
+  EXPECT_EQ(mapping::drivability_cost(step, config)[centre], mapping::kLethalCost);
+  // Far from the step, only the large scale sees it: costly but drivable.
+  const float near_step =
+      mapping::drivability_cost(step, config)[step.window.index(CellIndex{0, -5})];
+  EXPECT_GT(near_step, 0.2f);
+  EXPECT_LT(near_step, 1.0f);
+}
+
+}  // namespace
+}  // namespace crossbench::test
