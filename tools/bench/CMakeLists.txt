@@ -11,3 +11,10 @@ find_package(embree 3 REQUIRED)
 add_executable(laser_bench laser_bench.cpp)
 target_link_libraries(laser_bench PRIVATE crossbench_sim crossbench_warnings benchmark::benchmark embree)
 target_compile_definitions(laser_bench PRIVATE CROSSBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# OctoMap is the peer baseline of the map benchmark only (Debian's liboctomap-dev).
+find_package(octomap REQUIRED)
+add_executable(map_bench map_bench.cpp)
+target_include_directories(map_bench SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(map_bench PRIVATE crossbench_sim crossbench_mapping crossbench_warnings benchmark::benchmark ${OCTOMAP_LIBRARIES})
+target_compile_definitions(map_bench PRIVATE CROSSBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
