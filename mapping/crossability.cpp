@@ -7,33 +7,7 @@ namespace crossbench::mapping {
 
 namespace {
 constexpr int kAxis[4][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}};  // headings 0..3; 4..7 opposite
-constexpr int kBlock = 8;                                       // cells per re-evaluation block
-
-struct AxisSamples {
-  int along = 1;   // cells either side along the axis
-  int across = 1;  // cells either side across it
-  double step = 0.05;
-};
-
-AxisSamples samples_for(int axis, double resolution, const CrossabilityLimits& limits) {
-  AxisSamples s;
-  s.step = resolution * ((axis % 2) ? std::sqrt(2.0) : 1.0);
-  s.along = std::max(1, static_cast<int>(std::lround(limits.baseline_along_m / 2 / s.step)));
-  s.across = std::max(1, static_cast<int>(std::lround(limits.baseline_across_m / 2 / s.step)));
-  return s;
-}
-
-int reach_cells(double resolution, const CrossabilityLimits& limits) {
-  int reach = 0;
-  for (int a = 0; a < 4; ++a) {
-    const AxisSamples s = samples_for(a, resolution, limits);
-    // The profiles reach one cell beyond each baseline.
-    const int along = s.along + 1, across = s.across + 1;
-    reach = std::max({reach, along * (std::abs(kAxis[a][0]) + std::abs(kAxis[a][1])),
-                      across * (std::abs(kAxis[a][0]) + std::abs(kAxis[a][1]))});
-  }
-  return reach;
-}
+constexpr int kBlock = 4;                                       // cells per re-evaluation block
 
 std::int64_t block_key(std::int32_t bx, std::int32_t by) {
   return (static_cast<std::int64_t>(bx) << 32) | static_cast<std::uint32_t>(by);
@@ -43,17 +17,49 @@ std::int32_t floor_div(std::int32_t a, std::int32_t b) {
 }
 }  // namespace
 
+CrossabilityMap::Rules::Rules(double resolution, const CrossabilityLimits& limits)
+    : tan_climb(std::tan(limits.climb_rad)),
+      tan_descent(std::tan(limits.descent_rad)),
+      tan_roll(std::tan(limits.roll_rad)),
+      step_up(limits.step_up_m),
+      step_down(limits.step_down_m) {
+  constexpr int kMaxHalf = 64;  // profiles of up to 2 * 64 + 1 samples
+  for (int a = 0; a < 4; ++a) {
+    step[a] = resolution * ((a % 2) ? std::sqrt(2.0) : 1.0);
+    const auto cells = [&](double m) {
+      return std::clamp(static_cast<int>(std::lround(m / step[a])), 1, kMaxHalf - 1);
+    };
+    along[a] = cells(limits.baseline_along_m / 2);
+    across[a] = cells(limits.baseline_across_m / 2);
+    window[a] = cells(limits.step_window_m);
+    // The profiles reach one cell beyond each baseline.
+    reach = std::max(reach, std::max(along[a], across[a]) + 1);
+  }
+}
+
 CrossabilityMap::CrossabilityMap(const GridWindow& window, const CrossabilityLimits& limits)
-    : window_(window), limits_(limits), bits_(window.cell_count(), 0) {}
+    : window_(window),
+      limits_(limits),
+      rules_(window.resolution(), limits),
+      bits_(window.cell_count(), 0) {}
 
 std::uint16_t CrossabilityMap::evaluate(const HeightGrid& heights, CellIndex c,
                                         const CrossabilityLimits& limits) {
+  return evaluate(heights, c, Rules(heights.window.resolution(), limits));
+}
+
+std::uint16_t CrossabilityMap::evaluate(const HeightGrid& heights, CellIndex c,
+                                        const Rules& rules) {
   const GridWindow& w = heights.window;
   // Heights at c + k (dx, dy), k = -n..n, into out[0..2n]; false if one is unknown.
+  // Far from the window's edges no profile can leave it: skip the per-sample check.
+  const int margin = rules.reach + 1;
+  const bool inside = w.contains(CellIndex{c.x - margin, c.y - margin}) &&
+                      w.contains(CellIndex{c.x + margin, c.y + margin});
   const auto profile = [&](int dx, int dy, int n, double* out) {
     for (int k = -n; k <= n; ++k) {
       const CellIndex q{c.x + k * dx, c.y + k * dy};
-      if (!w.contains(q)) return false;
+      if (!inside && !w.contains(q)) return false;
       const std::size_t i = w.index(q);
       if (heights.state[i] == HeightState::kUnknown) return false;
       out[k + n] = heights.height[i];
@@ -69,20 +75,20 @@ std::uint16_t CrossabilityMap::evaluate(const HeightGrid& heights, CellIndex c,
     const double low = (h[0] + h[1] + h[2]) / 3.0;
     return (high - low) / (2 * (n - 1) * step);
   };
-  const double tan_climb = std::tan(limits.climb_rad), tan_descent = std::tan(limits.descent_rad);
-  const double tan_roll = std::tan(limits.roll_rad);
+  const double tan_climb = rules.tan_climb, tan_descent = rules.tan_descent;
+  const double tan_roll = rules.tan_roll;
   constexpr int kMaxSamples = 131;
   double along_h[kMaxSamples], across_h[kMaxSamples], median[kMaxSamples];
   std::uint16_t bits = 0;
   for (int a = 0; a < 4; ++a) {
-    const AxisSamples s = samples_for(a, w.resolution(), limits);
-    const int na = std::min(s.along, kMaxSamples / 2 - 1),
-              nc = std::min(s.across, kMaxSamples / 2 - 1);
+    const int na = rules.along[a], nc = rules.across[a];
+    const double step = rules.step[a];
     const int dx = kAxis[a][0], dy = kAxis[a][1];
-    if (!profile(dx, dy, na + 1, along_h) || !profile(-dy, dx, nc + 1, across_h))
-      continue;  // unknown
-    const double along = slope(along_h, na + 1, s.step);
-    const double across = slope(across_h, nc + 1, s.step);
+    if (!profile(dx, dy, na + 1, along_h) || !profile(-dy, dx, nc + 1, across_h)) {
+      continue;  // both headings of the axis stay unknown
+    }
+    const double along = slope(along_h, na + 1, step);
+    const double across = slope(across_h, nc + 1, step);
     // Steps are judged on the profile's 3-median, which has no value at the two ends: a
     // one-cell spike (range noise at an edge, a lone outlier) is not a step, while an edge,
     // which is monotone, survives it.
@@ -91,7 +97,7 @@ std::uint16_t CrossabilityMap::evaluate(const HeightGrid& heights, CellIndex c,
       const double p = along_h[k - 1], q = along_h[k], r = along_h[k + 1];
       median[k] = std::max(std::min(p, q), std::min(std::max(p, q), r));
     }
-    const int window = std::max(1, static_cast<int>(std::lround(limits.step_window_m / s.step)));
+    const int window = rules.window[a];
     double rise = 0.0, drop = 0.0;  // along +axis
     for (int k = 1; k + 2 < count; ++k) {
       for (int m = k + 1; m + 1 < count && m <= k + window; ++m) {
@@ -101,9 +107,9 @@ std::uint16_t CrossabilityMap::evaluate(const HeightGrid& heights, CellIndex c,
     }
     const bool rolls = std::abs(across) > tan_roll;
     const bool forward_ok = !rolls && along <= tan_climb && -along <= tan_descent &&
-                            rise <= limits.step_up_m && drop <= limits.step_down_m;
+                            rise <= rules.step_up && drop <= rules.step_down;
     const bool backward_ok = !rolls && -along <= tan_climb && along <= tan_descent &&
-                             drop <= limits.step_up_m && rise <= limits.step_down_m;
+                             drop <= rules.step_up && rise <= rules.step_down;
     const auto code = [](bool ok) { return static_cast<std::uint16_t>(ok ? 1 : 2); };
     bits |= static_cast<std::uint16_t>(code(forward_ok) << (2 * a));
     bits |= static_cast<std::uint16_t>(code(backward_ok) << (2 * (a + 4)));
@@ -128,37 +134,55 @@ void CrossabilityMap::update_all(const HeightGrid& heights) {
   for (int j = 0; j < window_.cells(); ++j) {
     for (int i = 0; i < window_.cells(); ++i) {
       const CellIndex c = window_.at(i, j);
-      bits_[window_.index(c)] = evaluate(heights, c, limits_);
+      bits_[window_.index(c)] = evaluate(heights, c, rules_);
     }
   }
 }
 
 void CrossabilityMap::update(const HeightGrid& heights, std::span<const std::uint32_t> changed) {
+  mark(heights, changed);
+  refresh(heights);
+}
+
+void CrossabilityMap::mark(const HeightGrid& heights, std::span<const std::uint32_t> changed) {
   window_.move_origin(heights.window.origin(), [&](std::size_t i) { bits_[i] = 0; });
-  const int reach = reach_cells(window_.resolution(), limits_);
-  blocks_.clear();
+  const int reach = rules_.reach;
+  // Blocks are marked in a small wrapped grid: every block that overlaps the window has its
+  // own slot, so a flag per slot dedups them without sorting.
+  const int slots = window_.cells() / kBlock + 2;
+  if (pending_slot_.empty()) pending_slot_.assign(static_cast<std::size_t>(slots) * slots, 0);
+  const auto slot_of = [&](std::int32_t b) { return ((b % slots) + slots) % slots; };
   for (const std::uint32_t s : changed) {
     const CellIndex c = heights.window.cell_at_storage(s);
     for (std::int32_t by = floor_div(c.y - reach, kBlock); by <= floor_div(c.y + reach, kBlock);
          ++by) {
       for (std::int32_t bx = floor_div(c.x - reach, kBlock); bx <= floor_div(c.x + reach, kBlock);
            ++bx) {
-        blocks_.push_back(block_key(bx, by));
+        std::uint8_t& flag = pending_slot_[slot_of(by) * slots + slot_of(bx)];
+        if (flag) continue;
+        flag = 1;
+        pending_.push_back(block_key(bx, by));
       }
     }
   }
-  std::sort(blocks_.begin(), blocks_.end());
-  blocks_.erase(std::unique(blocks_.begin(), blocks_.end()), blocks_.end());
-  for (const std::int64_t key : blocks_) {
+}
+
+void CrossabilityMap::refresh(const HeightGrid& heights) {
+  window_.move_origin(heights.window.origin(), [&](std::size_t i) { bits_[i] = 0; });
+  const int slots = window_.cells() / kBlock + 2;
+  const auto slot_of = [&](std::int32_t b) { return ((b % slots) + slots) % slots; };
+  for (const std::int64_t key : pending_) {
     const std::int32_t bx = static_cast<std::int32_t>(key >> 32);
     const std::int32_t by = static_cast<std::int32_t>(static_cast<std::uint32_t>(key));
+    pending_slot_[slot_of(by) * slots + slot_of(bx)] = 0;
     for (int y = by * kBlock; y < (by + 1) * kBlock; ++y) {
       for (int x = bx * kBlock; x < (bx + 1) * kBlock; ++x) {
         const CellIndex c{x, y};
-        if (window_.contains(c)) bits_[window_.index(c)] = evaluate(heights, c, limits_);
+        if (window_.contains(c)) bits_[window_.index(c)] = evaluate(heights, c, rules_);
       }
     }
   }
+  pending_.clear();
 }
 
 }  // namespace crossbench::mapping

@@ -45,6 +45,11 @@ class CrossabilityMap {
   // Re-evaluates every cell whose baselines reach one of the `changed` cells of `heights`,
   // after following the height grid's window if it scrolled.
   void update(const HeightGrid& heights, std::span<const std::uint32_t> changed);
+  // The same in two halves: `mark` notes what needs re-evaluation (cheap), `refresh`
+  // evaluates it, so a map that is read rarely is evaluated only when read.
+  void mark(const HeightGrid& heights, std::span<const std::uint32_t> changed);
+  void refresh(const HeightGrid& heights);
+  bool pending() const { return !pending_.empty(); }
   void update_all(const HeightGrid& heights);
   Crossing at(CellIndex c, int heading) const {
     if (!window_.contains(c)) return Crossing::kUnknown;
@@ -57,11 +62,23 @@ class CrossabilityMap {
   static std::uint16_t evaluate(const HeightGrid& heights, CellIndex c,
                                 const CrossabilityLimits& limits);
 
+  // The limits turned into cell counts and tangents for one resolution.
+  struct Rules {
+    double tan_climb = 0, tan_descent = 0, tan_roll = 0, step_up = 0, step_down = 0;
+    int along[4] = {}, across[4] = {}, window[4] = {};  // per axis, in cells
+    double step[4] = {};                                // cell spacing along each axis [m]
+    int reach = 0;  // farthest cell a profile reads, in cells along x or y
+    Rules(double resolution, const CrossabilityLimits& limits);
+  };
+  static std::uint16_t evaluate(const HeightGrid& heights, CellIndex c, const Rules& rules);
+
  private:
   GridWindow window_;
   CrossabilityLimits limits_;
-  std::vector<std::uint16_t> bits_;   // 2 bits per heading
-  std::vector<std::int64_t> blocks_;  // scratch: blocks to re-evaluate
+  Rules rules_;
+  std::vector<std::uint16_t> bits_;         // 2 bits per heading
+  std::vector<std::int64_t> pending_;       // blocks to re-evaluate
+  std::vector<std::uint8_t> pending_slot_;  // per wrapped block slot: marked and pending
 };
 
 }  // namespace crossbench::mapping

@@ -53,9 +53,9 @@ struct ElevationConfig {
   double shadow_min_height_m = 0.15;
   double shadow_max_range_m = 30.0;
   OcclusionFill fill = OcclusionFill::kMinimum;
-  double fill_search_m = 4.0;  // kLinear looks this far along the line for known cells
+  double fill_search_m = 2.0;  // kLinear looks this far along the line for known cells
   // A change smaller than this is not reported to the crossability maps.
-  double change_threshold_m = 0.005;
+  double change_threshold_m = 0.01;
 };
 
 // Heights and states on a window: what crossability and drivability read.

@@ -11,6 +11,8 @@ GridWindow::GridWindow(double resolution, int cells, const Eigen::Vector2d& cent
     throw std::invalid_argument("grid window needs a positive resolution and cell count");
   }
   origin_ = origin_for(centre);
+  origin_col_ = wrap(origin_.x);
+  origin_row_ = wrap(origin_.y);
 }
 
 CellIndex GridWindow::origin_for(const Eigen::Vector2d& centre) const {
@@ -25,6 +27,8 @@ bool GridWindow::move_origin(CellIndex target, const std::function<void(std::siz
   if (std::abs(dx) >= cells_ || std::abs(dy) >= cells_) {
     for (std::size_t i = 0; i < cell_count(); ++i) reset(i);
     origin_ = target;
+    origin_col_ = wrap(origin_.x);
+    origin_row_ = wrap(origin_.y);
     return true;
   }
   // Columns that leave: x in [old, new) when moving +x, [new + n, old + n) when moving -x.
@@ -45,6 +49,8 @@ bool GridWindow::move_origin(CellIndex target, const std::function<void(std::siz
     }
   }
   origin_ = target;
+  origin_col_ = wrap(origin_.x);
+  origin_row_ = wrap(origin_.y);
   return true;
 }
 

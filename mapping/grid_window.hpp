@@ -39,14 +39,18 @@ class GridWindow {
     return static_cast<std::uint32_t>(c.x - origin_.x) < static_cast<std::uint32_t>(cells_) &&
            static_cast<std::uint32_t>(c.y - origin_.y) < static_cast<std::uint32_t>(cells_);
   }
-  // Storage index of a contained cell.
+  // Storage index of a contained cell: the origin's storage position plus the offset, wrapped
+  // once (no modulo in the hot loops).
   std::size_t index(CellIndex c) const {
-    return static_cast<std::size_t>(wrap(c.y)) * cells_ + static_cast<std::size_t>(wrap(c.x));
+    int col = origin_col_ + (c.x - origin_.x), row = origin_row_ + (c.y - origin_.y);
+    if (col >= cells_) col -= cells_;
+    if (row >= cells_) row -= cells_;
+    return static_cast<std::size_t>(row) * cells_ + static_cast<std::size_t>(col);
   }
   // Global index of the cell stored at `storage` (the inverse of index()).
   CellIndex cell_at_storage(std::size_t storage) const {
     const int col = static_cast<int>(storage % cells_), row = static_cast<int>(storage / cells_);
-    int i = col - wrap(origin_.x), j = row - wrap(origin_.y);
+    int i = col - origin_col_, j = row - origin_row_;
     if (i < 0) i += cells_;
     if (j < 0) j += cells_;
     return {origin_.x + i, origin_.y + j};
@@ -74,6 +78,7 @@ class GridWindow {
   double inverse_resolution_ = 20.0;
   int cells_ = 0;
   CellIndex origin_;
+  int origin_col_ = 0, origin_row_ = 0;  // storage column and row of the origin cell
 };
 
 }  // namespace crossbench::mapping

@@ -62,9 +62,14 @@ void MapBuilder::update_composites() {
   local_crossability_.update(local_elevation_.grid(), local_elevation_.take_changes());
   composite_occupancy_.project(local_occupancy_, robot_xy, pose.covariance_xy_yaw);
   composite_elevation_.project(local_elevation_);
-  composite_crossability_.update(composite_elevation_.grid(), composite_elevation_.take_changes());
+  composite_crossability_.mark(composite_elevation_.grid(), composite_elevation_.take_changes());
   local_occupancy_.move_to(robot_xy);
   local_elevation_.move_to(robot_xy);
+}
+
+const CrossabilityMap& MapBuilder::composite_crossability() {
+  composite_crossability_.refresh(composite_elevation_.grid());
+  return composite_crossability_;
 }
 
 }  // namespace crossbench::mapping

@@ -3,7 +3,8 @@
 // buffer; each laser slice is deskewed into beams and inserted into the local occupancy and
 // elevation maps; every `projection_period_s` of scan time the occluded heights are filled,
 // the local crossability is updated, the local maps are projected into the composite ones
-// (with the pose's uncertainty) and the local maps scroll to the robot.
+// (with the pose's uncertainty) and the local maps scroll to the robot. The composite
+// crossability is evaluated when it is read.
 #include <Eigen/Geometry>
 #include <memory>
 #include <vector>
@@ -49,7 +50,8 @@ class MapBuilder {
   const LocalElevationMap& local_elevation() const { return local_elevation_; }
   const CompositeElevationMap& composite_elevation() const { return composite_elevation_; }
   const CrossabilityMap& local_crossability() const { return local_crossability_; }
-  const CrossabilityMap& composite_crossability() const { return composite_crossability_; }
+  // Evaluated when read: the composite is large and read rarely (planning, pictures).
+  const CrossabilityMap& composite_crossability();
   const ProjectionStats& projection_stats() const { return projection_.stats(); }
   const MappingConfig& config() const { return config_; }
 

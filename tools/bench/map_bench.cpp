@@ -7,10 +7,10 @@
 // recorded beforehand, so only the maps are timed.
 #include <benchmark/benchmark.h>
 
+#include <octomap/OcTree.h>
 #include <cstdio>
 #include <map>
 #include <memory>
-#include <octomap/OcTree.h>
 #include <string>
 
 #include "mapping/map_builder.hpp"
@@ -76,7 +76,8 @@ struct Fixture {
   }
 
   void record(sim::laser::LaserConfig config, double unit_s, int units, Recording& out) {
-    sim::laser::LaserModel laser(config, world.materials(), sim::Material{"robot", 0.5, 0, 0.5, 1.4}, 1);
+    sim::laser::LaserModel laser(config, world.materials(),
+                                 sim::Material{"robot", 0.5, 0, 0.5, 1.4}, 1);
     out.sensor = config.name;
     out.mount.name = config.name;
     out.mount.T_base_sensor = rover.T_base_link(config.mount_link).value() * config.T_mount_sensor;
@@ -87,13 +88,14 @@ struct Fixture {
     for (int u = 0; u < units; ++u) {
       out.units.emplace_back();
       for (; t < (u + 1) * unit; t += slice) {
-        const Eigen::Isometry3d T0 = pose_at(robot::to_seconds(t)), T1 = pose_at(robot::to_seconds(t + slice));
+        const Eigen::Isometry3d T0 = pose_at(robot::to_seconds(t)),
+                                T1 = pose_at(robot::to_seconds(t + slice));
         scene.update(t, T0, std::vector<double>(rover.wheels.size(), 0.0));
         Slice s;
         s.scan.sensor = s.scan.frame = config.name;
         s.scan.stamp = t;
-        laser.scan(t, t + slice, T0 * out.mount.T_base_sensor, T1 * out.mount.T_base_sensor, scene, 1,
-                   s.scan.returns);
+        laser.scan(t, t + slice, T0 * out.mount.T_base_sensor, T1 * out.mount.T_base_sensor, scene,
+                   1, s.scan.returns);
         s.odometry_start.stamp = t;
         s.odometry_start.T_odom_base = T0;
         s.odometry_end.stamp = t + slice;
@@ -140,10 +142,12 @@ void BM_Maps(benchmark::State& state) {
       maps->on_laser_scan(s.scan);
     }
     maps->update_composites();
+    if (state.range(1)) maps->composite_crossability();  // read every unit: evaluated now
     ++next;
   }
   state.counters["returns_per_unit"] = static_cast<double>(rec.returns) / rec.units.size();
-  state.SetLabel(rec.sensor == "spiral" ? "spiral revolution" : "utm30 3D scan");
+  state.SetLabel(std::string(rec.sensor == "spiral" ? "spiral revolution" : "utm30 3D scan") +
+                 (state.range(1) ? ", composite crossability read" : ""));
 }
 
 void BM_OctoMap(benchmark::State& state) {
@@ -164,9 +168,11 @@ void BM_OctoMap(benchmark::State& state) {
         if (!(r.range > 0.f)) continue;
         const double ce = std::cos(r.elevation);
         const Eigen::Vector3d p =
-            T * (Eigen::Vector3d(ce * std::cos(r.azimuth), ce * std::sin(r.azimuth), std::sin(r.elevation)) *
+            T * (Eigen::Vector3d(ce * std::cos(r.azimuth), ce * std::sin(r.azimuth),
+                                 std::sin(r.elevation)) *
                  double(r.range));
-        cloud.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+        cloud.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                        static_cast<float>(p.z()));
       }
       const octomap::point3d origin(static_cast<float>(s.sensor_origin.x()),
                                     static_cast<float>(s.sensor_origin.y()),
@@ -178,7 +184,13 @@ void BM_OctoMap(benchmark::State& state) {
   state.SetLabel(rec.sensor == "spiral" ? "spiral revolution" : "utm30 3D scan");
 }
 
-BENCHMARK(BM_Maps)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_Maps)
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({0, 1})
+    ->Args({1, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
 BENCHMARK(BM_OctoMap)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 class RatioReporter : public benchmark::ConsoleReporter {
@@ -195,11 +207,14 @@ class RatioReporter : public benchmark::ConsoleReporter {
     std::printf("\nrough terrain 60 x 60 m, 600 rocks, 60 boxes; rover at 0.5 m/s; maps at 5 cm\n");
     for (const char* arg : {"0", "1"}) {
       const Recording& rec = std::string(arg) == "0" ? f.spiral : f.utm;
-      const double maps = time_[std::string("BM_Maps/") + arg + "/min_time:2.000"];
+      const double maps = time_[std::string("BM_Maps/") + arg + "/0/min_time:2.000"];
+      const double read = time_[std::string("BM_Maps/") + arg + "/1/min_time:2.000"];
       const double octo = time_[std::string("BM_OctoMap/") + arg + "/min_time:2.000"];
-      std::printf("%s: %.0f returns per unit; all maps %.2f ms, OctoMap %.2f ms (%.1fx)\n",
-                  rec.sensor.c_str(), double(rec.returns) / rec.units.size(), maps, octo,
-                  maps > 0 ? octo / maps : 0.0);
+      std::printf(
+          "%s: %.0f returns per unit; all maps %.2f ms (%.2f ms reading the composite "
+          "crossability every unit), OctoMap %.2f ms: %.1fx\n",
+          rec.sensor.c_str(), double(rec.returns) / rec.units.size(), maps, read, octo,
+          maps > 0 ? octo / maps : 0.0);
     }
   }
 
