@@ -84,7 +84,10 @@ GrayImage read_gray_png(const std::filesystem::path& file) {
   return image;
 }
 
-void write_gray_png(const std::filesystem::path& file, const GrayImage& image) {
+namespace {
+// Writes rows of `bytes_per_row` bytes, already in PNG byte order.
+void write_png(const std::filesystem::path& file, int width, int height, int bit_depth,
+               int color_type, const std::vector<png_byte>& data, std::size_t bytes_per_row) {
   std::unique_ptr<std::FILE, FileCloser> fp(std::fopen(file.c_str(), "wb"));
   if (!fp) throw std::runtime_error("cannot write " + file.string());
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
@@ -93,6 +96,23 @@ void write_gray_png(const std::filesystem::path& file, const GrayImage& image) {
     png_destroy_write_struct(&png, nullptr);
     throw std::runtime_error("out of memory writing " + file.string());
   }
+  std::vector<png_bytep> rows(height);
+  for (int r = 0; r < height; ++r) rows[r] = const_cast<png_byte*>(data.data()) + r * bytes_per_row;
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    throw std::runtime_error("cannot write " + file.string());
+  }
+  png_init_io(png, fp.get());
+  png_set_IHDR(png, info, width, height, bit_depth, color_type, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  png_write_image(png, rows.data());
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+}
+}  // namespace
+
+void write_gray_png(const std::filesystem::path& file, const GrayImage& image) {
   const int bytes = image.bit_depth == 16 ? 2 : 1;
   std::vector<png_byte> data(static_cast<std::size_t>(image.width) * image.height * bytes);
   for (std::size_t i = 0; i < image.pixels.size(); ++i) {
@@ -103,19 +123,14 @@ void write_gray_png(const std::filesystem::path& file, const GrayImage& image) {
       data[i] = static_cast<png_byte>(image.pixels[i]);
     }
   }
-  std::vector<png_bytep> rows(image.height);
-  for (int r = 0; r < image.height; ++r) rows[r] = data.data() + r * image.width * bytes;
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    throw std::runtime_error("cannot write " + file.string());
-  }
-  png_init_io(png, fp.get());
-  png_set_IHDR(png, info, image.width, image.height, image.bit_depth, PNG_COLOR_TYPE_GRAY,
-               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_write_info(png, info);
-  png_write_image(png, rows.data());
-  png_write_end(png, nullptr);
-  png_destroy_write_struct(&png, &info);
+  write_png(file, image.width, image.height, image.bit_depth, PNG_COLOR_TYPE_GRAY, data,
+            static_cast<std::size_t>(image.width) * bytes);
+}
+
+void write_rgb_png(const std::filesystem::path& file, const RgbImage& image) {
+  const std::vector<png_byte> data(image.rgb.begin(), image.rgb.end());
+  write_png(file, image.width, image.height, 8, PNG_COLOR_TYPE_RGB, data,
+            static_cast<std::size_t>(image.width) * 3);
 }
 
 }  // namespace crossbench::sim

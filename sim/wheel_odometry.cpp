@@ -20,12 +20,20 @@ void WheelOdometry::add_imu(const robot::Imu& imu, const Eigen::Matrix3d& R_base
   // At rest the specific force is gravity's reaction, its x part g sin(nose-up pitch);
   // driving adds the forward acceleration, which the wheels tell. Samples whose magnitude
   // is far from g (bumps, impacts) say little about the tilt and are not used.
-  const Eigen::Vector3d reaction(force.x() - forward_acceleration_, force.y(), force.z());
+  // Turning adds the centripetal v w to the left; the wheels and the gyro tell that too.
+  const Eigen::Vector3d reaction(force.x() - forward_acceleration_,
+                                 force.y() - forward_speed_ * rate.z(), force.z());
   const double accel_pitch = std::atan2(reaction.x(), std::hypot(reaction.y(), reaction.z()));
+  const double accel_roll = std::atan2(reaction.y(), reaction.z());
   constexpr double kGravity = 9.81, kGate = 1.0;  // [m/s^2]
-  const bool usable = std::abs(reaction.norm() - kGravity) < kGate;
-  if (!pitch_known_ && usable) {
+  // Wheel-derived acceleration is a second difference of joint angles: when it is large (a
+  // wheel spinning up, slipping) it cannot be trusted to take the drive out of the force.
+  const bool usable =
+      std::abs(reaction.norm() - kGravity) < kGate && std::abs(forward_acceleration_) < kGate;
+  const bool at_rest = std::abs(forward_speed_) < 0.01 && std::abs(forward_acceleration_) < 0.1;
+  if (!pitch_known_ && usable && at_rest) {  // levels itself at rest, as an AHRS does
     pitch_ = accel_pitch;
+    roll_ = accel_roll;
     pitch_known_ = true;
   }
   if (last_gyro_stamp_ >= 0) {
@@ -33,7 +41,12 @@ void WheelOdometry::add_imu(const robot::Imu& imu, const Eigen::Matrix3d& R_base
     const double dt = robot::to_seconds(imu.stamp - last_gyro_stamp_);
     gyro_yaw_ += rate.z() * dt;
     pitch_ -= rate.y() * dt;  // a positive rate about y lowers the nose
-    if (usable) pitch_ += std::min(1.0, dt / config_.tilt_time_constant_s) * (accel_pitch - pitch_);
+    roll_ += rate.x() * dt;   // a positive rate about x lifts the left side
+    if (usable) {
+      const double gain = std::min(1.0, dt / config_.tilt_time_constant_s);
+      pitch_ += gain * (accel_pitch - pitch_);
+      roll_ += gain * (accel_roll - roll_);
+    }
   }
   last_gyro_stamp_ = imu.stamp;
 }
@@ -74,8 +87,12 @@ robot::Odometry WheelOdometry::update(robot::TimeNs stamp,
 
   robot::Odometry odom;
   odom.stamp = stamp;
-  odom.T_odom_base =
-      Eigen::Translation3d(x_, y_, z_) * Eigen::AngleAxisd(yaw_, Eigen::Vector3d::UnitZ());
+  // Attitude from the IMU (yaw, then nose-up pitch, then left-up roll): a scanner's returns
+  // are only as level as this.
+  odom.T_odom_base = Eigen::Translation3d(x_, y_, z_) *
+                     Eigen::AngleAxisd(yaw_, Eigen::Vector3d::UnitZ()) *
+                     Eigen::AngleAxisd(-pitch_, Eigen::Vector3d::UnitY()) *
+                     Eigen::AngleAxisd(roll_, Eigen::Vector3d::UnitX());
   const double s_xy = config_.translation_sigma_per_m * distance_;
   const double s_yaw = config_.heading == OdometryConfig::Heading::kGyro
                            ? config_.yaw_sigma_per_s * robot::to_seconds(stamp)

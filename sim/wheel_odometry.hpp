@@ -28,11 +28,12 @@ struct OdometryConfig {
 
 class WheelOdometry {
  public:
-  // The odometry frame is the world frame at t = 0: the pose starts at the start pose, flat.
+  // The odometry frame is the world frame at t = 0: the pose starts at the start pose; its
+  // roll and pitch come from the IMU (levelled on the first sample, then gyro and gravity).
   WheelOdometry(const robot::RobotModel& robot, const OdometryConfig& config,
                 const Eigen::Vector3d& start_xy_yaw, double start_z);
 
-  // Integrates the gyro's yaw rate since the last call and tracks the pitch.
+  // Integrates the gyro's yaw rate since the last call and tracks the pitch and roll.
   void add_imu(const robot::Imu& imu, const Eigen::Matrix3d& R_base_imu);
   // Advances with the wheel joint angles measured at `stamp` and returns the message.
   robot::Odometry update(robot::TimeNs stamp, const std::vector<double>& wheel_angles);
@@ -46,6 +47,7 @@ class WheelOdometry {
   robot::TimeNs last_gyro_stamp_ = -1;
   double gyro_yaw_ = 0.0;  // accumulated since the last update
   double pitch_ = 0.0;     // nose up positive [rad]
+  double roll_ = 0.0;      // left side up positive [rad]
   bool pitch_known_ = false;
   double forward_speed_ = 0.0;         // from the wheels [m/s]
   double forward_acceleration_ = 0.0;  // [m/s^2]

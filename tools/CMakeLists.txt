@@ -15,6 +15,8 @@ configure_file(build_info.hpp.in ${PROJECT_BINARY_DIR}/generated/tools/build_inf
 # Everything the CLI does, as a library so that tests drive the same code.
 add_library(crossbench_tools
   go_to_goal.cpp
+  map_pictures.cpp
+  map_truth.cpp
   point_cloud_file.cpp
   progress.cpp
   provenance.cpp

@@ -9,6 +9,9 @@
 #include "robot/input_error.hpp"
 #include "sim/world.hpp"
 #include "tools/go_to_goal.hpp"
+#include "tools/map_pictures.hpp"
+#include "tools/map_truth.hpp"
+#include "tools/mapped_autonomy.hpp"
 #include "tools/progress.hpp"
 #include "tools/run_record.hpp"
 #include "tools/scenario/scenario.hpp"
@@ -36,12 +39,29 @@ class ProgressObserver : public sim::SimulatorObserver {
   void on_sample(const sim::TrajectorySample& sample) override {
     recorder_.on_sample(sample);
     if (progress_ != nullptr) progress_->update(sample.stamp);
+    path_.push_back(sample.T_odom_base.translation().head<2>());
   }
+  // Where the robot believed it went, in the frame of its maps.
+  const std::vector<Eigen::Vector2d>& path() const { return path_; }
 
  private:
+  std::vector<Eigen::Vector2d> path_;
   TrajectoryRecorder& recorder_;
   Progress* progress_;
 };
+
+// What the autonomy knows of its scanners: where each sits on the robot and its range noise.
+std::vector<mapping::SensorMount> sensor_mounts(const Scenario& scenario) {
+  std::vector<mapping::SensorMount> mounts;
+  for (const auto& laser : scenario.simulation.lasers) {
+    mapping::SensorMount m;
+    m.name = laser.name;
+    m.T_base_sensor = scenario.robot.T_base_link(laser.mount_link).value() * laser.T_mount_sensor;
+    m.range_sigma_m = laser.sigma_near_m;
+    mounts.push_back(m);
+  }
+  return mounts;
+}
 
 int report_invalid(const fs::path& dir, const RunOptions& options, const robot::InputError& error) {
   std::fprintf(stderr, "crossbench: invalid input:\n");
@@ -95,7 +115,15 @@ int run_command(const RunOptions& options) {
   scenario.simulation.threads = options.threads;
 
   sim::Simulator simulator(*world, scenario.robot, scenario.simulation);
-  GoToGoal autonomy(scenario.controller);
+  GoToGoal controller(scenario.controller);
+  std::optional<mapping::MapBuilder> maps;
+  std::optional<MappedAutonomy> mapped;
+  if (!scenario.simulation.lasers.empty()) {
+    maps.emplace(scenario.mapping, scenario.robot, sensor_mounts(scenario),
+                 scenario.simulation.start_xy_yaw.head<2>());
+    mapped.emplace(controller, *maps);
+  }
+  robot::Autonomy& autonomy = mapped ? static_cast<robot::Autonomy&>(*mapped) : controller;
   TrajectoryRecorder recorder(dir);
   Progress progress(scenario.simulation.mission.time_limit_s, stderr);
   ProgressObserver observer(recorder, options.quiet ? nullptr : &progress);
@@ -119,7 +147,15 @@ int run_command(const RunOptions& options) {
   summary.wall_time_s = wall_s;
   summary.threads = options.threads;
   summary.outcome = outcome;
-  write_summary(dir, summary);
+  write_summary(dir, summary);  // first without the maps: an error below still leaves a record
+  if (maps) {
+    maps->update_composites();
+    summary.map_metrics = map_metrics(*maps, *world, observer.path());
+    summary.map_files = write_map_pictures(dir, *maps, observer.path());
+    summary.map_returns = maps->projection_stats().returns;
+    summary.map_self_hits = maps->projection_stats().self_hits;
+    write_summary(dir, summary);
+  }
 
   std::printf("%s: %s (%s) after %.1f s simulated in %.2f s wall (%.0fx real time)\n",
               scenario.name.c_str(), summary.result.c_str(), summary.reason.c_str(),

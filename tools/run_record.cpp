@@ -70,6 +70,35 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
       {"laser_returns", m.laser_returns},
   };
   if (s.outcome.collided_object >= 0) j["metrics"]["collided_object"] = s.outcome.collided_object;
+  if (s.map_metrics) {
+    const MapMetrics& mm = *s.map_metrics;
+    json confusion = json::object();
+    const char* truth[] = {"traversable", "blocked"};
+    const char* map[] = {"unknown", "traversable", "blocked"};
+    for (int t = 0; t < 2; ++t) {
+      for (int e = 0; e < 3; ++e) confusion[truth[t]][map[e]] = mm.crossability[t][e];
+    }
+    j["maps"] = {
+        {"returns_mapped", s.map_returns},
+        {"self_hits_filtered", s.map_self_hits},
+        {"elevation_cells", mm.elevation_cells},
+        {"elevation_rmse_m", mm.elevation_rmse_m},
+        {"elevation_mean_abs_m", mm.elevation_mean_abs_m},
+        {"elevation_mean_error_m", mm.elevation_mean_error_m},
+        {"occupancy_precision", mm.occupancy_precision},
+        {"occupancy_recall", mm.occupancy_recall},
+        {"occupied_true_positive", mm.occupied_true_positive},
+        {"occupied_false_positive", mm.occupied_false_positive},
+        {"occupied_false_negative", mm.occupied_false_negative},
+        {"free_true", mm.free_true},
+        {"crossability_truth_vs_map", confusion},
+        {"crossability_agreement", mm.crossability_agreement},
+        {"known_area_m2", mm.known_area_m2},
+        {"coverage_near_path", mm.coverage_near_path},
+        {"coverage_radius_m", mm.coverage_radius_m},
+        {"files", s.map_files},
+    };
+  }
   if (!s.problems.empty()) {
     json problems = json::array();
     for (const auto& pr : s.problems) {

@@ -4,11 +4,13 @@
 // whatever ends the run, so an interrupted run still leaves a complete, marked record.
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "robot/input_error.hpp"
 #include "sim/simulator.hpp"
+#include "tools/map_truth.hpp"
 
 namespace crossbench::tools {
 
@@ -24,6 +26,11 @@ struct RunSummary {
   int threads = 1;
   sim::RunOutcome outcome;
   std::vector<robot::InputProblem> problems;  // for invalid_input
+  // The maps, when the robot has a scanner.
+  std::optional<MapMetrics> map_metrics;
+  std::vector<std::string> map_files;
+  std::uint64_t map_returns = 0;
+  std::uint64_t map_self_hits = 0;
 };
 
 class TrajectoryRecorder : public sim::SimulatorObserver {

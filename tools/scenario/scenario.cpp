@@ -35,6 +35,7 @@ class ScenarioParser {
     read_verdicts(root.map("verdicts"), s.simulation.verdicts);
     read_simulation(root.map("simulation"), s.simulation);
     read_controller(root.map("controller"), s.controller);
+    read_mapping(root.map("mapping"), s.mapping);
     const auto sensors = root.maps("sensors");
     for (std::size_t i = 0; i < sensors.size(); ++i) {
       s.simulation.lasers.push_back(read_laser(sensors[i], i, s.laser_mount));
@@ -260,6 +261,8 @@ class ScenarioParser {
                      ? sim::OdometryConfig::Heading::kWheels
                      : sim::OdometryConfig::Heading::kGyro;
     oc.track_scale = odom.number("track_scale", oc.track_scale, Range::between(0.5, 5.0));
+    oc.tilt_time_constant_s =
+        odom.number("tilt_time_constant_s", oc.tilt_time_constant_s, Range::between(0.01, 1000.0));
     odom.finish();
     r.finish();
   }
@@ -393,6 +396,46 @@ class ScenarioParser {
     return c;
   }
 
+  // The maps of the autonomy. The robot's limits default from its geometry once the URDF is
+  // read (cross_check): baselines from the wheelbase and track, steps from the wheel radius.
+  void read_mapping(MapReader m, mapping::MappingConfig& c) {
+    auto& o = c.occupancy;
+    auto& e = c.elevation;
+    const double res = m.number("resolution_m", o.resolution_m, Range::between(0.01, 1.0));
+    o.resolution_m = e.resolution_m = res;
+    const double local = m.number("local_size_m", o.local_size_m, Range::between(2.0, 200.0));
+    o.local_size_m = e.local_size_m = local;
+    const double composite =
+        m.number("composite_size_m", o.composite_size_m, Range::between(2.0, 2000.0));
+    o.composite_size_m = e.composite_size_m = composite;
+    if (composite / res > 20000) {
+      d_.error(m.at("composite_size_m"), m.key_path("composite_size_m"),
+               "more than 20000 cells per side: use a coarser resolution_m");
+    }
+    o.p_hit = m.number("p_hit", o.p_hit, Range::between(0.51, 0.99));
+    o.p_pass = m.number("p_pass", o.p_pass, Range::between(0.01, 0.49));
+    o.obstacle_min_height_m =
+        m.number("obstacle_min_height_m", o.obstacle_min_height_m, Range::between(0.0, 10.0));
+    o.obstacle_max_height_m =
+        m.number("obstacle_max_height_m", o.obstacle_max_height_m, Range::between(0.0, 10.0));
+    if (o.obstacle_max_height_m <= o.obstacle_min_height_m) {
+      d_.error(m.at("obstacle_max_height_m"), m.key_path("obstacle_max_height_m"),
+               "must be above obstacle_min_height_m");
+    }
+    e.shadow_min_height_m = o.obstacle_min_height_m;
+    o.clear_height_m = m.number("clear_height_m", o.clear_height_m, Range::between(0.0, 10.0));
+    e.fill = m.choice("occlusion_fill", "minimum", {"minimum", "linear"}) == "linear"
+                 ? mapping::OcclusionFill::kLinear
+                 : mapping::OcclusionFill::kMinimum;
+    auto& l = c.limits;
+    l.climb_rad = m.angle_deg("climb_deg", l.climb_rad / kDeg, Range::between(0.0, 89.0));
+    l.descent_rad = m.angle_deg("descent_deg", l.descent_rad / kDeg, Range::between(0.0, 89.0));
+    l.roll_rad = m.angle_deg("roll_deg", l.roll_rad / kDeg, Range::between(0.0, 89.0));
+    step_up_ = m.optional_number("step_up_m", Range::between(0.0, 5.0));
+    step_down_ = m.optional_number("step_down_m", Range::between(0.0, 5.0));
+    m.finish();
+  }
+
   void read_controller(MapReader m, GoToGoalConfig& c) {
     c.max_speed_mps = m.number("max_speed_mps", c.max_speed_mps, Range::positive());
     c.max_yaw_rate = m.number("max_yaw_rate_radps", c.max_yaw_rate, Range::positive());
@@ -429,6 +472,15 @@ class ScenarioParser {
       d_.error(laser_node_, "robot.laser_mount",
                "link '" + s.laser_mount + "' is not in " + s.urdf.string());
     }
+    // A wheel climbs a step of about half its radius; it drops off more than its radius.
+    auto& limits = s.mapping.limits;
+    limits.baseline_along_m = std::max(s.robot.wheelbase(), 2 * s.mapping.occupancy.resolution_m);
+    limits.baseline_across_m =
+        std::max(s.robot.track_width(), 2 * s.mapping.occupancy.resolution_m);
+    double radius = 0.0;
+    for (const auto& w : s.robot.wheels) radius = std::max(radius, w.radius);
+    limits.step_up_m = step_up_.value_or(0.5 * radius);
+    limits.step_down_m = step_down_.value_or(1.2 * radius);
     if (s.simulation.imu.frame != "base" && !s.robot.frames.count(s.simulation.imu.frame)) {
       d_.error(imu_node_, "robot.imu.frame",
                "link '" + s.simulation.imu.frame + "' is not in " + s.urdf.string());
@@ -436,6 +488,7 @@ class ScenarioParser {
   }
 
   std::vector<InputProblem> robot_problems_;
+  std::optional<double> step_up_, step_down_;
 
  private:
   // The node at a dotted key path, for the line of a problem found after reading.

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "mapping/map_builder.hpp"
 #include "robot/robot_model.hpp"
 #include "sim/simulator.hpp"
 #include "sim/world_config.hpp"
@@ -24,6 +25,7 @@ struct Scenario {
   std::string laser_mount;
   sim::SimulatorConfig simulation;
   GoToGoalConfig controller;
+  mapping::MappingConfig mapping;  // limits filled from the robot's geometry
   std::string resolved_yaml;  // the scenario as run: overrides applied, defaults filled in
 };
 
