@@ -183,7 +183,13 @@ void CompositeOccupancyMap::project(LocalOccupancyMap& local, const Eigen::Vecto
     const double r = d.norm();
     int band = 0;
     while (r > kBandEdges[band]) ++band;
-    if (m != OccupancyTable::kUnknown) {
+    if (m < OccupancyTable::kUnknown && gw.contains(c)) {
+      // Free evidence stays in its cell: spread over the error ellipse it would eat into
+      // the obstacles beside it (a wall 20 cm thick vanished at 10 cm of pose sigma).
+      const std::size_t j = gw.index(c);
+      level[j] = table_.fuse(level[j], m);
+      flags[j] |= cell_flag::kUpdated;
+    } else if (m > OccupancyTable::kUnknown) {
       for (const Tap& tap : kernels[band]) {
         const CellIndex g{c.x + tap.dx, c.y + tap.dy};
         if (!gw.contains(g)) continue;

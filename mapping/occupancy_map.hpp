@@ -1,8 +1,10 @@
 #pragma once
 // The seed report's 2D occupancy grids. The local map is centred on the robot and scrolls
 // with it (a circular buffer); the composite map is the global superposition of local maps,
-// fed by projecting what each local cell learnt since its last projection, spread over the
-// robot's pose uncertainty.
+// fed by projecting what each local cell learnt since its last projection. Evidence of an
+// obstacle is spread over the robot's pose error ellipse (weakened with the distance from
+// its cell), so that an uncertain pose widens obstacles; evidence of free space stays in
+// its cell, so that it never erodes them.
 //
 // Which 3D returns are obstacles (stated, configurable): a return whose height above the
 // robot's ground plane (the plane of its wheel contacts, tilted with the robot) lies in

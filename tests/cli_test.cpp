@@ -79,6 +79,35 @@ TEST(Cli, DefaultMissionSucceedsAndWritesTheRunDirectory) {
   EXPECT_FALSE(read(dir / "odometry.tum").empty());
 }
 
+// The maps of a run: every picture, the map_server pair, and metrics against the world's
+// truth within what the UTM-30 (3 cm range noise) and wheel odometry allow.
+TEST(Cli, DefaultMissionWritesItsMapsAndTheirMetrics) {
+  const fs::path dir = run_dir("default_maps");
+  ASSERT_EQ(run({"run", kWorld, "--out", dir.string()}), 0);
+  const auto s = summary(dir);
+  ASSERT_TRUE(s.contains("maps"));
+  const auto& m = s["maps"];
+  for (const auto& f : m["files"]) EXPECT_GT(fs::file_size(dir / f.get<std::string>()), 100u) << f;
+  for (const char* png :
+       {"occupancy.png", "elevation.png", "crossability.png", "elevation_3d.png"}) {
+    EXPECT_EQ(read(dir / png).substr(1, 3), "PNG") << png;
+  }
+  // map_server: a P5 image and its YAML with the resolution and the lower-left origin.
+  EXPECT_EQ(read(dir / "occupancy.pgm").substr(0, 2), "P5");
+  const std::string yaml = read(dir / "occupancy.yaml");
+  EXPECT_NE(yaml.find("image: occupancy.pgm"), std::string::npos);
+  EXPECT_NE(yaml.find("resolution: 0.05"), std::string::npos);
+  EXPECT_NE(yaml.find("origin: ["), std::string::npos);
+  // The ground away from obstacles within a few centimetres: range noise 3 cm, fused.
+  EXPECT_GT(m["ground_cells"].get<int>(), 20000);
+  EXPECT_LT(m["ground_elevation_rmse_m"].get<double>(), 0.08);
+  // Most of what the map decides about crossability agrees with the truth.
+  EXPECT_GT(m["crossability_agreement"].get<double>(), 0.95);
+  // The boulder and the lander leg are found.
+  EXPECT_GT(m["occupancy_recall"].get<double>(), 0.5);
+  EXPECT_GT(m["self_hits_filtered"].get<int>(), 1000);  // the scanner sees the rover itself
+}
+
 TEST(Cli, SameSeedGivesByteIdenticalTrajectoriesWithOneOrTwoThreads) {
   const fs::path a = run_dir("det_a"), b = run_dir("det_b"), c = run_dir("det_c");
   ASSERT_EQ(run({"run", kWorld, "--out", a.string(), "--threads", "1"}), 0);

@@ -35,7 +35,8 @@ LaserConfig exact(LaserConfig c) {
 // Each test writes its own file: CTest runs the tests of this program in parallel.
 std::shared_ptr<const ScanPattern> straight_ahead(int pulses) {
   const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  const auto file = std::filesystem::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / ("ahead_" + test + ".csv");
+  const auto file =
+      std::filesystem::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / ("ahead_" + test + ".csv");
   std::filesystem::create_directories(file.parent_path());
   std::ofstream out(file);
   out << "time_s,azimuth_deg,elevation_deg\n";

@@ -107,31 +107,76 @@ MapMetrics map_metrics(mapping::MapBuilder& maps, const sim::World& world,
       lowest[tw.index(c)] = low;
     }
   }
+  // Cells within kEdgeMargin of an obstacle: range noise spreads an obstacle's returns over
+  // them (the taller surface wins a cell), so they are kept out of the ground figure.
+  const int edge = static_cast<int>(std::lround(MapMetrics::kEdgeMargin / w.resolution()));
+  std::vector<std::uint8_t> near_obstacle(truth.ground.size(), 0);
+  for (int j = 0; j < tw.cells(); ++j) {
+    for (int i = 0; i < tw.cells(); ++i) {
+      const mapping::CellIndex c = tw.at(i, j);
+      if (truth.top.height[tw.index(c)] - lowest[tw.index(c)] <
+          config.occupancy.obstacle_min_height_m)
+        continue;
+      for (int dy = -edge; dy <= edge; ++dy) {
+        for (int dx = -edge; dx <= edge; ++dx) {
+          const mapping::CellIndex q{c.x + dx, c.y + dy};
+          if (tw.contains(q)) near_obstacle[tw.index(q)] = 1;
+        }
+      }
+    }
+  }
   const mapping::CrossabilityMap& crossability = maps.composite_crossability();
   const mapping::CrossabilityMap::Rules rules(w.resolution(), config.limits);
-  double sum2 = 0.0, sum_abs = 0.0, sum = 0.0;
+  double sum2 = 0.0, sum_abs = 0.0, sum = 0.0, ground2 = 0.0;
   std::size_t decided = 0, agreed = 0;
   for (int y = lo_y; y <= hi_y; ++y) {
     for (int x = lo_x; x <= hi_x; ++x) {
       const mapping::CellIndex c{x, y};
       const std::size_t i = w.index(c), t = tw.index(c);
       if (truth.top.state[t] != mapping::HeightState::kKnown) continue;
+      // Anything that rises into the band fills it from its foot up (the world's static
+      // surfaces have no overhangs seen from above).
+      const double rise = truth.top.height[t] - lowest[t];
+      const bool occupied = rise >= config.occupancy.obstacle_min_height_m;
       if (est.state[i] == mapping::HeightState::kKnown) {
         const double e = est.height[i] - truth.top.height[t];
         sum2 += e * e;
         sum_abs += std::abs(e);
         sum += e;
         ++m.elevation_cells;
+        if (!near_obstacle[t]) {
+          ground2 += e * e;
+          ++m.ground_cells;
+        }
       }
-      const double rise = truth.top.height[t] - lowest[t];
-      const bool occupied = rise >= config.occupancy.obstacle_min_height_m &&
-                            rise <= config.occupancy.obstacle_max_height_m;
+      // Within one cell: an obstacle's edge falls inside a cell, and range noise moves its
+      // returns by about a cell.
+      const auto any_within_one = [&](auto&& predicate) {
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            if (predicate(mapping::CellIndex{c.x + dx, c.y + dy})) return true;
+          }
+        }
+        return false;
+      };
+      const auto truly_occupied = [&](mapping::CellIndex q) {
+        return tw.contains(q) && truth.top.height[tw.index(q)] - lowest[tw.index(q)] >=
+                                     config.occupancy.obstacle_min_height_m;
+      };
+      const auto mapped_occupied = [&](mapping::CellIndex q) {
+        return w.contains(q) &&
+               occupancy.state(q, config.occupancy) == mapping::CellState::kOccupied;
+      };
       switch (occupancy.state(c, config.occupancy)) {
         case mapping::CellState::kOccupied:
-          (occupied ? m.occupied_true_positive : m.occupied_false_positive)++;
+          (any_within_one(truly_occupied) ? m.occupied_true_positive : m.occupied_false_positive)++;
           break;
         case mapping::CellState::kFree:
-          (occupied ? m.occupied_false_negative : m.free_true)++;
+          if (occupied && !any_within_one(mapped_occupied)) {
+            ++m.occupied_false_negative;
+          } else if (!occupied) {
+            ++m.free_true;
+          }
           break;
         default:
           break;
@@ -154,6 +199,9 @@ MapMetrics map_metrics(mapping::MapBuilder& maps, const sim::World& world,
     m.elevation_rmse_m = std::sqrt(sum2 / m.elevation_cells);
     m.elevation_mean_abs_m = sum_abs / m.elevation_cells;
     m.elevation_mean_error_m = sum / m.elevation_cells;
+  }
+  if (m.ground_cells > 0) {
+    m.ground_elevation_rmse_m = std::sqrt(ground2 / m.ground_cells);
   }
   const double tp = double(m.occupied_true_positive);
   if (tp + m.occupied_false_positive > 0)

@@ -27,8 +27,17 @@ struct MapMetrics {
   double elevation_rmse_m = 0.0;
   double elevation_mean_abs_m = 0.0;
   double elevation_mean_error_m = 0.0;  // map minus truth: a bias shows the pose's z error
-  // Occupancy over the cells the composite calls free or occupied; truly occupied means a
-  // static surface in the obstacle band over the lowest ground within kReliefRadius.
+  // The same over the ground at least kEdgeMargin from any obstacle: a wall taller than
+  // the scanner has a top that no return reaches, and range noise spreads an obstacle's
+  // returns over the cells beside it, so those say little about the ground.
+  static constexpr double kEdgeMargin = 0.15;  // [m]
+  std::size_t ground_cells = 0;
+  double ground_elevation_rmse_m = 0.0;
+  // Occupancy over the cells the composite calls free or occupied, within one cell (a mapped
+  // obstacle cell is right if a true one is within a cell, a missed one is a free cell with
+  // no mapped obstacle within a cell); truly occupied means a
+  // static surface rising over obstacle_min_height above the lowest ground within
+  // kReliefRadius.
   static constexpr double kReliefRadius = 0.4;  // [m], about the rover's half length
   std::size_t occupied_true_positive = 0, occupied_false_positive = 0, occupied_false_negative = 0;
   std::size_t free_true = 0;

@@ -85,6 +85,8 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
         {"elevation_rmse_m", mm.elevation_rmse_m},
         {"elevation_mean_abs_m", mm.elevation_mean_abs_m},
         {"elevation_mean_error_m", mm.elevation_mean_error_m},
+        {"ground_cells", mm.ground_cells},
+        {"ground_elevation_rmse_m", mm.ground_elevation_rmse_m},
         {"occupancy_precision", mm.occupancy_precision},
         {"occupancy_recall", mm.occupancy_recall},
         {"occupied_true_positive", mm.occupied_true_positive},
