@@ -176,6 +176,44 @@ TEST(ElevationMap, NoisyFloorErrorFallsLikeSigmaOverRootN) {
   }
 }
 
+// Behind a 0.4 m box, seen from 0.93 m, the floor is hidden: both of the report's methods
+// give its cells a height between the floor and the box top, the minimisation method the
+// lowest passing beam (an upper bound of the floor), the linear one a ramp down from the box.
+TEST(ElevationMap, OccludedCellsGetHeightsByBothMethods) {
+  sim::WorldConfig world = world_with(sim::FlatTerrain{}, 20.0);
+  sim::ObjectConfig box;
+  box.box_size = Eigen::Vector3d(0.4, 1.0, 0.4);
+  box.position = Eigen::Vector3d(2.5, 0.0, 0.0);
+  world.objects.push_back(box);
+  for (const auto fill : {mapping::OcclusionFill::kMinimum, mapping::OcclusionFill::kLinear}) {
+    SCOPED_TRACE(fill == mapping::OcclusionFill::kMinimum ? "minimum" : "linear");
+    ScanRig rig(world, spiral(false));
+    mapping::MappingConfig config;
+    config.elevation.fill = fill;
+    mapping::MapBuilder maps(config, rig.rover, {rig.mount()}, Eigen::Vector2d::Zero());
+    rig.feed_turning(maps, 0, 0, kAxleHeight, 16 * 0.8, 0.0);
+    const auto& g = maps.local_elevation().grid();
+    int occluded = 0;
+    double sum = 0.0;
+    // Straight behind the box, from 0.1 m past its back to where its shadow surely lasts.
+    for (int y = -5; y < 5; ++y) {
+      for (int x = 56; x < 62; ++x) {
+        const CellIndex c{x, y};
+        if (g.state_at(c) != HeightState::kOccluded) continue;
+        const double h = g.height[g.window.index(c)];
+        EXPECT_GE(h, -0.01);
+        EXPECT_LE(h, 0.41);
+        sum += h;
+        ++occluded;
+      }
+    }
+    EXPECT_GT(occluded, 40);  // of 60
+    // Each method's mean: both above the floor (the beams pass over it), below the top.
+    EXPECT_GT(sum / occluded, 0.02);
+    EXPECT_LT(sum / occluded, 0.4);
+  }
+}
+
 // Crossability on exact heights: a grid filled from a height function.
 mapping::HeightGrid exact_grid(const std::function<double(double, double)>& height) {
   mapping::HeightGrid g(mapping::GridWindow(0.05, 200, Eigen::Vector2d::Zero()));

@@ -251,6 +251,31 @@ TEST(OccupancyMap, TheRobotsOwnBodyNeverEntersTheMap) {
   }
 }
 
+// The local map moves with the robot and drops what falls behind; the composite keeps it.
+TEST(OccupancyMap, TheLocalMapFollowsTheRobotAndTheCompositeKeepsWhatItDropped) {
+  ScanRig rig(carton_world(), CartonMaps::spiral());
+  mapping::MapBuilder maps(mapping::MappingConfig{}, rig.rover, {rig.mount()},
+                           Eigen::Vector2d::Zero());
+  rig.feed_turning(maps, 0, 0, kAxleHeight, 4 * 0.8, 0.0);
+  const auto& config = maps.config().occupancy;
+  // An occupied cell of the first carton (x 2.2-2.8, y 0.3-0.7).
+  CellIndex box{0, 0};
+  bool found = false;
+  for (int y = 6; y < 14 && !found; ++y) {
+    for (int x = 44; x < 56 && !found; ++x) {
+      box = CellIndex{x, y};
+      found = maps.local_occupancy().grid().state(box, config) == CellState::kOccupied;
+    }
+  }
+  ASSERT_TRUE(found);
+  // 16 m further east the local map (24 m) spans x from 4 to 28 m: the carton is gone.
+  rig.feed_turning(maps, 16.0, 0, kAxleHeight, 0.8, 0.0);
+  const mapping::GridWindow& local = maps.local_occupancy().grid().window();
+  EXPECT_FALSE(local.contains(box));
+  EXPECT_TRUE(local.contains(local.cell_of(16.0, 0.0)));
+  EXPECT_EQ(maps.composite_occupancy().grid().state(box, config), CellState::kOccupied);
+}
+
 TEST(OccupancyMap, PoseUncertaintySpreadsAnUpdateOverTheErrorEllipse) {
   mapping::OccupancyConfig config;
   mapping::LocalOccupancyMap local(config, Eigen::Vector2d::Zero());
