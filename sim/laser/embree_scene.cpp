@@ -197,6 +197,8 @@ void EmbreeScene::trace(const std::vector<Ray>& rays, std::vector<Hit>& hits, st
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  const std::size_t terrain_triangles = s.world->terrain_triangle_count();
+  const int terrain_material = terrain_triangles > 0 ? s.world->triangle_material()[0] : 0;
   for (std::size_t first = begin; first < end; first += kChunk) {
     const std::size_t n = std::min(kChunk, end - first);
     for (std::size_t i = 0; i < n; ++i) {
@@ -235,8 +237,15 @@ void EmbreeScene::trace(const std::vector<Ray>& rays, std::vector<Hit>& hits, st
       h.range = q.ray.tfar;
       h.normal = n;
       if (inst == s.static_instance) {
-        h.material = s.world->triangle_material()[q.hit.primID];
-        h.object = s.world->triangle_object()[q.hit.primID];
+        // Terrain triangles come first and share one material: no lookup in tables of
+        // millions of entries (a cache miss a pulse) for the ground.
+        if (q.hit.primID < terrain_triangles) {
+          h.material = terrain_material;
+          h.object = -1;
+        } else {
+          h.material = s.world->triangle_material()[q.hit.primID];
+          h.object = s.world->triangle_object()[q.hit.primID];
+        }
       } else {
         h.material = info.material;
         h.object = info.object >= 0 ? s.world->moving_objects()[info.object].object : -1;
