@@ -29,7 +29,7 @@ add_library(crossbench_tools
 )
 target_include_directories(crossbench_tools PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(crossbench_tools
-  PUBLIC crossbench_sim crossbench_mapping yaml-cpp
+  PUBLIC crossbench_sim crossbench_mapping crossbench_navigation yaml-cpp
   PRIVATE crossbench_warnings nlohmann_json::nlohmann_json)
 
 add_executable(crossbench cli/main.cpp)

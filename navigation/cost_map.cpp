@@ -1,0 +1,67 @@
+#include "navigation/cost_map.hpp"
+
+#include <cmath>
+
+namespace crossbench::navigation {
+
+void CostMap::inflate(double radius_m) {
+  const int r = static_cast<int>(std::ceil(radius_m / window_.resolution()));
+  std::vector<std::uint8_t> lethal(cost_.size(), 0);
+  for (std::size_t i = 0; i < cost_.size(); ++i) lethal[i] = std::isinf(cost_[i]);
+  const double r2 = (radius_m / window_.resolution()) * (radius_m / window_.resolution());
+  for (int j = 0; j < window_.cells(); ++j) {
+    for (int i = 0; i < window_.cells(); ++i) {
+      const mapping::CellIndex c = window_.at(i, j);
+      if (!lethal[window_.index(c)]) continue;
+      for (int dy = -r; dy <= r; ++dy) {
+        for (int dx = -r; dx <= r; ++dx) {
+          if (dx * dx + dy * dy > r2) continue;
+          const mapping::CellIndex q{c.x + dx, c.y + dy};
+          if (window_.contains(q)) cost_[window_.index(q)] = kLethal;
+        }
+      }
+    }
+  }
+}
+
+CostMap build_cost_map(const mapping::HeightGrid& heights,
+                       const mapping::CrossabilityMap& crossability, const CostMapConfig& config) {
+  CostMap map(heights.window);
+  const std::vector<float> drivability = mapping::drivability_cost(heights, config.drivability);
+  const mapping::GridWindow& w = heights.window;
+  for (int j = 0; j < w.cells(); ++j) {
+    for (int i = 0; i < w.cells(); ++i) {
+      const mapping::CellIndex c = w.at(i, j);
+      const std::size_t k = w.index(c);
+      std::uint8_t allowed = 0;
+      int unknown = 0;
+      for (int h = 0; h < mapping::kHeadings; ++h) {
+        const mapping::Crossing x = crossability.at(c, h);
+        if (x == mapping::Crossing::kTraversable) allowed |= static_cast<std::uint8_t>(1 << h);
+        if (x == mapping::Crossing::kUnknown) {
+          ++unknown;
+          if (config.unknown == UnknownPolicy::kOptimistic)
+            allowed |= static_cast<std::uint8_t>(1 << h);
+        }
+      }
+      const bool cell_unknown =
+          heights.state[k] == mapping::HeightState::kUnknown || std::isnan(drivability[k]);
+      if (cell_unknown || unknown == mapping::kHeadings) {
+        map.set(c, config.unknown == UnknownPolicy::kOptimistic ? config.unknown_cost : kLethal,
+                allowed);
+      } else if (allowed == 0) {
+        map.set(c, kLethal, 0);
+      } else {
+        // A step the small scale calls lethal may still be driven down: crossability says
+        // which way; the cost only says it is rough.
+        const float sum_weights =
+            static_cast<float>(config.drivability.small.weight + config.drivability.large.weight);
+        map.set(c, std::isinf(drivability[k]) ? sum_weights : drivability[k], allowed);
+      }
+    }
+  }
+  map.inflate(config.inscribed_radius_m);
+  return map;
+}
+
+}  // namespace crossbench::navigation

@@ -1,0 +1,63 @@
+#pragma once
+// The planner's view of the ground: a cost per cell and, per heading, whether the robot may
+// drive through it that way. Built from the maps of mapping/:
+//   - a cell is lethal where it is blocked for every heading, or within the robot's
+//     inscribed radius of such a cell (the footprint);
+//   - otherwise its cost is the drivability cost (0 for flat ground, up to the sum of its
+//     weights, 1, where the small scale sees a step: crossability says which way it goes);
+//   - a move along heading k may enter a cell only if that heading is traversable there, so
+//     a ramp is climbed along its slope and a step taken downwards only;
+//   - unknown cells follow the policy: optimistic (cost `unknown_cost`, every heading
+//     allowed: explore an unknown field) or pessimistic (lethal: a careful robot).
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "mapping/crossability.hpp"
+#include "mapping/drivability.hpp"
+#include "mapping/grid_window.hpp"
+
+namespace crossbench::navigation {
+
+enum class UnknownPolicy { kOptimistic, kPessimistic };
+
+struct CostMapConfig {
+  double inscribed_radius_m =
+      0.35;  // half the rover's width: its centre stays this far from lethal cells
+  UnknownPolicy unknown = UnknownPolicy::kOptimistic;
+  float unknown_cost = 0.5f;
+  mapping::DrivabilityConfig drivability;
+};
+
+constexpr float kLethal = std::numeric_limits<float>::infinity();
+
+class CostMap {
+ public:
+  explicit CostMap(const mapping::GridWindow& window)
+      : window_(window), cost_(window.cell_count(), 0.f), headings_(window.cell_count(), 0xFF) {}
+  const mapping::GridWindow& window() const { return window_; }
+  float cost(mapping::CellIndex c) const {
+    return window_.contains(c) ? cost_[window_.index(c)] : kLethal;
+  }
+  // May the robot enter `c` driving along heading k (0 = +x, counter-clockwise by 45 deg)?
+  bool allows(mapping::CellIndex c, int heading) const {
+    return window_.contains(c) && ((headings_[window_.index(c)] >> heading) & 1);
+  }
+  void set(mapping::CellIndex c, float cost, std::uint8_t headings = 0xFF) {
+    cost_[window_.index(c)] = cost;
+    headings_[window_.index(c)] = headings;
+  }
+  // The footprint: every cell within `radius_m` of a lethal cell becomes lethal.
+  void inflate(double radius_m);
+
+ private:
+  mapping::GridWindow window_;
+  std::vector<float> cost_;
+  std::vector<std::uint8_t> headings_;  // bit k: heading k allowed
+};
+
+// The cost map of a height grid and its crossability (same window).
+CostMap build_cost_map(const mapping::HeightGrid& heights,
+                       const mapping::CrossabilityMap& crossability, const CostMapConfig& config);
+
+}  // namespace crossbench::navigation

@@ -1,0 +1,82 @@
+#include "navigation/grid_astar.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+
+namespace crossbench::navigation {
+
+namespace {
+// Headings 0..7 as the crossability maps number them: +x, then counter-clockwise by 45 deg.
+constexpr int kStep[8][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}, {0, -1}, {1, -1}};
+
+double octile(mapping::CellIndex a, mapping::CellIndex b) {
+  const double dx = std::abs(a.x - b.x), dy = std::abs(a.y - b.y);
+  return (std::max(dx, dy) + (std::sqrt(2.0) - 1.0) * std::min(dx, dy));
+}
+
+struct Open {
+  double f;
+  double g;
+  std::uint32_t index;
+  bool operator>(const Open& o) const { return f > o.f || (f == o.f && g < o.g); }
+};
+}  // namespace
+
+std::optional<GridPath> plan_grid_path(const CostMap& map, mapping::CellIndex start,
+                                       mapping::CellIndex goal, const AStarOptions& options) {
+  const mapping::GridWindow& w = map.window();
+  if (!w.contains(start) || !w.contains(goal) || std::isinf(map.cost(goal))) return std::nullopt;
+  const double res = w.resolution();
+  const std::size_t n = w.cell_count();
+  std::vector<double> g(n, std::numeric_limits<double>::infinity());
+  std::vector<std::int32_t> parent(n, -1);
+  std::vector<std::uint8_t> closed(n, 0);
+  std::priority_queue<Open, std::vector<Open>, std::greater<Open>> open;
+  const auto h = [&](mapping::CellIndex c) {
+    return options.dijkstra ? 0.0 : octile(c, goal) * res;
+  };
+  const std::uint32_t s = static_cast<std::uint32_t>(w.index(start));
+  const std::uint32_t t = static_cast<std::uint32_t>(w.index(goal));
+  g[s] = 0.0;
+  open.push({h(start), 0.0, s});
+  GridPath path;
+  while (!open.empty()) {
+    const Open top = open.top();
+    open.pop();
+    if (closed[top.index]) continue;
+    closed[top.index] = 1;
+    ++path.expanded;
+    if (top.index == t) break;
+    if (options.max_expansions > 0 && path.expanded >= options.max_expansions) return std::nullopt;
+    const mapping::CellIndex c = w.cell_at_storage(top.index);
+    for (int k = 0; k < 8; ++k) {
+      const mapping::CellIndex q{c.x + kStep[k][0], c.y + kStep[k][1]};
+      if (!map.allows(q, k)) continue;
+      const float cost = map.cost(q);
+      if (std::isinf(cost)) continue;
+      const std::uint32_t qi = static_cast<std::uint32_t>(w.index(q));
+      if (closed[qi]) continue;
+      const double step = (k % 2 ? std::sqrt(2.0) : 1.0) * res * (1.0 + cost);
+      const double gq = top.g + step;
+      if (gq < g[qi]) {
+        g[qi] = gq;
+        parent[qi] = static_cast<std::int32_t>(top.index);
+        open.push({gq + h(q), gq, qi});
+      }
+    }
+  }
+  if (!closed[t]) return std::nullopt;
+  for (std::int64_t i = t; i >= 0; i = parent[i])
+    path.cells.push_back(w.cell_at_storage(static_cast<std::size_t>(i)));
+  std::reverse(path.cells.begin(), path.cells.end());
+  path.cost = g[t];
+  for (std::size_t i = 1; i < path.cells.size(); ++i) {
+    const double dx = path.cells[i].x - path.cells[i - 1].x,
+                 dy = path.cells[i].y - path.cells[i - 1].y;
+    path.length_m += std::hypot(dx, dy) * res;
+  }
+  return path;
+}
+
+}  // namespace crossbench::navigation

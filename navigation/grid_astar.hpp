@@ -1,0 +1,31 @@
+#pragma once
+// Cost-optimal paths on a cost map: A* over the 8-connected grid. A step from a cell to a
+// neighbour along heading k costs its length times (1 + the cost of the cell entered), and
+// is allowed only if the cell entered allows heading k (crossability) and is not lethal.
+// The heuristic, the octile distance to the goal, never overestimates (every step costs at
+// least its length), so the path is cost-optimal; with `dijkstra` the heuristic is zero.
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
+#include "navigation/cost_map.hpp"
+
+namespace crossbench::navigation {
+
+struct GridPath {
+  std::vector<mapping::CellIndex> cells;  // start to goal
+  double cost = 0.0;                      // sum of the step costs [m]
+  double length_m = 0.0;
+  std::size_t expanded = 0;  // nodes taken off the open list
+};
+
+struct AStarOptions {
+  bool dijkstra = false;
+  std::size_t max_expansions = 0;  // 0: no limit
+};
+
+// nullopt when the goal cannot be reached (or the start or goal cell is lethal / outside).
+std::optional<GridPath> plan_grid_path(const CostMap& map, mapping::CellIndex start,
+                                       mapping::CellIndex goal, const AStarOptions& options = {});
+
+}  // namespace crossbench::navigation

@@ -1,0 +1,175 @@
+// Planning and path following: A* against Dijkstra, lethal cells and one-way cells, and the
+// follower driving the simulated rover along straight and curved paths.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "navigation/grid_astar.hpp"
+#include "navigation/path_follower.hpp"
+#include "sim/random_stream.hpp"
+#include "tests/test_support.hpp"
+
+namespace crossbench::test {
+namespace {
+
+using mapping::CellIndex;
+using navigation::CostMap;
+using navigation::kLethal;
+
+CostMap random_map(std::uint64_t seed, int cells, double lethal_fraction) {
+  CostMap map(mapping::GridWindow(0.1, cells, Eigen::Vector2d::Zero()));
+  const sim::RandomStream random(seed, "test.costs");
+  const auto& w = map.window();
+  for (int j = 0; j < cells; ++j) {
+    for (int i = 0; i < cells; ++i) {
+      const std::uint64_t k = static_cast<std::uint64_t>(j) * cells + i;
+      const bool lethal = random.uniform(2 * k) < lethal_fraction;
+      map.set(w.at(i, j), lethal ? kLethal : static_cast<float>(2.0 * random.uniform(2 * k + 1)));
+    }
+  }
+  return map;
+}
+
+TEST(GridAStar, FindsDijkstrasCostWhileExpandingFewerNodes) {
+  std::size_t astar_expanded = 0, dijkstra_expanded = 0;
+  int planned = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    CostMap map = random_map(seed, 80, 0.2);
+    const auto& w = map.window();
+    const CellIndex start = w.at(3, 5), goal = w.at(75, 70);
+    map.set(start, 0.f);
+    map.set(goal, 0.f);
+    const auto a = navigation::plan_grid_path(map, start, goal);
+    const auto d = navigation::plan_grid_path(map, start, goal, {.dijkstra = true});
+    ASSERT_EQ(a.has_value(), d.has_value()) << seed;
+    if (!a) continue;
+    ++planned;
+    EXPECT_NEAR(a->cost, d->cost, 1e-9) << seed;
+    EXPECT_LE(a->expanded, d->expanded) << seed;
+    astar_expanded += a->expanded;
+    dijkstra_expanded += d->expanded;
+    for (const CellIndex& c : a->cells) EXPECT_FALSE(std::isinf(map.cost(c))) << seed;
+    EXPECT_EQ(a->cells.front(), start);
+    EXPECT_EQ(a->cells.back(), goal);
+  }
+  EXPECT_GE(planned, 8);
+  // The octile heuristic assumes free ground; with costs of 0-2 per metre it still saves a
+  // good part of the search.
+  EXPECT_LT(astar_expanded, dijkstra_expanded * 9 / 10);
+}
+
+TEST(GridAStar, GoesThroughTheGapNeverThroughTheWall) {
+  CostMap map(mapping::GridWindow(0.1, 60, Eigen::Vector2d::Zero()));
+  const auto& w = map.window();
+  for (int j = 0; j < 60; ++j) {
+    if (j >= 45 && j < 49) continue;  // the gap
+    map.set(w.at(30, j), kLethal);
+  }
+  const auto path = navigation::plan_grid_path(map, w.at(5, 10), w.at(55, 10));
+  ASSERT_TRUE(path);
+  bool through_gap = false;
+  for (const CellIndex& c : path->cells) {
+    EXPECT_FALSE(std::isinf(map.cost(c)));
+    if (c.x == w.at(30, 0).x) through_gap = c.y >= w.at(0, 45).y && c.y < w.at(0, 49).y;
+  }
+  EXPECT_TRUE(through_gap);
+  // Walled off completely: no path at all.
+  for (int j = 45; j < 49; ++j) map.set(w.at(30, j), kLethal);
+  EXPECT_FALSE(navigation::plan_grid_path(map, w.at(5, 10), w.at(55, 10)));
+}
+
+TEST(GridAStar, OneWayCellsArePassedOnlyTheirWay) {
+  // A band across the map that may be entered heading south only (a step down, seen from
+  // the north): from the south the planner must find the detour round its end.
+  CostMap map(mapping::GridWindow(0.1, 60, Eigen::Vector2d::Zero()));
+  const auto& w = map.window();
+  constexpr std::uint8_t kSouthOnly = 1 << 6;
+  for (int i = 0; i < 50; ++i) map.set(w.at(i, 30), 0.f, kSouthOnly);
+  const CellIndex south = w.at(10, 10), north = w.at(10, 50);
+  const auto down = navigation::plan_grid_path(map, north, south);
+  const auto up = navigation::plan_grid_path(map, south, north);
+  ASSERT_TRUE(down && up);
+  EXPECT_NEAR(down->length_m, 4.0, 1e-9);  // straight down through the band
+  // Round its end, 40 cells east and back: two octile legs of 4 x 2 m, 9.66 m.
+  EXPECT_NEAR(up->length_m, 2 * (2.0 * std::sqrt(2.0) + 2.0), 1e-9);
+  for (const CellIndex& c : up->cells) EXPECT_FALSE(c.y == w.at(0, 30).y && c.x < w.at(50, 0).x);
+}
+
+// The follower on the simulated rover, steering on its odometry.
+class FollowerDriver : public robot::Autonomy {
+ public:
+  explicit FollowerDriver(std::vector<Eigen::Vector2d> path) : follower_(config()) {
+    follower_.set_path(std::move(path));
+  }
+  static navigation::FollowerConfig config() {
+    navigation::FollowerConfig c;
+    c.goal_tolerance_m = 0.15;  // inside the mission's 0.3 m, so that the verdict sees it
+    return c;
+  }
+  std::string name() const override { return "follower"; }
+  void start(const robot::MissionGoal&) override {}
+  void on_odometry(const robot::Odometry& o) override { odom_ = o; }
+  robot::DriveCommand command(robot::TimeNs) override {
+    const Eigen::Vector3d pose(odom_.T_odom_base.translation().x(),
+                               odom_.T_odom_base.translation().y(), yaw_of(odom_.T_odom_base));
+    return follower_.command(pose);
+  }
+
+ private:
+  navigation::PathFollower follower_;
+  robot::Odometry odom_;
+};
+
+class TrackLog : public sim::SimulatorObserver {
+ public:
+  void on_sample(const sim::TrajectorySample& s) override {
+    xy.push_back(s.T_world_base.translation().head<2>());
+  }
+  std::vector<Eigen::Vector2d> xy;
+};
+
+double distance_to_path(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& path) {
+  double best = 1e9;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const Eigen::Vector2d a = path[i], b = path[i + 1];
+    const double u = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+    best = std::min(best, (a + u * (b - a) - p).norm());
+  }
+  return best;
+}
+
+void follow(const std::vector<Eigen::Vector2d>& path, double max_cross_track_m) {
+  const auto rover = load_rover();
+  const sim::World world = sim::World::build(world_with(sim::FlatTerrain{}, 30.0), 1);
+  sim::SimulatorConfig config;
+  config.mission.time_limit_s = 30.0;
+  config.mission.waypoints = {path.back()};
+  config.mission.tolerance_m = 0.3;
+  sim::Simulator simulator(world, rover, config);
+  FollowerDriver driver(path);
+  TrackLog log;
+  const sim::RunOutcome outcome = simulator.run(driver, &log, nullptr);
+  EXPECT_EQ(outcome.reason, sim::EndReason::kGoalReached);
+  double worst = 0.0;
+  for (const auto& p : log.xy) worst = std::max(worst, distance_to_path(p, path));
+  EXPECT_LT(worst, max_cross_track_m);
+}
+
+TEST(PathFollower, TracksAStraightPath) {
+  // 5 m ahead; the rover is 0.6 m wide, so 5 cm off the line is a tight tolerance.
+  follow({{0.0, 0.0}, {5.0, 0.0}}, 0.05);
+}
+
+TEST(PathFollower, TracksACurvedPath) {
+  // A quarter circle of 2 m radius after a straight metre. Pure pursuit cuts a curve by
+  // about lookahead^2 / (8 R) = 2 cm; 15 cm leaves room for the tyres' scrub.
+  std::vector<Eigen::Vector2d> path{{0.0, 0.0}, {1.0, 0.0}};
+  for (int k = 1; k <= 18; ++k) {
+    const double a = k * M_PI / 36.0;
+    path.emplace_back(1.0 + 2.0 * std::sin(a), 2.0 - 2.0 * std::cos(a));
+  }
+  follow(path, 0.15);
+}
+
+}  // namespace
+}  // namespace crossbench::test
