@@ -3,7 +3,9 @@
 add_library(crossbench_navigation
   cost_map.cpp
   grid_astar.cpp
+  navigator.cpp
   path_follower.cpp
+  planning_grid.cpp
 )
 target_include_directories(crossbench_navigation PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(crossbench_navigation

@@ -108,6 +108,23 @@ TEST(Cli, DefaultMissionWritesItsMapsAndTheirMetrics) {
   EXPECT_GT(m["self_hits_filtered"].get<int>(), 1000);  // the scanner sees the rover itself
 }
 
+// The detour world: a wall across the straight line. The navigator maps it and drives round
+// its end; the go-to-goal controller, blind to it, runs into it. So the maps and the planner
+// are what make this mission succeed.
+TEST(Cli, TheNavigatorDrivesRoundAWallThatStopsGoToGoal) {
+  const std::string world = source_dir() + "/worlds/detour.yaml";
+  const fs::path nav = run_dir("detour_navigator");
+  EXPECT_EQ(run({"run", world, "--out", nav.string()}), 0);
+  const auto s = summary(nav);
+  EXPECT_EQ(s["reason"], "goal_reached");
+  EXPECT_EQ(s["autonomy"], "navigator");
+  // Round the wall's end (2 x hypot(6, 2.3) = 12.9 m at least), not through it (12 m).
+  EXPECT_GT(s["metrics"]["distance_m"].get<double>(), 12.5);
+  const fs::path blind = run_dir("detour_go_to_goal");
+  EXPECT_EQ(run({"run", world, "--out", blind.string(), "--set", "autonomy=go_to_goal"}), 1);
+  EXPECT_EQ(summary(blind)["reason"], "collision");
+}
+
 TEST(Cli, SameSeedGivesByteIdenticalTrajectoriesWithOneOrTwoThreads) {
   const fs::path a = run_dir("det_a"), b = run_dir("det_b"), c = run_dir("det_c");
   ASSERT_EQ(run({"run", kWorld, "--out", a.string(), "--threads", "1"}), 0);

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <ctime>
 
+#include "navigation/navigator.hpp"
 #include "robot/input_error.hpp"
 #include "sim/world.hpp"
 #include "tools/go_to_goal.hpp"
@@ -118,12 +119,26 @@ int run_command(const RunOptions& options) {
   GoToGoal controller(scenario.controller);
   std::optional<mapping::MapBuilder> maps;
   std::optional<MappedAutonomy> mapped;
+  std::optional<navigation::Navigator> navigator;
   if (!scenario.simulation.lasers.empty()) {
     maps.emplace(scenario.mapping, scenario.robot, sensor_mounts(scenario),
                  scenario.simulation.start_xy_yaw.head<2>());
-    mapped.emplace(controller, *maps);
+    if (scenario.autonomy == "navigator") {
+      navigation::NavigatorConfig nc;
+      nc.follow.max_speed_mps = scenario.controller.max_speed_mps;
+      nc.follow.max_yaw_rate = scenario.controller.max_yaw_rate;
+      nc.follow.slow_down_distance_m = scenario.controller.slow_down_distance_m;
+      double tyre = 0.0;  // the robot's half-width reaches the outer tyre edges
+      for (const auto& w : scenario.robot.wheels) tyre = std::max(tyre, 0.5 * w.width);
+      nc.cost.inscribed_radius_m = 0.5 * scenario.robot.track_width() + tyre;
+      navigator.emplace(nc, *maps);
+    } else {
+      mapped.emplace(controller, *maps);
+    }
   }
-  robot::Autonomy& autonomy = mapped ? static_cast<robot::Autonomy&>(*mapped) : controller;
+  robot::Autonomy& autonomy = navigator ? static_cast<robot::Autonomy&>(*navigator)
+                              : mapped  ? static_cast<robot::Autonomy&>(*mapped)
+                                        : controller;
   TrajectoryRecorder recorder(dir);
   Progress progress(scenario.simulation.mission.time_limit_s, stderr);
   ProgressObserver observer(recorder, options.quiet ? nullptr : &progress);

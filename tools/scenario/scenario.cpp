@@ -34,16 +34,22 @@ class ScenarioParser {
     read_mission(root.map("mission"), s.simulation.mission);
     read_verdicts(root.map("verdicts"), s.simulation.verdicts);
     read_simulation(root.map("simulation"), s.simulation);
+    s.autonomy = root.choice("autonomy", "go_to_goal", {"go_to_goal", "navigator"});
+    autonomy_node_ = root.at("autonomy");
     read_controller(root.map("controller"), s.controller);
     read_mapping(root.map("mapping"), s.mapping);
     const auto sensors = root.maps("sensors");
     for (std::size_t i = 0; i < sensors.size(); ++i) {
       s.simulation.lasers.push_back(read_laser(sensors[i], i, s.laser_mount));
     }
+    if (s.autonomy == "navigator" && s.simulation.lasers.empty()) {
+      d_.error(autonomy_node_, "autonomy", "the navigator needs a scanner: add one under sensors");
+    }
     root.finish();
   }
 
  private:
+  YAML::Node autonomy_node_;
   fs::path relative(const std::string& path) const {
     const fs::path p(path);
     return p.is_absolute() ? p : dir_ / p;

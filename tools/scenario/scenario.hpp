@@ -25,6 +25,9 @@ struct Scenario {
   std::string laser_mount;
   sim::SimulatorConfig simulation;
   GoToGoalConfig controller;
+  // Which autonomy drives: "go_to_goal" (straight at the goal, on odometry) or "navigator"
+  // (maps, cost-optimal plans, path following; needs a scanner).
+  std::string autonomy = "go_to_goal";
   mapping::MappingConfig mapping;  // limits filled from the robot's geometry
   std::string resolved_yaml;  // the scenario as run: overrides applied, defaults filled in
 };

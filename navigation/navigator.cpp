@@ -1,0 +1,97 @@
+#include "navigation/navigator.hpp"
+
+#include <chrono>
+#include <cmath>
+
+namespace crossbench::navigation {
+
+namespace {
+double yaw_of(const Eigen::Isometry3d& T) { return std::atan2(T.linear()(1, 0), T.linear()(0, 0)); }
+}  // namespace
+
+Navigator::Navigator(const NavigatorConfig& config, mapping::MapBuilder& maps)
+    : config_(config), maps_(maps), follower_(config.follow) {}
+
+void Navigator::start(const robot::MissionGoal& goal) {
+  goal_ = goal;
+  next_ = 0;
+  // Stop well inside the mission's tolerance, so that the verdict sees the goal reached.
+  FollowerConfig follow = config_.follow;
+  follow.goal_tolerance_m = 0.5 * goal.tolerance;
+  follower_ = PathFollower(follow);
+  last_plan_ = -1;
+}
+
+void Navigator::on_odometry(const robot::Odometry& odometry) {
+  maps_.on_odometry(odometry);
+  odometry_ = odometry;
+  have_odometry_ = true;
+}
+
+bool Navigator::plan(const Eigen::Vector2d& goal) {
+  const auto t0 = std::chrono::steady_clock::now();
+  maps_.update_composites();
+  // Crossability at the planning resolution, over the pooled and filled local map.
+  const mapping::HeightGrid heights = planning_grid(maps_.local_elevation().grid(), config_.grid);
+  mapping::CrossabilityLimits limits = maps_.config().limits;
+  mapping::CrossabilityMap crossability(heights.window, limits);
+  crossability.update_all(heights);
+  const CostMap map = build_cost_map(heights, crossability, config_.cost);
+  const mapping::GridWindow& w = map.window();
+  const Eigen::Vector2d here = odometry_.T_odom_base.translation().head<2>();
+  // A goal beyond the window: the farthest cell of the line to it still inside, a cell in.
+  Eigen::Vector2d target = goal;
+  const double half = 0.5 * (w.cells() - 2) * w.resolution();
+  const Eigen::Vector2d centre = w.centre_of(w.at(w.cells() / 2, w.cells() / 2));
+  const Eigen::Vector2d d = goal - centre;
+  const double reach = std::max(std::abs(d.x()), std::abs(d.y()));
+  if (reach > half) target = centre + d * (half / reach);
+  const auto path =
+      plan_grid_path(map, w.cell_of(here.x(), here.y()), w.cell_of(target.x(), target.y()));
+  stats_.planning_cpu_s +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ++stats_.plans;
+  if (!path) {
+    ++stats_.failed_plans;
+    return false;
+  }
+  std::vector<Eigen::Vector2d> points{here};
+  for (std::size_t i = 1; i < path->cells.size(); ++i)
+    points.push_back(w.centre_of(path->cells[i]));
+  if (target == goal) points.back() = goal;
+  follower_.set_path(std::move(points));
+  stats_.last_path_length_m = path->length_m;
+  return true;
+}
+
+robot::DriveCommand Navigator::command(robot::TimeNs now) {
+  robot::DriveCommand stop;
+  stop.stamp = now;
+  if (!have_odometry_ || gave_up_ || next_ >= goal_.waypoints.size()) return stop;
+  const Eigen::Vector2d here = odometry_.T_odom_base.translation().head<2>();
+  const Eigen::Vector2d goal = goal_.waypoints[next_];
+  const bool last = next_ + 1 == goal_.waypoints.size();
+  const double tolerance = last ? 0.5 * goal_.tolerance : goal_.tolerance;
+  if ((here - goal).norm() <= tolerance) {
+    if (last) return stop;
+    ++next_;
+    last_plan_ = -1;
+    return stop;
+  }
+  const robot::TimeNs period = static_cast<robot::TimeNs>(config_.replan_period_s * 1e9);
+  if (last_plan_ < 0 || now - last_plan_ >= period) {
+    last_plan_ = now;
+    if (plan(goal)) {
+      failures_ = 0;
+    } else if (++failures_ >= config_.failures_before_unreachable) {
+      gave_up_ = "unreachable: no path to waypoint " + std::to_string(next_) + " on the map";
+      return stop;
+    }
+  }
+  const Eigen::Vector3d pose(here.x(), here.y(), yaw_of(odometry_.T_odom_base));
+  robot::DriveCommand cmd = follower_.command(pose);
+  cmd.stamp = now;
+  return cmd;
+}
+
+}  // namespace crossbench::navigation

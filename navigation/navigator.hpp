@@ -1,0 +1,67 @@
+#pragma once
+// The bench's own autonomy stack, behind the one Autonomy interface: it builds the maps from
+// its scanner and odometry, plans a cost-optimal path on the local elevation map pooled to
+// the planning resolution (grid A* on the cost map of its crossability), follows it, and replans
+// every `replan_period_s` or when the path ahead turns lethal. A goal beyond the local map is
+// planned to towards the map's edge on the line to it (unknown ground is optimistic by default).
+// Waypoints are visited in order.
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+
+#include "mapping/map_builder.hpp"
+#include "navigation/cost_map.hpp"
+#include "navigation/grid_astar.hpp"
+#include "navigation/path_follower.hpp"
+#include "navigation/planning_grid.hpp"
+#include "robot/autonomy.hpp"
+
+namespace crossbench::navigation {
+
+struct NavigatorConfig {
+  PlanningGridConfig grid;
+  CostMapConfig cost;
+  FollowerConfig follow;
+  double replan_period_s = 1.0;
+  // Planning fails this many times in a row: the goal is declared unreachable.
+  int failures_before_unreachable = 5;
+};
+
+struct NavigatorStats {
+  std::size_t plans = 0;
+  std::size_t failed_plans = 0;
+  double planning_cpu_s = 0.0;  // for the figures only; never used to decide anything
+  double last_path_length_m = 0.0;
+};
+
+class Navigator : public robot::Autonomy {
+ public:
+  Navigator(const NavigatorConfig& config, mapping::MapBuilder& maps);
+  std::string name() const override { return "navigator"; }
+  void start(const robot::MissionGoal& goal) override;
+  void on_laser_scan(const robot::LaserScan& scan) override { maps_.on_laser_scan(scan); }
+  void on_odometry(const robot::Odometry& odometry) override;
+  robot::DriveCommand command(robot::TimeNs now) override;
+
+  // Why the navigator gave up, once it has ("unreachable: ..."), else nullopt.
+  const std::optional<std::string>& gave_up() const { return gave_up_; }
+  const NavigatorStats& stats() const { return stats_; }
+  const std::vector<Eigen::Vector2d>& path() const { return follower_.path(); }
+
+ private:
+  bool plan(const Eigen::Vector2d& goal);
+
+  NavigatorConfig config_;
+  mapping::MapBuilder& maps_;
+  PathFollower follower_;
+  robot::MissionGoal goal_;
+  std::size_t next_ = 0;
+  robot::Odometry odometry_;
+  bool have_odometry_ = false;
+  robot::TimeNs last_plan_ = -1;
+  int failures_ = 0;
+  std::optional<std::string> gave_up_;
+  NavigatorStats stats_;
+};
+
+}  // namespace crossbench::navigation
