@@ -84,7 +84,8 @@ robot::DriveCommand Navigator::command(robot::TimeNs now) {
     if (plan(goal)) {
       failures_ = 0;
     } else if (++failures_ >= config_.failures_before_unreachable) {
-      gave_up_ = "unreachable: no path to waypoint " + std::to_string(next_) + " on the map";
+      gave_up_ = "no path to waypoint " + std::to_string(next_) + " after " +
+                 std::to_string(failures_) + " plans in a row";
       return stop;
     }
   }

@@ -43,8 +43,8 @@ class Navigator : public robot::Autonomy {
   void on_odometry(const robot::Odometry& odometry) override;
   robot::DriveCommand command(robot::TimeNs now) override;
 
-  // Why the navigator gave up, once it has ("unreachable: ..."), else nullopt.
-  const std::optional<std::string>& gave_up() const { return gave_up_; }
+  // Why the navigator gave up, once it has, else nullopt.
+  std::optional<std::string> gave_up() const override { return gave_up_; }
   const NavigatorStats& stats() const { return stats_; }
   const std::vector<Eigen::Vector2d>& path() const { return follower_.path(); }
 

@@ -19,7 +19,9 @@ mapping::HeightGrid planning_grid(const mapping::HeightGrid& fine,
     for (int i = 0; i < fw.cells(); ++i) {
       const mapping::CellIndex f = fw.at(i, j);
       const std::size_t fi = fw.index(f);
-      if (fine.state[fi] == mapping::HeightState::kUnknown) continue;
+      // Only what was seen: an occluded cell's estimate is a bound (the lowest beam over it)
+      // or a guess, and planning on it walls off every shadow; the unknown policy decides.
+      if (fine.state[fi] != mapping::HeightState::kKnown) continue;
       const Eigen::Vector2d p = fw.centre_of(f);
       const mapping::CellIndex c = cw.cell_of(p.x(), p.y());
       if (!cw.contains(c)) continue;

@@ -1,7 +1,9 @@
 #pragma once
-// The grid the navigator plans on: the local elevation map pooled to a coarser resolution
-// (each cell takes the highest known height under it, so obstacles never shrink) and its
-// gaps filled from known cells within `fill_radius_m` (their mean). A rotating scanner
+// The grid the navigator plans on: the local elevation map's known cells pooled to a coarser
+// resolution (each cell takes the highest height under it, so obstacles never shrink) and
+// its gaps filled from known cells within `fill_radius_m` (their mean). Occluded cells are
+// left unknown: their heights are bounds or guesses, and the cost map's unknown policy says
+// what to make of them. A rotating scanner
 // leaves lines of returns with gaps between them that are wider than a 5 cm cell; the
 // crossability of a cell needs every cell of its baselines, so planning on the raw map
 // would see little but unknown.

@@ -3,6 +3,7 @@
 // The simulator calls it in lockstep with simulated time; an implementation must not read
 // the wall clock or any ground truth.
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,9 @@ class Autonomy {
   virtual void on_sensor_status(const SensorStatus&) {}
   // Called at the autonomy rate; returns the command held until the next call.
   virtual DriveCommand command(TimeNs now) = 0;
+  // Set once the stack has given up on the mission (why, in its words): the run ends as a
+  // failure, reason "unreachable", instead of running out its time.
+  virtual std::optional<std::string> gave_up() const { return std::nullopt; }
 };
 
 }  // namespace crossbench::robot

@@ -105,6 +105,7 @@ struct Simulator::Impl {
   Eigen::Vector3d previous_imu_velocity = Eigen::Vector3d::Zero();
   bool started = false;
   EndReason reason = EndReason::kNone;
+  std::string gave_up;  // the autonomy's reason, when it gave up
   RunMetrics metrics;
   Eigen::Vector2d last_position = Eigen::Vector2d::Zero();
 };
@@ -153,6 +154,11 @@ EndReason Simulator::step(robot::Autonomy& autonomy) {
   if (s.now >= s.next_autonomy) {
     s.command = autonomy.command(s.now);
     s.command.stamp = s.now;
+    if (autonomy.gave_up()) {
+      s.reason = EndReason::kUnreachable;
+      s.gave_up = *autonomy.gave_up();
+      return s.reason;
+    }
     s.physics.set_wheel_rates(wheel_rates_for(s.command));
     s.next_autonomy += period_ns(s.config.autonomy_rate_hz);
   }
@@ -193,6 +199,7 @@ RunOutcome Simulator::outcome() const {
   const Impl& s = *impl_;
   RunOutcome out;
   out.reason = s.reason;
+  out.gave_up = s.gave_up;
   out.sim_time = s.now;
   out.waypoints_reached = s.verdicts.waypoints_reached();
   out.collided_object = s.verdicts.collided_object();

@@ -67,6 +67,7 @@ struct RunOutcome {
   robot::TimeNs sim_time = 0;
   std::size_t waypoints_reached = 0;
   int collided_object = -1;
+  std::string gave_up;  // the autonomy's words, for kUnreachable
   RunMetrics metrics;
 };
 

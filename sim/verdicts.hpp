@@ -18,7 +18,8 @@ enum class EndReason {
   kCollision,
   kStuck,
   kInterrupted,
-  kInvalidInput
+  kInvalidInput,
+  kUnreachable  // the autonomy gave up: no way to the goal on what it has seen
 };
 
 std::string to_string(EndReason reason);

@@ -125,6 +125,21 @@ TEST(Cli, TheNavigatorDrivesRoundAWallThatStopsGoToGoal) {
   EXPECT_EQ(summary(blind)["reason"], "collision");
 }
 
+// A pen round the goal: open on the far side, the navigator replans round to the opening;
+// closed, it gives up with the reason, before its time runs out.
+TEST(Cli, TheNavigatorFindsTheWayIntoAnOpenPenAndGivesUpOnAClosedOne) {
+  const fs::path open = run_dir("dead_end");
+  EXPECT_EQ(run({"run", source_dir() + "/worlds/dead_end.yaml", "--out", open.string()}), 0);
+  EXPECT_EQ(summary(open)["reason"], "goal_reached");
+  const fs::path closed = run_dir("unreachable");
+  EXPECT_EQ(run({"run", source_dir() + "/worlds/unreachable.yaml", "--out", closed.string()}), 1);
+  const auto s = summary(closed);
+  EXPECT_EQ(s["result"], "failure");
+  EXPECT_EQ(s["reason"], "unreachable");
+  EXPECT_TRUE(s.contains("gave_up"));
+  EXPECT_LT(s["sim_time_s"].get<double>(), 120.0);
+}
+
 TEST(Cli, SameSeedGivesByteIdenticalTrajectoriesWithOneOrTwoThreads) {
   const fs::path a = run_dir("det_a"), b = run_dir("det_b"), c = run_dir("det_c");
   ASSERT_EQ(run({"run", kWorld, "--out", a.string(), "--threads", "1"}), 0);

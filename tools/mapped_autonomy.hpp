@@ -25,6 +25,7 @@ class MappedAutonomy : public robot::Autonomy {
     inner_.on_sensor_status(status);
   }
   robot::DriveCommand command(robot::TimeNs now) override { return inner_.command(now); }
+  std::optional<std::string> gave_up() const override { return inner_.gave_up(); }
 
  private:
   robot::Autonomy& inner_;

@@ -70,6 +70,7 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
       {"laser_returns", m.laser_returns},
   };
   if (s.outcome.collided_object >= 0) j["metrics"]["collided_object"] = s.outcome.collided_object;
+  if (!s.outcome.gave_up.empty()) j["gave_up"] = s.outcome.gave_up;
   if (s.map_metrics) {
     const MapMetrics& mm = *s.map_metrics;
     json confusion = json::object();
