@@ -28,3 +28,10 @@ crossbench_test(occupancy_test unit occupancy_test.cpp)
 crossbench_test(elevation_test unit elevation_test.cpp)
 crossbench_test(map_truth_test unit map_truth_test.cpp)
 crossbench_test(navigation_test unit navigation_test.cpp)
+
+# The mission suite: every shipped scenario, closed loop, against its expect: block.
+file(GLOB CROSSBENCH_WORLDS ${PROJECT_SOURCE_DIR}/worlds/*.yaml)
+add_test(NAME MissionSuite
+         COMMAND crossbench suite ${CROSSBENCH_WORLDS} -j 2 --out ${PROJECT_BINARY_DIR}/test_tmp/suite
+                 --junit ${PROJECT_BINARY_DIR}/test_tmp/suite/junit.xml)
+set_tests_properties(MissionSuite PROPERTIES LABELS closed_loop)

@@ -162,6 +162,7 @@ int run_command(const RunOptions& options) {
   summary.wall_time_s = wall_s;
   summary.threads = options.threads;
   summary.outcome = outcome;
+  summary.expect = check_expectations(scenario.expect, summary.result, outcome);
   write_summary(dir, summary);  // first without the maps: an error below still leaves a record
   if (maps) {
     maps->update_composites();
@@ -175,6 +176,12 @@ int run_command(const RunOptions& options) {
   std::printf("%s: %s (%s) after %.1f s simulated in %.2f s wall (%.0fx real time)\n",
               scenario.name.c_str(), summary.result.c_str(), summary.reason.c_str(),
               summary.sim_time_s, wall_s, wall_s > 0 ? summary.sim_time_s / wall_s : 0.0);
+  for (const auto& c : summary.expect) {
+    if (!c.passed) {
+      std::printf("expect %s: %s, got %s\n", c.name.c_str(), c.expected.c_str(), c.actual.c_str());
+    }
+  }
+  std::printf("expectations: %s\n", all_passed(summary.expect) ? "met" : "MISSED");
   std::printf("results: %s\n", fs::absolute(dir).lexically_normal().string().c_str());
   if (summary.result == "success") return 0;
   return summary.result == "failure" ? 1 : 2;

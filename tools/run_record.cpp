@@ -102,6 +102,14 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
         {"files", s.map_files},
     };
   }
+  if (!s.expect.empty()) {
+    json checks = json::array();
+    for (const auto& c : s.expect) {
+      checks.push_back(
+          {{"name", c.name}, {"expected", c.expected}, {"actual", c.actual}, {"passed", c.passed}});
+    }
+    j["expect"] = {{"passed", all_passed(s.expect)}, {"checks", checks}};
+  }
   if (!s.problems.empty()) {
     json problems = json::array();
     for (const auto& pr : s.problems) {

@@ -10,6 +10,7 @@
 
 #include "robot/input_error.hpp"
 #include "sim/simulator.hpp"
+#include "tools/expectations.hpp"
 #include "tools/map_truth.hpp"
 
 namespace crossbench::tools {
@@ -31,6 +32,7 @@ struct RunSummary {
   std::vector<std::string> map_files;
   std::uint64_t map_returns = 0;
   std::uint64_t map_self_hits = 0;
+  std::vector<ExpectationCheck> expect;  // the scenario's expect block, checked
 };
 
 class TrajectoryRecorder : public sim::SimulatorObserver {

@@ -24,3 +24,10 @@ mission:
   # Round the pen to its open side and in is about 16 m; at 0.4 m/s or more that is 40 s,
   # and 120 s leaves room for the turns and the replans.
   time_limit_s: 120
+
+# Into the pen, at the wall, round to its open side and in: about 16 m; 1.5 times that at
+# 0.4 m/s is 60 s.
+expect:
+  result: success
+  reason: goal_reached
+  max_time_s: 60

@@ -2,6 +2,7 @@
 # Rolling fractal ground, craters and scattered rocks; the rover crosses it to a goal 16 m away.
 name: planetary
 seed: 1
+autonomy: navigator
 
 world:
   materials:
@@ -36,3 +37,11 @@ mission:
   goal: {x: 8, y: 0}
   tolerance_m: 0.5
   time_limit_s: 90
+
+# The full stack (maps, plans, path following) crosses 16 m of field. Its path may be up to
+# 1.5 times the straight line (24 m), and it averages at least 0.4 m/s of its 0.6 m/s limit
+# between turns: 60 s.
+expect:
+  result: success
+  reason: goal_reached
+  max_time_s: 60

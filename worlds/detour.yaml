@@ -21,3 +21,10 @@ mission:
   # The detour round the wall's end is about 2 x hypot(6, 2.8) = 13.2 m; at 0.4 m/s or more
   # that is under 35 s; 90 s leaves time for turning and replanning.
   time_limit_s: 90
+
+# Round the wall's end, 2 x hypot(6, 2.3) = 12.9 m at least; 1.5 times that at 0.4 m/s is
+# 48 s.
+expect:
+  result: success
+  reason: goal_reached
+  max_time_s: 48

@@ -10,3 +10,9 @@ mission:
   goal: {x: 5, y: 0}
   tolerance_m: 0.3
   time_limit_s: 40
+
+# 10 m straight at up to 0.6 m/s, slowing for the last 1.5 m: about 20 s; 30 s allowed.
+expect:
+  result: success
+  reason: goal_reached
+  max_time_s: 30

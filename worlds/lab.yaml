@@ -3,6 +3,7 @@
 # report's failure modes: the dark one is seen only within about 4 m, the steel only head on.
 name: lab
 seed: 1
+autonomy: navigator
 world:
   materials:
     - {name: floor, friction: 0.8, rolling_resistance: 0.015, reflectivity: 0.5, critical_incidence_deg: 82}
@@ -25,3 +26,10 @@ robot:
 mission:
   goal: {x: 7, y: 0}
   time_limit_s: 60
+
+# 13 m across the lab between the cartons and the cabinet: a path of up to 1.5 x 13 m at an
+# average of 0.4 m/s or more takes under 50 s.
+expect:
+  result: success
+  reason: goal_reached
+  max_time_s: 50

@@ -21,3 +21,9 @@ mission:
   # a climb (tyre slip, pitch lag): a 1 m tolerance until the navigation stack localizes.
   tolerance_m: 1.0
   time_limit_s: 60
+
+# 17 m, the second half up the 12 deg ramp: at an average of 0.4 m/s, under 45 s.
+expect:
+  result: success
+  reason: goal_reached
+  max_time_s: 45

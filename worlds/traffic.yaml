@@ -24,3 +24,10 @@ robot:
 mission:
   goal: {x: 8, y: 0}
   time_limit_s: 60
+
+# Built to end in the collision with the walker that crosses the rover's straight path: the
+# go-to-goal controller does not look.
+expect:
+  result: failure
+  reason: collision
+  no_collision: false

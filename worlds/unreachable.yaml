@@ -24,3 +24,9 @@ mission:
   # Driving round the pen to see all its sides is about 20 m; 120 s leaves ample time, so a
   # time_limit here would mean the navigator never gave up.
   time_limit_s: 120
+
+# It must give up, and before its time limit (120 s): a navigator that never gives up fails.
+expect:
+  result: failure
+  reason: unreachable
+  max_time_s: 110

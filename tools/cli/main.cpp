@@ -3,12 +3,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <string>
 
 #include "tools/provenance.hpp"
 #include "tools/run_command.hpp"
 #include "tools/scan_command.hpp"
+#include "tools/suite_command.hpp"
 
 namespace {
 
@@ -16,11 +18,14 @@ constexpr const char* kUsage =
     "usage: crossbench run SCENARIO [--out DIR] [--seed N] [--threads N] [--set PATH=VALUE]... "
     "[--quiet]\n"
     "       crossbench scan SCENARIO [--out DIR] [--seed N] [--set PATH=VALUE]...\n"
+    "       crossbench suite SCENARIO... [-j N] [--out DIR] [--junit FILE]\n"
     "       crossbench version\n"
     "\n"
     "run      runs the closed-loop mission of SCENARIO (a YAML file, see worlds/README.md) and\n"
     "         writes summary.json, scenario.resolved.yaml, trajectory_gt.tum and odometry.tum\n"
     "         into DIR (default runs/<scenario>-<time>/). Exit 0 success, 1 failure, 2 error.\n"
+    "suite    runs each SCENARIO (N at a time) into DIR/<name>/ (default runs/suite), prints a\n"
+    "         table, writes JUnit XML to FILE; exit 0 only if every scenario met its expect:.\n"
     "scan     one full 3D scan of each of the scenario's scanners from its start pose, written\n"
     "         as DIR/<sensor>.ply (returns) and DIR/<sensor>_truth.ply (true hits).\n"
     "--set    overrides one scenario value: dots for keys, [i] for list items, e.g.\n"
@@ -55,6 +60,35 @@ int main(int argc, char** argv) {
     std::printf("crossbench %s (%s, %s, %s)\n", p.version.c_str(), p.commit.c_str(),
                 p.build_type.c_str(), p.compiler.c_str());
     return 0;
+  }
+  if (command == "suite") {
+    crossbench::tools::SuiteOptions suite;
+    suite.binary = std::filesystem::canonical("/proc/self/exe");
+    for (int i = 2; i < argc; ++i) {
+      const std::string arg = argv[i];
+      const auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
+      if (arg == "-j" || arg == "--jobs") {
+        const char* v = value();
+        long long jobs;
+        if (!v || !parse_integer(v, 1, 64, jobs))
+          return usage_error("-j needs a whole number from 1 to 64");
+        suite.jobs = static_cast<int>(jobs);
+      } else if (arg == "--out") {
+        const char* v = value();
+        if (!v) return usage_error("--out needs a directory");
+        suite.out = v;
+      } else if (arg == "--junit") {
+        const char* v = value();
+        if (!v) return usage_error("--junit needs a file");
+        suite.junit = v;
+      } else if (!arg.empty() && arg[0] == '-') {
+        return usage_error("unknown option '" + arg + "'");
+      } else {
+        suite.scenarios.push_back(arg);
+      }
+    }
+    if (suite.scenarios.empty()) return usage_error("suite needs scenario files");
+    return crossbench::tools::suite_command(suite);
   }
   if (command != "run" && command != "scan")
     return usage_error("unknown command '" + command + "'");

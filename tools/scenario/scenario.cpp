@@ -38,6 +38,7 @@ class ScenarioParser {
     autonomy_node_ = root.at("autonomy");
     read_controller(root.map("controller"), s.controller);
     read_mapping(root.map("mapping"), s.mapping);
+    if (root.has("expect")) read_expect(root.map("expect"), s.expect);
     const auto sensors = root.maps("sensors");
     for (std::size_t i = 0; i < sensors.size(); ++i) {
       s.simulation.lasers.push_back(read_laser(sensors[i], i, s.laser_mount));
@@ -439,6 +440,20 @@ class ScenarioParser {
     l.roll_rad = m.angle_deg("roll_deg", l.roll_rad / kDeg, Range::between(0.0, 89.0));
     step_up_ = m.optional_number("step_up_m", Range::between(0.0, 5.0));
     step_down_ = m.optional_number("step_down_m", Range::between(0.0, 5.0));
+    m.finish();
+  }
+
+  void read_expect(MapReader m, Expectations& e) {
+    e.given = true;
+    if (m.has("result")) e.result = m.choice("result", "success", {"success", "failure", "error"});
+    if (m.has("reason")) {
+      e.reason = m.choice("reason", "goal_reached",
+                          {"goal_reached", "time_limit", "tip_over", "collision", "stuck",
+                           "unreachable", "interrupted", "invalid_input"});
+    }
+    e.max_time_s = m.optional_number("max_time_s", Range::positive());
+    e.no_collision = m.boolean("no_collision", e.no_collision);
+    e.no_tip_over = m.boolean("no_tip_over", e.no_tip_over);
     m.finish();
   }
 

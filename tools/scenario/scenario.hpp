@@ -3,6 +3,7 @@
 // parses scenarios (DESIGN.md): the layers below see C++ structs, never YAML.
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,17 @@
 #include "tools/go_to_goal.hpp"
 
 namespace crossbench::tools {
+
+// What a scenario says must happen (`expect:`); unset items are not checked. Without the
+// block a scenario is expected to succeed.
+struct Expectations {
+  bool given = false;
+  std::optional<std::string> result;  // success, failure or error
+  std::optional<std::string> reason;  // goal_reached, collision, unreachable, ...
+  std::optional<double> max_time_s;   // simulated seconds to the end of the run
+  bool no_collision = true;
+  bool no_tip_over = true;
+};
 
 struct Scenario {
   std::filesystem::path file;
@@ -29,6 +41,7 @@ struct Scenario {
   // (maps, cost-optimal plans, path following; needs a scanner).
   std::string autonomy = "go_to_goal";
   mapping::MappingConfig mapping;  // limits filled from the robot's geometry
+  Expectations expect;
   std::string resolved_yaml;  // the scenario as run: overrides applied, defaults filled in
 };
 

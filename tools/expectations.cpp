@@ -1,0 +1,45 @@
+#include "tools/expectations.hpp"
+
+#include <cstdio>
+
+namespace crossbench::tools {
+
+std::vector<ExpectationCheck> check_expectations(const Expectations& expect,
+                                                 const std::string& result,
+                                                 const sim::RunOutcome& outcome) {
+  std::vector<ExpectationCheck> checks;
+  const std::string reason = sim::to_string(outcome.reason);
+  const auto add = [&](std::string name, std::string expected, std::string actual, bool passed) {
+    checks.push_back({std::move(name), std::move(expected), std::move(actual), passed});
+  };
+  const std::string want_result = expect.result.value_or(expect.given ? "" : "success");
+  if (!want_result.empty()) add("result", want_result, result, result == want_result);
+  if (expect.reason) add("reason", *expect.reason, reason, reason == *expect.reason);
+  if (expect.max_time_s) {
+    const double t = robot::to_seconds(outcome.sim_time);
+    char want[32], got[32];
+    std::snprintf(want, sizeof want, "<= %.1f s", *expect.max_time_s);
+    std::snprintf(got, sizeof got, "%.1f s", t);
+    add("max_time_s", want, got, t <= *expect.max_time_s);
+  }
+  if (expect.no_collision) {
+    const bool collided =
+        outcome.reason == sim::EndReason::kCollision || outcome.collided_object >= 0;
+    add("no_collision", "none",
+        collided ? "object " + std::to_string(outcome.collided_object) : "none", !collided);
+  }
+  if (expect.no_tip_over) {
+    const bool tipped = outcome.reason == sim::EndReason::kTipOver;
+    add("no_tip_over", "none", tipped ? "tipped over" : "none", !tipped);
+  }
+  return checks;
+}
+
+bool all_passed(const std::vector<ExpectationCheck>& checks) {
+  for (const auto& c : checks) {
+    if (!c.passed) return false;
+  }
+  return true;
+}
+
+}  // namespace crossbench::tools

@@ -1,0 +1,158 @@
+#include "tools/suite_command.hpp"
+
+#include <sys/wait.h>
+
+#include <atomic>
+#include <cstdio>
+#include <fstream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+namespace crossbench::tools {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Row {
+  std::string name;
+  bool ran = false;
+  bool passed = false;
+  std::string result, reason, why;
+  double sim_s = 0.0, wall_s = 0.0;
+};
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string xml(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+Row run_one(const SuiteOptions& options, const fs::path& scenario) {
+  Row row;
+  row.name = scenario.stem().string();
+  const fs::path dir = options.out / row.name;
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+  const std::string command = quote(options.binary.string()) + " run " + quote(scenario.string()) +
+                              " --out " + quote(dir.string()) + " --quiet > " +
+                              quote((options.out / (row.name + ".log")).string()) + " 2>&1";
+  const int status = std::system(command.c_str());
+  row.ran = WIFEXITED(status);
+  std::ifstream in(dir / "summary.json");
+  if (!in) {
+    row.why = "no summary.json (see " + row.name + ".log)";
+    return row;
+  }
+  try {
+    const nlohmann::json s = nlohmann::json::parse(in);
+    row.result = s.value("result", "");
+    row.reason = s.value("reason", "");
+    row.sim_s = s.value("sim_time_s", 0.0);
+    row.wall_s = s.value("wall_time_s", 0.0);
+    if (s.contains("expect")) {
+      row.passed = s["expect"].value("passed", false);
+      for (const auto& c : s["expect"]["checks"]) {
+        if (c.value("passed", false)) continue;
+        if (!row.why.empty()) row.why += "; ";
+        row.why += c.value("name", "") + ": expected " + c.value("expected", "") + ", got " +
+                   c.value("actual", "");
+      }
+    } else {
+      row.why = "no expectations in summary.json";
+    }
+  } catch (const std::exception& e) {
+    row.why = std::string("unreadable summary.json: ") + e.what();
+  }
+  return row;
+}
+
+void write_junit(const fs::path& file, const std::vector<Row>& rows) {
+  int failures = 0;
+  double total = 0.0;
+  for (const auto& r : rows) {
+    failures += !r.passed;
+    total += r.wall_s;
+  }
+  std::ofstream out(file);
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  out << "<testsuites><testsuite name=\"crossbench\" tests=\"" << rows.size() << "\" failures=\""
+      << failures << "\" time=\"" << total << "\">\n";
+  for (const auto& r : rows) {
+    out << "  <testcase classname=\"missions\" name=\"" << xml(r.name) << "\" time=\"" << r.wall_s
+        << "\">";
+    if (!r.passed) out << "<failure message=\"" << xml(r.why) << "\"/>";
+    out << "<system-out>" << xml(r.result + " (" + r.reason + ")") << "</system-out></testcase>\n";
+  }
+  out << "</testsuite></testsuites>\n";
+}
+
+}  // namespace
+
+int suite_command(const SuiteOptions& options) {
+  if (options.scenarios.empty()) {
+    std::fprintf(stderr, "crossbench: suite needs scenario files\n");
+    return 2;
+  }
+  std::error_code ec;
+  fs::create_directories(options.out, ec);
+  if (ec) {
+    std::fprintf(stderr, "crossbench: cannot create %s: %s\n", options.out.c_str(),
+                 ec.message().c_str());
+    return 2;
+  }
+  std::vector<Row> rows(options.scenarios.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex print;
+  const auto worker = [&] {
+    for (std::size_t i = next++; i < rows.size(); i = next++) {
+      rows[i] = run_one(options, options.scenarios[i]);
+      const std::lock_guard<std::mutex> lock(print);
+      std::printf("%-20s %s\n", rows[i].name.c_str(), rows[i].passed ? "ok" : "MISSED");
+      std::fflush(stdout);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < std::max(1, options.jobs); ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+
+  std::printf("\n%-20s %-8s %-14s %8s %8s  %s\n", "scenario", "result", "reason", "sim [s]",
+              "wall [s]", "expectations");
+  int missed = 0;
+  for (const auto& r : rows) {
+    missed += !r.passed;
+    std::printf("%-20s %-8s %-14s %8.1f %8.2f  %s\n", r.name.c_str(), r.result.c_str(),
+                r.reason.c_str(), r.sim_s, r.wall_s,
+                r.passed ? "met" : ("MISSED: " + r.why).c_str());
+  }
+  std::printf("\n%zu scenarios, %d missed their expectations\n", rows.size(), missed);
+  if (options.junit) write_junit(*options.junit, rows);
+  return missed == 0 ? 0 : 1;
+}
+
+}  // namespace crossbench::tools
