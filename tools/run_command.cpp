@@ -163,6 +163,7 @@ int run_command(const RunOptions& options) {
   summary.threads = options.threads;
   summary.outcome = outcome;
   summary.expect = check_expectations(scenario.expect, summary.result, outcome);
+  if (navigator) summary.planning = navigator->stats();
   write_summary(dir, summary);  // first without the maps: an error below still leaves a record
   if (maps) {
     maps->update_composites();

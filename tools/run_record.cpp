@@ -102,6 +102,15 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
         {"files", s.map_files},
     };
   }
+  if (s.planning) {
+    const auto& p = *s.planning;
+    j["planning"] = {
+        {"plans", p.plans},
+        {"failed_plans", p.failed_plans},
+        {"mean_plan_ms", p.plans > 0 ? 1e3 * p.planning_cpu_s / p.plans : 0.0},
+        {"last_planned_path_m", p.last_path_length_m},
+    };
+  }
   if (!s.expect.empty()) {
     json checks = json::array();
     for (const auto& c : s.expect) {

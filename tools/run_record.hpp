@@ -10,6 +10,7 @@
 
 #include "robot/input_error.hpp"
 #include "sim/simulator.hpp"
+#include "navigation/navigator.hpp"
 #include "tools/expectations.hpp"
 #include "tools/map_truth.hpp"
 
@@ -33,6 +34,8 @@ struct RunSummary {
   std::uint64_t map_returns = 0;
   std::uint64_t map_self_hits = 0;
   std::vector<ExpectationCheck> expect;  // the scenario's expect block, checked
+  // The navigator's planning, when it drove (wall-clock figures: reported, never used).
+  std::optional<navigation::NavigatorStats> planning;
 };
 
 class TrajectoryRecorder : public sim::SimulatorObserver {
