@@ -181,6 +181,7 @@ EndReason Simulator::step(robot::Autonomy& autonomy) {
   }
   if (s.now >= s.next_odometry) {
     s.last_odometry = s.odometry.update(s.now, s.state.wheel_angles);
+    if (s.config.oracle_pose) s.last_odometry.T_odom_base = s.state.T_world_base;
     autonomy.on_odometry(s.last_odometry);
     s.next_odometry += period_ns(s.config.odometry.rate_hz);
   }

@@ -22,6 +22,10 @@ namespace crossbench::sim {
 struct SimulatorConfig {
   std::uint64_t seed = 1;
   int threads = 1;  // worker threads for sensors; results never depend on it
+  // Ablation only: the odometry message carries the true pose (world frame = odometry
+  // frame at t = 0), so that a map or a planner can be judged without localization error.
+  // No scenario of the mission suite uses it.
+  bool oracle_pose = false;
   Eigen::Vector3d start_xy_yaw = Eigen::Vector3d::Zero();
   PhysicsConfig physics;
   ImuConfig imu;

@@ -268,6 +268,7 @@ class ScenarioParser {
                      ? sim::OdometryConfig::Heading::kWheels
                      : sim::OdometryConfig::Heading::kGyro;
     oc.track_scale = odom.number("track_scale", oc.track_scale, Range::between(0.5, 5.0));
+    s.simulation.oracle_pose = odom.boolean("oracle_pose", false);
     oc.tilt_time_constant_s =
         odom.number("tilt_time_constant_s", oc.tilt_time_constant_s, Range::between(0.01, 1000.0));
     odom.finish();
