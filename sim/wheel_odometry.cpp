@@ -30,7 +30,10 @@ void WheelOdometry::add_imu(const robot::Imu& imu, const Eigen::Matrix3d& R_base
   // wheel spinning up, slipping) it cannot be trusted to take the drive out of the force.
   const bool usable =
       std::abs(reaction.norm() - kGravity) < kGate && std::abs(forward_acceleration_) < kGate;
-  const bool at_rest = std::abs(forward_speed_) < 0.01 && std::abs(forward_acceleration_) < 0.1;
+  // At rest: wheels still, the body neither turning nor bouncing (the rover settling on its
+  // tyres at the start is neither, and levelling there set a 2 deg tilt).
+  const bool at_rest = std::abs(forward_speed_) < 0.01 && std::abs(forward_acceleration_) < 0.1 &&
+                       rate.norm() < 0.01 && std::abs(reaction.norm() - kGravity) < 0.05;
   if (!pitch_known_ && usable && at_rest) {  // levels itself at rest, as an AHRS does
     pitch_ = accel_pitch;
     roll_ = accel_roll;
@@ -39,9 +42,15 @@ void WheelOdometry::add_imu(const robot::Imu& imu, const Eigen::Matrix3d& R_base
   if (last_gyro_stamp_ >= 0) {
     // Holds each rate until the next sample (what a driver loop integrating callbacks does).
     const double dt = robot::to_seconds(imu.stamp - last_gyro_stamp_);
-    gyro_yaw_ += rate.z() * dt;
-    pitch_ -= rate.y() * dt;  // a positive rate about y lowers the nose
-    roll_ += rate.x() * dt;   // a positive rate about x lifts the left side
+    // Body rates into the rates of yaw, pitch and roll (ZYX Euler kinematics, theta the
+    // nose-down pitch): a rover turning while rolled by a degree would otherwise tilt its
+    // pitch by a degree a second.
+    const double phi = roll_, theta = -pitch_;
+    const double sp = std::sin(phi), cp = std::cos(phi);
+    const double across = rate.y() * sp + rate.z() * cp;
+    gyro_yaw_ += across / std::cos(theta) * dt;
+    pitch_ -= (rate.y() * cp - rate.z() * sp) * dt;
+    roll_ += (rate.x() + std::tan(theta) * across) * dt;
     if (usable) {
       const double gain = std::min(1.0, dt / config_.tilt_time_constant_s);
       pitch_ += gain * (accel_pitch - pitch_);

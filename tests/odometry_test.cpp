@@ -2,6 +2,8 @@
 // the odometry itself, as a robot without any other localization would.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "tests/test_support.hpp"
 #include "tools/go_to_goal.hpp"
 
@@ -31,16 +33,19 @@ TEST(Odometry, DriftOnFlatGroundIsUnderOnePercent) {
 }
 
 TEST(Odometry, DriftOnRoughGroundIsLargerButUnderTenPercent) {
-  // Loose stony ground: 6 cm rms roughness, 80 rocks of up to 0.25 m, friction 0.8 and a
-  // soft soil's rolling resistance.
-  sim::WorldConfig rough = world_with(sim::FractalTerrain{0.06, 0.7, 0.3, 8.0}, 16.0);
-  rough.terrain.generators.push_back(sim::RockTerrain{80, 0.08, 0.25, 0.7});
+  // Loose stony ground: 8 cm rms roughness, 120 rocks of up to 0.3 m, friction 0.8 and a
+  // soft soil's rolling resistance. (With the IMU's attitude in the odometry, 6 cm and 80
+  // rocks of 0.25 m drifted only 0.7 %: the slip there was small.)
+  sim::WorldConfig rough = world_with(sim::FractalTerrain{0.08, 0.7, 0.3, 8.0}, 16.0);
+  rough.terrain.generators.push_back(sim::RockTerrain{120, 0.08, 0.3, 0.7});
   rough.materials[0].rolling_resistance = 0.08;
   const sim::RunOutcome flat = drive_square(world_with(sim::FlatTerrain{}, 16.0));
   const sim::RunOutcome out = drive_square(rough);
   // The controller ends the square where its odometry says the start is; the true position
   // may well be outside the goal tolerance, so the run may end on the time limit.
   EXPECT_GT(out.metrics.distance_m, 18.0);
+  std::printf("odometry drift: flat %.2f %%, rough %.2f %%\n", 100 * flat.metrics.odometry_drift,
+              100 * out.metrics.odometry_drift);
   // Rocks make the tyres slip on every climb and the IMU's pitch lag the bumps: the wheel
   // distance no longer matches the ground covered.
   EXPECT_GT(out.metrics.odometry_drift, 0.01);
