@@ -1,5 +1,7 @@
 #include "sim/simulator.hpp"
 
+#include <chrono>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -75,10 +77,18 @@ struct Simulator::Impl {
   void publish(Sensor& s, robot::Autonomy& autonomy, SimulatorObserver* observer) {
     s.slice.sensor = s.model.config().name;
     s.slice.frame = s.model.config().name;
-    autonomy.on_laser_scan(s.slice);
+    timed(compute.autonomy_s, [&] { autonomy.on_laser_scan(s.slice); });
     if (observer != nullptr) observer->on_laser_scan(s.slice);
     ++s.slice.sequence;
     s.slice.returns.clear();
+  }
+
+  // Adds the wall time of f() to `total` (figures only).
+  template <typename F>
+  static void timed(double& total, F&& f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 
   Eigen::Vector3d imu_point_velocity() const {
@@ -106,6 +116,7 @@ struct Simulator::Impl {
   bool started = false;
   EndReason reason = EndReason::kNone;
   std::string gave_up;  // the autonomy's reason, when it gave up
+  ComputeTimes compute;
   RunMetrics metrics;
   Eigen::Vector2d last_position = Eigen::Vector2d::Zero();
 };
@@ -147,12 +158,12 @@ EndReason Simulator::step(robot::Autonomy& autonomy) {
   if (s.reason != EndReason::kNone) return s.reason;
   if (!s.started) {
     autonomy.start(robot::MissionGoal{s.config.mission.waypoints, s.config.mission.tolerance_m});
-    autonomy.on_odometry(s.last_odometry);
+    Impl::timed(s.compute.autonomy_s, [&] { autonomy.on_odometry(s.last_odometry); });
     s.next_odometry = period_ns(s.config.odometry.rate_hz);
     s.started = true;
   }
   if (s.now >= s.next_autonomy) {
-    s.command = autonomy.command(s.now);
+    Impl::timed(s.compute.autonomy_s, [&] { s.command = autonomy.command(s.now); });
     s.command.stamp = s.now;
     if (autonomy.gave_up()) {
       s.reason = EndReason::kUnreachable;
@@ -163,10 +174,15 @@ EndReason Simulator::step(robot::Autonomy& autonomy) {
     s.next_autonomy += period_ns(s.config.autonomy_rate_hz);
   }
   const robot::TimeNs dt = s.physics.step_ns();
-  s.physics.step(s.now + dt);
+  Impl::timed(s.compute.physics_s, [&] { s.physics.step(s.now + dt); });
   s.now += dt;
   s.state = s.physics.vehicle_state();
-  s.scan_lasers(s.now - dt, s.now, autonomy, s.observer);
+  {
+    const double autonomy_before = s.compute.autonomy_s;
+    double laser = 0.0;
+    Impl::timed(laser, [&] { s.scan_lasers(s.now - dt, s.now, autonomy, s.observer); });
+    s.compute.laser_s += laser - (s.compute.autonomy_s - autonomy_before);
+  }
 
   const Eigen::Vector3d imu_velocity = s.imu_point_velocity();
   const Eigen::Vector3d imu_acceleration =
@@ -176,13 +192,13 @@ EndReason Simulator::step(robot::Autonomy& autonomy) {
     const robot::Imu sample =
         s.imu.sample(s.now, s.state.T_world_base, s.state.angular_velocity_world, imu_acceleration);
     s.odometry.add_imu(sample, s.imu.T_base_imu().linear());
-    autonomy.on_imu(sample);
+    Impl::timed(s.compute.autonomy_s, [&] { autonomy.on_imu(sample); });
     s.next_imu += period_ns(s.config.imu.rate_hz);
   }
   if (s.now >= s.next_odometry) {
     s.last_odometry = s.odometry.update(s.now, s.state.wheel_angles);
     if (s.config.oracle_pose) s.last_odometry.T_odom_base = s.state.T_world_base;
-    autonomy.on_odometry(s.last_odometry);
+    Impl::timed(s.compute.autonomy_s, [&] { autonomy.on_odometry(s.last_odometry); });
     s.next_odometry += period_ns(s.config.odometry.rate_hz);
   }
 
@@ -201,6 +217,7 @@ RunOutcome Simulator::outcome() const {
   RunOutcome out;
   out.reason = s.reason;
   out.gave_up = s.gave_up;
+  out.compute = s.compute;
   out.sim_time = s.now;
   out.waypoints_reached = s.verdicts.waypoints_reached();
   out.collided_object = s.verdicts.collided_object();

@@ -66,6 +66,13 @@ struct RunMetrics {
   std::uint64_t laser_returns = 0;  // pulses with an echo
 };
 
+// Wall-clock compute per component, for the figures only: nothing reads it to decide.
+struct ComputeTimes {
+  double physics_s = 0.0;
+  double laser_s = 0.0;     // pattern, tracing, noise; not the autonomy's handling of scans
+  double autonomy_s = 0.0;  // every call into the autonomy: maps, planning, control
+};
+
 struct RunOutcome {
   EndReason reason = EndReason::kNone;
   robot::TimeNs sim_time = 0;
@@ -73,6 +80,7 @@ struct RunOutcome {
   int collided_object = -1;
   std::string gave_up;  // the autonomy's words, for kUnreachable
   RunMetrics metrics;
+  ComputeTimes compute;
 };
 
 class SimulatorObserver {

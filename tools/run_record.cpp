@@ -102,6 +102,15 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
         {"files", s.map_files},
     };
   }
+  {
+    // Wall-clock compute per simulated second, component by component (figures only).
+    const auto& c = s.outcome.compute;
+    const double per = s.sim_time_s > 0.0 ? 1e3 / s.sim_time_s : 0.0;
+    j["compute_ms_per_sim_s"] = {{"physics", c.physics_s * per},
+                                 {"laser", c.laser_s * per},
+                                 {"autonomy", c.autonomy_s * per}};
+    if (s.planning) j["compute_ms_per_sim_s"]["planning"] = s.planning->planning_cpu_s * per;
+  }
   if (s.planning) {
     const auto& p = *s.planning;
     j["planning"] = {
