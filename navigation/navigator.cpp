@@ -33,8 +33,7 @@ bool Navigator::plan(const Eigen::Vector2d& goal) {
   maps_.update_composites();
   // Crossability at the planning resolution, over the pooled and filled local map.
   const mapping::HeightGrid heights = planning_grid(maps_.local_elevation().grid(), config_.grid);
-  mapping::CrossabilityLimits limits = maps_.config().limits;
-  mapping::CrossabilityMap crossability(heights.window, limits);
+  mapping::CrossabilityMap crossability(heights.window, maps_.config().limits);
   crossability.update_all(heights);
   const CostMap map = build_cost_map(heights, crossability, config_.cost);
   const mapping::GridWindow& w = map.window();

@@ -1,7 +1,8 @@
 #pragma once
 // The seam between the bench and an autonomy stack: messages in, DriveCommand out.
 // The simulator calls it in lockstep with simulated time; an implementation must not read
-// the wall clock or any ground truth.
+// any ground truth, nor let the wall clock decide anything (timing itself for a report is
+// fine).
 #include <Eigen/Core>
 #include <optional>
 #include <string>
