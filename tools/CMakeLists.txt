@@ -18,6 +18,7 @@ add_library(crossbench_tools
   go_to_goal.cpp
   map_pictures.cpp
   map_truth.cpp
+  optimal_path.cpp
   point_cloud_file.cpp
   progress.cpp
   provenance.cpp

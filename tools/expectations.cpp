@@ -6,7 +6,8 @@ namespace crossbench::tools {
 
 std::vector<ExpectationCheck> check_expectations(const Expectations& expect,
                                                  const std::string& result,
-                                                 const sim::RunOutcome& outcome) {
+                                                 const sim::RunOutcome& outcome,
+                                                 std::optional<double> optimal_path_m) {
   std::vector<ExpectationCheck> checks;
   const std::string reason = sim::to_string(outcome.reason);
   const auto add = [&](std::string name, std::string expected, std::string actual, bool passed) {
@@ -21,6 +22,18 @@ std::vector<ExpectationCheck> check_expectations(const Expectations& expect,
     std::snprintf(want, sizeof want, "<= %.1f s", *expect.max_time_s);
     std::snprintf(got, sizeof got, "%.1f s", t);
     add("max_time_s", want, got, t <= *expect.max_time_s);
+  }
+  if (expect.max_path_ratio) {
+    char want[32], got[64];
+    std::snprintf(want, sizeof want, "<= %.2f", *expect.max_path_ratio);
+    if (optimal_path_m && *optimal_path_m > 0.0) {
+      const double ratio = outcome.metrics.distance_m / *optimal_path_m;
+      std::snprintf(got, sizeof got, "%.2f (%.1f m / %.1f m)", ratio, outcome.metrics.distance_m,
+                    *optimal_path_m);
+      add("max_path_ratio", want, got, ratio <= *expect.max_path_ratio);
+    } else {
+      add("max_path_ratio", want, "no optimal path on the true map", false);
+    }
   }
   if (expect.no_collision) {
     const bool collided =

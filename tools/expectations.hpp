@@ -1,5 +1,6 @@
 #pragma once
 // A run's outcome against its scenario's `expect:` block.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,10 +16,12 @@ struct ExpectationCheck {
   bool passed = false;
 };
 
-// `result`: success, failure or error. Without an expect block: the run must succeed.
+// `result`: success, failure or error; `optimal_path_m`: the true map's optimal path, if
+// known. Without an expect block: the run must succeed.
 std::vector<ExpectationCheck> check_expectations(const Expectations& expect,
                                                  const std::string& result,
-                                                 const sim::RunOutcome& outcome);
+                                                 const sim::RunOutcome& outcome,
+                                                 std::optional<double> optimal_path_m = {});
 
 bool all_passed(const std::vector<ExpectationCheck>& checks);
 

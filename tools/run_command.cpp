@@ -13,6 +13,7 @@
 #include "tools/map_pictures.hpp"
 #include "tools/map_truth.hpp"
 #include "tools/mapped_autonomy.hpp"
+#include "tools/optimal_path.hpp"
 #include "tools/progress.hpp"
 #include "tools/run_record.hpp"
 #include "tools/scenario/scenario.hpp"
@@ -62,6 +63,13 @@ std::vector<mapping::SensorMount> sensor_mounts(const Scenario& scenario) {
     mounts.push_back(m);
   }
   return mounts;
+}
+
+// Half the robot's width, out to its outer tyre edges: its centre keeps this from obstacles.
+double inscribed_radius(const robot::RobotModel& robot) {
+  double tyre = 0.0;
+  for (const auto& w : robot.wheels) tyre = std::max(tyre, 0.5 * w.width);
+  return 0.5 * robot.track_width() + tyre;
 }
 
 int report_invalid(const fs::path& dir, const RunOptions& options, const robot::InputError& error) {
@@ -128,9 +136,7 @@ int run_command(const RunOptions& options) {
       nc.follow.max_speed_mps = scenario.controller.max_speed_mps;
       nc.follow.max_yaw_rate = scenario.controller.max_yaw_rate;
       nc.follow.slow_down_distance_m = scenario.controller.slow_down_distance_m;
-      double tyre = 0.0;  // the robot's half-width reaches the outer tyre edges
-      for (const auto& w : scenario.robot.wheels) tyre = std::max(tyre, 0.5 * w.width);
-      nc.cost.inscribed_radius_m = 0.5 * scenario.robot.track_width() + tyre;
+      nc.cost.inscribed_radius_m = inscribed_radius(scenario.robot);
       navigator.emplace(nc, *maps);
     } else {
       mapped.emplace(controller, *maps);
@@ -162,8 +168,16 @@ int run_command(const RunOptions& options) {
   summary.wall_time_s = wall_s;
   summary.threads = options.threads;
   summary.outcome = outcome;
-  summary.expect = check_expectations(scenario.expect, summary.result, outcome);
   if (navigator) summary.planning = navigator->stats();
+  if (navigator || scenario.expect.max_path_ratio) {
+    navigation::CostMapConfig cost;
+    cost.inscribed_radius_m = inscribed_radius(scenario.robot);
+    summary.optimal_path_m =
+        optimal_path_length(*world, scenario.simulation.start_xy_yaw.head<2>(),
+                            scenario.simulation.mission.waypoints, scenario.mapping.limits, cost);
+  }
+  summary.expect =
+      check_expectations(scenario.expect, summary.result, outcome, summary.optimal_path_m);
   write_summary(dir, summary);  // first without the maps: an error below still leaves a record
   if (maps) {
     maps->update_composites();

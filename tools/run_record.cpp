@@ -111,6 +111,11 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
                                  {"autonomy", c.autonomy_s * per}};
     if (s.planning) j["compute_ms_per_sim_s"]["planning"] = s.planning->planning_cpu_s * per;
   }
+  if (s.optimal_path_m) {
+    j["path"] = {{"driven_m", m.distance_m},
+                 {"optimal_on_true_map_m", *s.optimal_path_m},
+                 {"ratio", *s.optimal_path_m > 0 ? m.distance_m / *s.optimal_path_m : 0.0}};
+  }
   if (s.planning) {
     const auto& p = *s.planning;
     j["planning"] = {

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "navigation/navigator.hpp"
 #include "robot/input_error.hpp"
 #include "sim/simulator.hpp"
-#include "navigation/navigator.hpp"
 #include "tools/expectations.hpp"
 #include "tools/map_truth.hpp"
 
@@ -36,6 +36,8 @@ struct RunSummary {
   std::vector<ExpectationCheck> expect;  // the scenario's expect block, checked
   // The navigator's planning, when it drove (wall-clock figures: reported, never used).
   std::optional<navigation::NavigatorStats> planning;
+  // The cost-optimal path on the true map, when the robot drove its own way there.
+  std::optional<double> optimal_path_m;
 };
 
 class TrajectoryRecorder : public sim::SimulatorObserver {

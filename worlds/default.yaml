@@ -44,4 +44,5 @@ mission:
 expect:
   result: success
   reason: goal_reached
+  max_path_ratio: 1.5
   max_time_s: 60

@@ -453,6 +453,7 @@ class ScenarioParser {
                            "unreachable", "interrupted", "invalid_input"});
     }
     e.max_time_s = m.optional_number("max_time_s", Range::positive());
+    e.max_path_ratio = m.optional_number("max_path_ratio", Range::between(1.0, 100.0));
     e.no_collision = m.boolean("no_collision", e.no_collision);
     e.no_tip_over = m.boolean("no_tip_over", e.no_tip_over);
     m.finish();

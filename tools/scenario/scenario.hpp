@@ -22,6 +22,8 @@ struct Expectations {
   std::optional<std::string> result;  // success, failure or error
   std::optional<std::string> reason;  // goal_reached, collision, unreachable, ...
   std::optional<double> max_time_s;   // simulated seconds to the end of the run
+  // Driven distance over the cost-optimal path that grid A* finds on the true map.
+  std::optional<double> max_path_ratio;
   bool no_collision = true;
   bool no_tip_over = true;
 };
