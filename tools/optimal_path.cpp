@@ -41,4 +41,51 @@ std::optional<double> optimal_path_length(const sim::World& world, const Eigen::
   return length;
 }
 
+std::optional<double> min_clearance(const sim::World& world,
+                                    const std::vector<Eigen::Vector2d>& path, double radius_m,
+                                    double obstacle_height_m) {
+  if (path.empty()) return std::nullopt;
+  constexpr double kResolution = 0.1, kReach = 3.0;
+  Eigen::Vector2d lo = path.front(), hi = path.front();
+  for (const auto& p : path) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double side = (hi - lo).maxCoeff() + 2 * kReach + 1.0;
+  const mapping::GridWindow w(kResolution, static_cast<int>(std::ceil(side / kResolution)),
+                              0.5 * (lo + hi));
+  const MapTruth truth = true_heights(world, w);
+  // An obstacle cell: higher than the lowest ground within 0.4 m by the obstacle height.
+  const int relief = static_cast<int>(std::lround(0.4 / kResolution));
+  std::vector<std::uint8_t> obstacle(w.cell_count(), 0);
+  for (int j = 0; j < w.cells(); ++j) {
+    for (int i = 0; i < w.cells(); ++i) {
+      const mapping::CellIndex c = w.at(i, j);
+      if (truth.top.state[w.index(c)] != mapping::HeightState::kKnown) continue;
+      float low = truth.ground[w.index(c)];
+      for (int dy = -relief; dy <= relief; ++dy) {
+        for (int dx = -relief; dx <= relief; ++dx) {
+          const mapping::CellIndex q{c.x + dx, c.y + dy};
+          if (w.contains(q)) low = std::min(low, truth.ground[w.index(q)]);
+        }
+      }
+      obstacle[w.index(c)] = truth.top.height[w.index(c)] - low >= obstacle_height_m;
+    }
+  }
+  std::optional<double> best;
+  const int r = static_cast<int>(std::ceil(kReach / kResolution));
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    const mapping::CellIndex pc = w.cell_of(path[k].x(), path[k].y());
+    for (int dy = -r; dy <= r; ++dy) {
+      for (int dx = -r; dx <= r; ++dx) {
+        const mapping::CellIndex q{pc.x + dx, pc.y + dy};
+        if (!w.contains(q) || !obstacle[w.index(q)]) continue;
+        const double d = (w.centre_of(q) - path[k]).norm() - 0.5 * kResolution - radius_m;
+        if (!best || d < *best) best = d;
+      }
+    }
+  }
+  return best;
+}
+
 }  // namespace crossbench::tools

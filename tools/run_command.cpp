@@ -42,12 +42,16 @@ class ProgressObserver : public sim::SimulatorObserver {
     recorder_.on_sample(sample);
     if (progress_ != nullptr) progress_->update(sample.stamp);
     path_.push_back(sample.T_odom_base.translation().head<2>());
+    true_path_.push_back(sample.T_world_base.translation().head<2>());
   }
   // Where the robot believed it went, in the frame of its maps.
   const std::vector<Eigen::Vector2d>& path() const { return path_; }
+  // Where it really went, in the world frame.
+  const std::vector<Eigen::Vector2d>& true_path() const { return true_path_; }
 
  private:
   std::vector<Eigen::Vector2d> path_;
+  std::vector<Eigen::Vector2d> true_path_;
   TrajectoryRecorder& recorder_;
   Progress* progress_;
 };
@@ -169,6 +173,9 @@ int run_command(const RunOptions& options) {
   summary.threads = options.threads;
   summary.outcome = outcome;
   if (navigator) summary.planning = navigator->stats();
+  summary.min_clearance_m =
+      min_clearance(*world, observer.true_path(), inscribed_radius(scenario.robot),
+                    scenario.mapping.occupancy.obstacle_min_height_m);
   if (navigator || scenario.expect.max_path_ratio) {
     navigation::CostMapConfig cost;
     cost.inscribed_radius_m = inscribed_radius(scenario.robot);

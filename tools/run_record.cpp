@@ -111,6 +111,9 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
                                  {"autonomy", c.autonomy_s * per}};
     if (s.planning) j["compute_ms_per_sim_s"]["planning"] = s.planning->planning_cpu_s * per;
   }
+  if (s.outcome.reason == sim::EndReason::kGoalReached)
+    j["metrics"]["time_to_goal_s"] = s.sim_time_s;
+  if (s.min_clearance_m) j["metrics"]["min_clearance_m"] = *s.min_clearance_m;
   if (s.optimal_path_m) {
     j["path"] = {{"driven_m", m.distance_m},
                  {"optimal_on_true_map_m", *s.optimal_path_m},

@@ -38,6 +38,7 @@ struct RunSummary {
   std::optional<navigation::NavigatorStats> planning;
   // The cost-optimal path on the true map, when the robot drove its own way there.
   std::optional<double> optimal_path_m;
+  std::optional<double> min_clearance_m;  // footprint to the nearest static obstacle
 };
 
 class TrajectoryRecorder : public sim::SimulatorObserver {
