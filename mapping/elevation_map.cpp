@@ -13,10 +13,6 @@ constexpr std::uint8_t kShadowed = 1;
 constexpr std::uint8_t kDirty = 2;
 constexpr std::uint8_t kRestarted = 4;  // the cell's estimate started afresh since projection
 
-int cells_for(double size_m, double resolution_m) {
-  return static_cast<int>(std::ceil(size_m / resolution_m - 1e-9));
-}
-
 enum class Update { kRejected, kFused, kReplaced };
 
 // The gated Kalman update shared by local and composite maps. A return above the gate is
@@ -72,8 +68,8 @@ std::vector<std::uint32_t> ChangeLog::take(const std::vector<float>& heights) {
 
 LocalElevationMap::LocalElevationMap(const ElevationConfig& config, const Eigen::Vector2d& centre)
     : config_(config),
-      grid_(GridWindow(config.resolution_m, cells_for(config.local_size_m, config.resolution_m),
-                       centre)),
+      grid_(GridWindow(config.resolution_m,
+                       GridWindow::cells_for(config.local_size_m, config.resolution_m), centre)),
       bound_(grid_.window.cell_count(), kNoBound),
       flags_(grid_.window.cell_count(), 0),
       new_info_(grid_.window.cell_count(), 0.f),
@@ -233,7 +229,8 @@ void LocalElevationMap::fill_occluded(const Eigen::Vector2d& sensor_xy) {
 CompositeElevationMap::CompositeElevationMap(const ElevationConfig& config,
                                              const Eigen::Vector2d& centre)
     : config_(config),
-      grid_(GridWindow(config.resolution_m, cells_for(config.composite_size_m, config.resolution_m),
+      grid_(GridWindow(config.resolution_m,
+                       GridWindow::cells_for(config.composite_size_m, config.resolution_m),
                        centre)),
       info_(grid_.window.cell_count(), 0.f),
       weighted_(grid_.window.cell_count(), 0.f),

@@ -23,6 +23,11 @@ class GridWindow {
   // `cells` per side; the window starts centred on `centre` (map frame, metres).
   GridWindow(double resolution, int cells, const Eigen::Vector2d& centre);
 
+  // Cells per side for a window of `size_m` (rounded up).
+  static int cells_for(double size_m, double resolution_m) {
+    return static_cast<int>(std::ceil(size_m / resolution_m - 1e-9));
+  }
+
   double resolution() const { return resolution_; }
   int cells() const { return cells_; }
   std::size_t cell_count() const { return static_cast<std::size_t>(cells_) * cells_; }

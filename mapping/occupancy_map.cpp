@@ -8,10 +8,6 @@
 namespace crossbench::mapping {
 
 namespace {
-int cells_for(double size_m, double resolution_m) {
-  return static_cast<int>(std::ceil(size_m / resolution_m - 1e-9));
-}
-
 // Beam parameters where a linear height profile h0 -> h1 is at or below `limit`.
 bool below_interval(double h0, double h1, double limit, double& ta, double& tb) {
   ta = 0.0;
@@ -44,8 +40,8 @@ CellState OccupancyGrid::state(CellIndex c, const OccupancyConfig& config) const
 LocalOccupancyMap::LocalOccupancyMap(const OccupancyConfig& config, const Eigen::Vector2d& centre)
     : config_(config),
       table_(config.p_hit, config.p_pass, config.p_min, config.p_max),
-      grid_(GridWindow(config.resolution_m, cells_for(config.local_size_m, config.resolution_m),
-                       centre)),
+      grid_(GridWindow(config.resolution_m,
+                       GridWindow::cells_for(config.local_size_m, config.resolution_m), centre)),
       projected_(grid_.window().cell_count(), OccupancyTable::kUnknown) {}
 
 void LocalOccupancyMap::move_to(const Eigen::Vector2d& centre) {
@@ -130,7 +126,8 @@ CompositeOccupancyMap::CompositeOccupancyMap(const OccupancyConfig& config,
                                              const Eigen::Vector2d& centre)
     : config_(config),
       table_(config.p_hit, config.p_pass, config.p_min, config.p_max),
-      grid_(GridWindow(config.resolution_m, cells_for(config.composite_size_m, config.resolution_m),
+      grid_(GridWindow(config.resolution_m,
+                       GridWindow::cells_for(config.composite_size_m, config.resolution_m),
                        centre)) {}
 
 std::vector<CompositeOccupancyMap::Tap> CompositeOccupancyMap::kernel(

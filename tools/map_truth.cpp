@@ -59,6 +59,26 @@ MapTruth true_heights(const sim::World& world, const mapping::GridWindow& window
   return truth;
 }
 
+std::vector<float> lowest_ground(const MapTruth& truth, double radius_m) {
+  const mapping::GridWindow& w = truth.top.window;
+  const int relief = static_cast<int>(std::lround(radius_m / w.resolution()));
+  std::vector<float> lowest(truth.ground.size(), 0.f);
+  for (int j = 0; j < w.cells(); ++j) {
+    for (int i = 0; i < w.cells(); ++i) {
+      const mapping::CellIndex c = w.at(i, j);
+      float low = truth.ground[w.index(c)];
+      for (int dy = -relief; dy <= relief; dy += 2) {
+        for (int dx = -relief; dx <= relief; dx += 2) {
+          const mapping::CellIndex q{c.x + dx, c.y + dy};
+          if (w.contains(q)) low = std::min(low, truth.ground[w.index(q)]);
+        }
+      }
+      lowest[w.index(c)] = low;
+    }
+  }
+  return lowest;
+}
+
 MapMetrics map_metrics(mapping::MapBuilder& maps, const sim::World& world,
                        const std::vector<Eigen::Vector2d>& path, double coverage_radius_m) {
   MapMetrics m;
@@ -90,23 +110,8 @@ MapMetrics map_metrics(mapping::MapBuilder& maps, const sim::World& world,
   const mapping::GridWindow tw(w.resolution(), side, centre);
   const MapTruth truth = true_heights(world, tw);
 
-  // Truly occupied: a static surface in the obstacle band above the lowest ground within
-  // `relief_radius_m` (a rock or a box stands out of its surroundings; a slope does not).
-  const int relief = static_cast<int>(std::lround(MapMetrics::kReliefRadius / w.resolution()));
-  std::vector<float> lowest(truth.ground.size(), 0.f);
-  for (int j = 0; j < tw.cells(); ++j) {
-    for (int i = 0; i < tw.cells(); ++i) {
-      const mapping::CellIndex c = tw.at(i, j);
-      float low = truth.ground[tw.index(c)];
-      for (int dy = -relief; dy <= relief; dy += 2) {
-        for (int dx = -relief; dx <= relief; dx += 2) {
-          const mapping::CellIndex q{c.x + dx, c.y + dy};
-          if (tw.contains(q)) low = std::min(low, truth.ground[tw.index(q)]);
-        }
-      }
-      lowest[tw.index(c)] = low;
-    }
-  }
+  // Truly occupied: a static surface in the obstacle band above the lowest ground nearby.
+  const std::vector<float> lowest = lowest_ground(truth, MapMetrics::kReliefRadius);
   // Cells within kEdgeMargin of an obstacle: range noise spreads an obstacle's returns over
   // them (the taller surface wins a cell), so they are kept out of the ground figure.
   const int edge = static_cast<int>(std::lround(MapMetrics::kEdgeMargin / w.resolution()));

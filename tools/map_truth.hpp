@@ -21,6 +21,11 @@ struct MapTruth {
 // Rasterizes the world's static triangles (moving objects are left out) into `window`.
 MapTruth true_heights(const sim::World& world, const mapping::GridWindow& window);
 
+// The lowest ground within `radius_m` of each cell (sampled every other cell): a surface
+// that rises above it by an obstacle's height stands out of its surroundings, as a rock or
+// a box does and a slope does not.
+std::vector<float> lowest_ground(const MapTruth& truth, double radius_m);
+
 struct MapMetrics {
   // Elevation over the composite's known cells.
   std::size_t elevation_cells = 0;

@@ -55,22 +55,12 @@ std::optional<double> min_clearance(const sim::World& world,
   const mapping::GridWindow w(kResolution, static_cast<int>(std::ceil(side / kResolution)),
                               0.5 * (lo + hi));
   const MapTruth truth = true_heights(world, w);
-  // An obstacle cell: higher than the lowest ground within 0.4 m by the obstacle height.
-  const int relief = static_cast<int>(std::lround(0.4 / kResolution));
+  // An obstacle cell: higher than the lowest ground nearby by the obstacle height.
+  const std::vector<float> lowest = lowest_ground(truth, MapMetrics::kReliefRadius);
   std::vector<std::uint8_t> obstacle(w.cell_count(), 0);
-  for (int j = 0; j < w.cells(); ++j) {
-    for (int i = 0; i < w.cells(); ++i) {
-      const mapping::CellIndex c = w.at(i, j);
-      if (truth.top.state[w.index(c)] != mapping::HeightState::kKnown) continue;
-      float low = truth.ground[w.index(c)];
-      for (int dy = -relief; dy <= relief; ++dy) {
-        for (int dx = -relief; dx <= relief; ++dx) {
-          const mapping::CellIndex q{c.x + dx, c.y + dy};
-          if (w.contains(q)) low = std::min(low, truth.ground[w.index(q)]);
-        }
-      }
-      obstacle[w.index(c)] = truth.top.height[w.index(c)] - low >= obstacle_height_m;
-    }
+  for (std::size_t i = 0; i < obstacle.size(); ++i) {
+    obstacle[i] = truth.top.state[i] == mapping::HeightState::kKnown &&
+                  truth.top.height[i] - lowest[i] >= obstacle_height_m;
   }
   std::optional<double> best;
   const int r = static_cast<int>(std::ceil(kReach / kResolution));
