@@ -31,9 +31,9 @@ CrossabilityMap::Rules::Rules(double resolution, const CrossabilityLimits& limit
     };
     along[a] = cells(limits.baseline_along_m / 2);
     across[a] = cells(limits.baseline_across_m / 2);
-    window[a] = cells(limits.step_window_m);
-    // The profiles reach one cell beyond each baseline.
-    reach = std::max(reach, std::max(along[a], across[a]) + 1);
+    window[a] = std::max(2, cells(limits.step_window_m));
+    // The profiles reach one cell beyond each baseline; the tracks' run a track out.
+    reach = std::max(reach, along[a] + across[a] + 1);
   }
 }
 
@@ -56,9 +56,9 @@ std::uint16_t CrossabilityMap::evaluate(const HeightGrid& heights, CellIndex c,
   const int margin = rules.reach + 1;
   const bool inside = w.contains(CellIndex{c.x - margin, c.y - margin}) &&
                       w.contains(CellIndex{c.x + margin, c.y + margin});
-  const auto profile = [&](int dx, int dy, int n, double* out) {
+  const auto profile = [&](int dx, int dy, int n, double* out, int ox = 0, int oy = 0) {
     for (int k = -n; k <= n; ++k) {
-      const CellIndex q{c.x + k * dx, c.y + k * dy};
+      const CellIndex q{c.x + ox + k * dx, c.y + oy + k * dy};
       if (!inside && !w.contains(q)) return false;
       const std::size_t i = w.index(q);
       if (heights.state[i] == HeightState::kUnknown) return false;
@@ -78,7 +78,7 @@ std::uint16_t CrossabilityMap::evaluate(const HeightGrid& heights, CellIndex c,
   const double tan_climb = rules.tan_climb, tan_descent = rules.tan_descent;
   const double tan_roll = rules.tan_roll;
   constexpr int kMaxSamples = 131;
-  double along_h[kMaxSamples], across_h[kMaxSamples], median[kMaxSamples];
+  double along_h[kMaxSamples], across_h[kMaxSamples], track_h[kMaxSamples], median[kMaxSamples];
   std::uint16_t bits = 0;
   for (int a = 0; a < 4; ++a) {
     const int na = rules.along[a], nc = rules.across[a];
@@ -89,27 +89,38 @@ std::uint16_t CrossabilityMap::evaluate(const HeightGrid& heights, CellIndex c,
     }
     const double along = slope(along_h, na + 1, step);
     const double across = slope(across_h, nc + 1, step);
-    // Steps are judged on the profile's 3-median, which has no value at the two ends: a
-    // one-cell spike (range noise at an edge, a lone outlier) is not a step, while an edge,
-    // which is monotone, survives it.
+    // Steps are judged under the centre line and under both tracks (the wheels meet them
+    // there), on each profile's 3-median, which has no value at the two ends: a one-cell
+    // spike (range noise at an edge, a lone outlier) is not a step, while an edge, which is
+    // monotone, survives it.
     const int count = 2 * na + 3;
-    for (int k = 1; k + 1 < count; ++k) {
-      const double p = along_h[k - 1], q = along_h[k], r = along_h[k + 1];
-      median[k] = std::max(std::min(p, q), std::min(std::max(p, q), r));
-    }
     const int window = rules.window[a];
     double rise = 0.0, drop = 0.0;  // along +axis
-    for (int k = 1; k + 2 < count; ++k) {
-      for (int m = k + 1; m + 1 < count && m <= k + window; ++m) {
-        rise = std::max(rise, median[m] - median[k]);
-        drop = std::max(drop, median[k] - median[m]);
+    bool known = true;
+    for (int side = -1; side <= 1 && known; ++side) {
+      const double* h = along_h;
+      if (side != 0) {
+        known = profile(dx, dy, na + 1, track_h, -dy * nc * side, dx * nc * side);
+        h = track_h;
+      }
+      for (int k = 1; k + 1 < count; ++k) {
+        const double p = h[k - 1], q = h[k], r = h[k + 1];
+        median[k] = std::max(std::min(p, q), std::min(std::max(p, q), r));
+      }
+      for (int k = 1; k + 2 < count; ++k) {
+        for (int m = k + 1; m + 1 < count && m <= k + window; ++m) {
+          rise = std::max(rise, median[m] - median[k]);
+          drop = std::max(drop, median[k] - median[m]);
+        }
       }
     }
+    if (!known) continue;  // a track runs over unknown cells: both headings stay unknown
     const bool rolls = std::abs(across) > tan_roll;
-    const bool forward_ok = !rolls && along <= tan_climb && -along <= tan_descent &&
-                            rise <= rules.step_up && drop <= rules.step_down;
-    const bool backward_ok = !rolls && -along <= tan_climb && along <= tan_descent &&
-                             drop <= rules.step_up && rise <= rules.step_down;
+    const double up = rules.step_up, down = rules.step_down;
+    const bool forward_ok =
+        !rolls && along <= tan_climb && -along <= tan_descent && rise <= up && drop <= down;
+    const bool backward_ok =
+        !rolls && -along <= tan_climb && along <= tan_descent && drop <= up && rise <= down;
     const auto code = [](bool ok) { return static_cast<std::uint16_t>(ok ? 1 : 2); };
     bits |= static_cast<std::uint16_t>(code(forward_ok) << (2 * a));
     bits |= static_cast<std::uint16_t>(code(backward_ok) << (2 * (a + 4)));

@@ -7,10 +7,13 @@
 //     tan(climb) uphill and tan(descent) downhill;
 //   - the slope across it, the same under the two tracks over the track width, is at most
 //     tan(roll);
-//   - no rise over step_window along the heading, within the wheelbase, exceeds step_up,
-//     and no drop exceeds step_down (a window of a few cells, not neighbours: range noise
-//     spreads a sharp edge over two cells, and a 15 cm step must not pass as two of 7.5),
-//     on the profile's 3-median (a one-cell spike is noise, not a step);
+//   - no rise over step_window along the heading, within the wheelbase, under the centre
+//     line or either track, exceeds step_up, and no drop exceeds step_down, on the
+//     profiles' 3-medians (a one-cell spike is noise, not a step). The window spans at least two
+//     cells, never neighbours only: range noise, mixed pixels and pooling spread a sharp edge over
+//     two cells, and an 18 cm step must not pass as two of 9. On a coarse grid that makes steep
+//     slopes read as steps: at 0.1 m, slopes over atan(step_up / 0.2 m), 23 deg, along an axis and
+//     17 deg on a diagonal; the careful side;
 // non-traversable otherwise, and unknown if any cell used is unknown. Occluded cells count
 // with their estimated heights. So a ramp steeper than the roll limit is crossable up and
 // down but not across, and a step that may be descended but not climbed is crossable in one

@@ -24,6 +24,31 @@ void CostMap::inflate(double radius_m) {
   }
 }
 
+void CostMap::add_caution(double radius_m, float cost) {
+  if (radius_m <= 0.0 || cost <= 0.f) return;
+  const double res = window_.resolution();
+  const int r = static_cast<int>(std::ceil(radius_m / res));
+  std::vector<float> extra(cost_.size(), 0.f);
+  for (int j = 0; j < window_.cells(); ++j) {
+    for (int i = 0; i < window_.cells(); ++i) {
+      const mapping::CellIndex c = window_.at(i, j);
+      const std::size_t k = window_.index(c);
+      if (!std::isinf(cost_[k]) && headings_[k] == 0xFF) continue;
+      for (int dy = -r; dy <= r; ++dy) {
+        for (int dx = -r; dx <= r; ++dx) {
+          const mapping::CellIndex q{c.x + dx, c.y + dy};
+          if (!window_.contains(q)) continue;
+          const double d = std::sqrt(double(dx * dx + dy * dy)) * res;
+          if (d >= radius_m) continue;
+          float& e = extra[window_.index(q)];
+          e = std::max(e, static_cast<float>(cost * (1.0 - d / radius_m)));
+        }
+      }
+    }
+  }
+  for (std::size_t k = 0; k < cost_.size(); ++k) cost_[k] += extra[k];
+}
+
 CostMap build_cost_map(const mapping::HeightGrid& heights,
                        const mapping::CrossabilityMap& crossability, const CostMapConfig& config) {
   CostMap map(heights.window);
@@ -33,9 +58,9 @@ CostMap build_cost_map(const mapping::HeightGrid& heights,
     for (int i = 0; i < w.cells(); ++i) {
       const mapping::CellIndex c = w.at(i, j);
       const std::size_t k = w.index(c);
-      std::uint8_t allowed = 0;
+      std::uint8_t allowed = config.use_crossability ? 0 : 0xFF;
       int unknown = 0;
-      for (int h = 0; h < mapping::kHeadings; ++h) {
+      for (int h = 0; h < mapping::kHeadings && config.use_crossability; ++h) {
         const mapping::Crossing x = crossability.at(c, h);
         if (x == mapping::Crossing::kTraversable) allowed |= static_cast<std::uint8_t>(1 << h);
         if (x == mapping::Crossing::kUnknown) {
@@ -61,6 +86,7 @@ CostMap build_cost_map(const mapping::HeightGrid& heights,
     }
   }
   map.inflate(config.inscribed_radius_m);
+  map.add_caution(config.caution_radius_m, config.caution_cost);
   return map;
 }
 

@@ -7,6 +7,9 @@
 //     weights, 1, where the small scale sees a step: crossability says which way it goes);
 //   - a move along heading k may enter a cell only if that heading is traversable there, so
 //     a ramp is climbed along its slope and a step taken downwards only;
+//   - cells near a hazard (a lethal cell or one that some heading may not enter: a step, a
+//     ramp's side) cost extra, falling linearly to nothing `caution_radius_m` out, so that
+//     paths keep a margin from edges that odometry drift would otherwise put a wheel over;
 //   - unknown cells follow the policy: optimistic (cost `unknown_cost`, every heading
 //     allowed: explore an unknown field) or pessimistic (lethal: a careful robot).
 #include <cstdint>
@@ -26,6 +29,11 @@ struct CostMapConfig {
       0.35;  // half the rover's width: its centre stays this far from lethal cells
   UnknownPolicy unknown = UnknownPolicy::kOptimistic;
   float unknown_cost = 0.5f;
+  double caution_radius_m = 0.6;  // beyond the inscribed radius
+  float caution_cost = 1.0f;      // next to a hazard
+  // An ablation: false ignores crossability (every heading allowed, nothing lethal for it;
+  // the drivability cost stays), the planner that CI shows failing the step world.
+  bool use_crossability = true;
   mapping::DrivabilityConfig drivability;
 };
 
@@ -49,6 +57,9 @@ class CostMap {
   }
   // The footprint: every cell within `radius_m` of a lethal cell becomes lethal.
   void inflate(double radius_m);
+  // Cells within `radius_m` of a hazard (lethal, or not every heading allowed) cost up to
+  // `cost` more, falling linearly with distance.
+  void add_caution(double radius_m, float cost);
 
  private:
   mapping::GridWindow window_;

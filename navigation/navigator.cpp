@@ -6,6 +6,9 @@
 namespace crossbench::navigation {
 
 namespace {
+// A waypoint is reached this far inside the mission's tolerance (by odometry).
+constexpr double kReachedFraction = 0.3;
+
 double yaw_of(const Eigen::Isometry3d& T) { return std::atan2(T.linear()(1, 0), T.linear()(0, 0)); }
 }  // namespace
 
@@ -15,9 +18,11 @@ Navigator::Navigator(const NavigatorConfig& config, mapping::MapBuilder& maps)
 void Navigator::start(const robot::MissionGoal& goal) {
   goal_ = goal;
   next_ = 0;
-  // Stop well inside the mission's tolerance, so that the verdict sees the goal reached.
+  // Count a waypoint reached well inside the mission's tolerance, so that the verdict,
+  // which judges the true position, sees it reached despite odometry's error; the follower
+  // stops a little inside that, so that it never halts just short of it.
   FollowerConfig follow = config_.follow;
-  follow.goal_tolerance_m = 0.5 * goal.tolerance;
+  follow.goal_tolerance_m = 0.8 * kReachedFraction * goal.tolerance;
   follower_ = PathFollower(follow);
   last_plan_ = -1;
 }
@@ -28,7 +33,7 @@ void Navigator::on_odometry(const robot::Odometry& odometry) {
   have_odometry_ = true;
 }
 
-bool Navigator::plan(const Eigen::Vector2d& goal) {
+bool Navigator::plan(const Eigen::Vector2d& goal, robot::TimeNs now) {
   const auto t0 = std::chrono::steady_clock::now();
   maps_.update_composites();
   // Crossability at the planning resolution, over the pooled and filled local map.
@@ -50,6 +55,7 @@ bool Navigator::plan(const Eigen::Vector2d& goal) {
   stats_.planning_cpu_s +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ++stats_.plans;
+  plans_.push_back(PlanRecord{now, next_, {}});
   if (!path) {
     ++stats_.failed_plans;
     return false;
@@ -58,6 +64,7 @@ bool Navigator::plan(const Eigen::Vector2d& goal) {
   for (std::size_t i = 1; i < path->cells.size(); ++i)
     points.push_back(w.centre_of(path->cells[i]));
   if (target == goal) points.back() = goal;
+  plans_.back().path = points;
   follower_.set_path(std::move(points));
   stats_.last_path_length_m = path->length_m;
   return true;
@@ -70,8 +77,7 @@ robot::DriveCommand Navigator::command(robot::TimeNs now) {
   const Eigen::Vector2d here = odometry_.T_odom_base.translation().head<2>();
   const Eigen::Vector2d goal = goal_.waypoints[next_];
   const bool last = next_ + 1 == goal_.waypoints.size();
-  const double tolerance = last ? 0.5 * goal_.tolerance : goal_.tolerance;
-  if ((here - goal).norm() <= tolerance) {
+  if ((here - goal).norm() <= kReachedFraction * goal_.tolerance) {
     if (last) return stop;
     ++next_;
     last_plan_ = -1;
@@ -80,7 +86,7 @@ robot::DriveCommand Navigator::command(robot::TimeNs now) {
   const robot::TimeNs period = static_cast<robot::TimeNs>(config_.replan_period_s * 1e9);
   if (last_plan_ < 0 || now - last_plan_ >= period) {
     last_plan_ = now;
-    if (plan(goal)) {
+    if (plan(goal, now)) {
       failures_ = 0;
     } else if (++failures_ >= config_.failures_before_unreachable) {
       gave_up_ = "no path to waypoint " + std::to_string(next_) + " after " +

@@ -34,6 +34,13 @@ struct NavigatorStats {
   double last_path_length_m = 0.0;
 };
 
+// One plan as made: when, towards which waypoint, and the path (empty when none was found).
+struct PlanRecord {
+  robot::TimeNs stamp = 0;
+  std::size_t waypoint = 0;
+  std::vector<Eigen::Vector2d> path;
+};
+
 class Navigator : public robot::Autonomy {
  public:
   Navigator(const NavigatorConfig& config, mapping::MapBuilder& maps);
@@ -47,9 +54,11 @@ class Navigator : public robot::Autonomy {
   std::optional<std::string> gave_up() const override { return gave_up_; }
   const NavigatorStats& stats() const { return stats_; }
   const std::vector<Eigen::Vector2d>& path() const { return follower_.path(); }
+  // Every plan of the run, in order: what the run record draws and writes.
+  const std::vector<PlanRecord>& plans() const { return plans_; }
 
  private:
-  bool plan(const Eigen::Vector2d& goal);
+  bool plan(const Eigen::Vector2d& goal, robot::TimeNs now);
 
   NavigatorConfig config_;
   mapping::MapBuilder& maps_;
@@ -62,6 +71,7 @@ class Navigator : public robot::Autonomy {
   int failures_ = 0;
   std::optional<std::string> gave_up_;
   NavigatorStats stats_;
+  std::vector<PlanRecord> plans_;
 };
 
 }  // namespace crossbench::navigation

@@ -102,12 +102,13 @@ class Builder {
 
   void add_step(const StepTerrain& g) {
     for_each_node([&](const Eigen::Vector2d& p) {
-      return along(p, g.direction) >= g.at_m ? g.height_m : 0.0;
+      return g.region.contains(p) && along(p, g.direction) >= g.at_m ? g.height_m : 0.0;
     });
   }
 
   void add_ramp(const RampTerrain& g) {
     for_each_node([&](const Eigen::Vector2d& p) {
+      if (!g.region.contains(p)) return 0.0;
       const double s = (along(p, g.direction) - g.from_m) / (g.to_m - g.from_m);
       return g.height_m * std::clamp(s, 0.0, 1.0);
     });

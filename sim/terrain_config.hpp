@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <variant>
 #include <vector>
@@ -47,11 +48,26 @@ struct RockTerrain {
   double height_ratio = 0.6;  // height / radius
 };
 
+// A rectangle that limits a generator: outside it the generator adds nothing. Unbounded by
+// default. Several limited generators build a platform with a ramp up to it.
+struct Region {
+  // Plain doubles: an Eigen member inside the generator variant trips GCC 12's
+  // maybe-uninitialized warning.
+  double min[2] = {-std::numeric_limits<double>::infinity(),
+                   -std::numeric_limits<double>::infinity()};
+  double max[2] = {std::numeric_limits<double>::infinity(),
+                   std::numeric_limits<double>::infinity()};
+  bool contains(const Eigen::Vector2d& p) const {
+    return p.x() >= min[0] && p.x() <= max[0] && p.y() >= min[1] && p.y() <= max[1];
+  }
+};
+
 // A sharp rise of height_m where the distance along `direction` passes at_m.
 struct StepTerrain {
   double direction = 0.0;  // [rad]
   double at_m = 0.0;
   double height_m = 0.2;
+  Region region;
 };
 
 // A linear rise of height_m between distances from_m and to_m along `direction`; the height
@@ -61,6 +77,7 @@ struct RampTerrain {
   double from_m = 0.0;
   double to_m = 5.0;
   double height_m = 1.0;
+  Region region;
 };
 
 // Heights from an 8- or 16-bit grayscale PNG centred on the world origin, north up.

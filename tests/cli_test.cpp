@@ -142,16 +142,38 @@ TEST(Cli, TheNavigatorFindsTheWayIntoAnOpenPenAndGivesUpOnAClosedOne) {
   EXPECT_LT(s["sim_time_s"].get<double>(), 120.0);
 }
 
+TEST(Cli, APlannerIgnoringCrossabilityFailsTheStepWorld) {
+  // The suite's step world passes with the navigator as it is; the same navigator told to
+  // ignore crossability plans straight back up the 18 cm edge and ends against it.
+  const std::string world = source_dir() + "/worlds/step.yaml";
+  const fs::path good = run_dir("step_good"), blind = run_dir("step_blind");
+  EXPECT_EQ(run({"run", world, "--out", good.string()}), 0);
+  EXPECT_EQ(summary(good)["metrics"]["waypoints_reached"], 2);
+  EXPECT_EQ(run({"run", world, "--out", blind.string(), "--set", "planner.crossability=false"}), 1);
+  const auto s = summary(blind);
+  EXPECT_NE(s["reason"], "goal_reached");
+  EXPECT_EQ(s["metrics"]["waypoints_reached"], 1);  // down the step it went
+  EXPECT_FALSE(s["expect"]["passed"].get<bool>());
+}
+
 TEST(Cli, SameSeedGivesByteIdenticalTrajectoriesWithOneOrTwoThreads) {
   const fs::path a = run_dir("det_a"), b = run_dir("det_b"), c = run_dir("det_c");
   ASSERT_EQ(run({"run", kWorld, "--out", a.string(), "--threads", "1"}), 0);
   ASSERT_EQ(run({"run", kWorld, "--out", b.string(), "--threads", "2"}), 0);
-  ASSERT_EQ(run({"run", kWorld, "--out", c.string(), "--threads", "1", "--seed", "2"}), 0);
+  // Another seed only has to differ: 10 s of it are enough (and end as a time limit).
+  ASSERT_EQ(run({"run", kWorld, "--out", c.string(), "--threads", "1", "--seed", "2", "--set",
+                 "mission.time_limit_s=10"}),
+            1);
   const std::string ta = read(a / "trajectory_gt.tum");
   EXPECT_GT(ta.size(), 1000u);
   EXPECT_EQ(ta, read(b / "trajectory_gt.tum"));
   EXPECT_EQ(read(a / "odometry.tum"), read(b / "odometry.tum"));
-  EXPECT_NE(ta, read(c / "trajectory_gt.tum"));  // another seed, another terrain and IMU
+  EXPECT_EQ(read(a / "plans.csv"), read(b / "plans.csv"));  // every plan, point for point
+  const auto sa = summary(a), sb = summary(b);
+  EXPECT_EQ(sa["result"], sb["result"]);
+  EXPECT_EQ(sa["reason"], sb["reason"]);
+  EXPECT_EQ(sa["sim_time_s"], sb["sim_time_s"]);
+  EXPECT_NE(ta.substr(0, 400), read(c / "trajectory_gt.tum").substr(0, 400));  // another terrain
 }
 
 TEST(Cli, TimeLimitIsAFailureWithExitCodeOne) {

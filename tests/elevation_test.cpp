@@ -298,7 +298,7 @@ void expect_region(const mapping::CrossabilityMap& map, const Region& r,
 
 TEST(Crossability, MappedRampIsCrossableUpAndDownButNotAcross) {
   sim::WorldConfig world =
-      world_with(sim::RampTerrain{90 * kDeg, 1.5, 1.5 + 1.0 / std::tan(20 * kDeg), 1.0}, 20.0);
+      world_with(sim::RampTerrain{90 * kDeg, 1.5, 1.5 + 1.0 / std::tan(20 * kDeg), 1.0, {}}, 20.0);
   ScanRig rig(world, spiral(true));
   auto maps = make_maps(rig, rig.mount());
   rig.feed_turning(maps, 0, 0, kAxleHeight, 48 * 0.8, 1.0);  // one turn in 48 nod cycles

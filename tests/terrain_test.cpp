@@ -50,7 +50,7 @@ TEST(Terrain, PlaneHasTheAnalyticHeightEverywhere) {
 
 TEST(Terrain, RampRisesLinearlyAndHolds) {
   sim::TerrainConfig t = grid(20.0, 0.1);
-  t.generators.push_back(sim::RampTerrain{0.0, 2.0, 6.0, 0.8});
+  t.generators.push_back(sim::RampTerrain{0.0, 2.0, 6.0, 0.8, {}});
   const sim::Heightfield hf = sim::build_heightfield(t, 1);
   EXPECT_NEAR(hf.height(-3.0, 1.0), 0.0, kFloat);
   EXPECT_NEAR(hf.height(2.0, 0.0), 0.0, kFloat);
@@ -61,17 +61,33 @@ TEST(Terrain, RampRisesLinearlyAndHolds) {
 
 TEST(Terrain, StepIsOneCellWide) {
   sim::TerrainConfig t = grid(10.0, 0.1);
-  t.generators.push_back(sim::StepTerrain{kPi / 2.0, 1.0, 0.3});  // along +y
+  t.generators.push_back(sim::StepTerrain{kPi / 2.0, 1.0, 0.3, {}});  // along +y
   const sim::Heightfield hf = sim::build_heightfield(t, 1);
   EXPECT_NEAR(hf.height(0.0, 0.9), 0.0, kFloat);
   EXPECT_NEAR(hf.height(0.0, 1.0), 0.3, kFloat);
   EXPECT_NEAR(hf.height(0.0, 0.95), 0.15, kFloat);  // the triangles bridge one cell
 }
 
+TEST(Terrain, ARegionLimitsAGenerator) {
+  // A plateau at x <= 0 with a ramp down from its edge only at y in [3, 6].
+  sim::TerrainConfig t = grid(20.0, 0.1);
+  t.generators.push_back(sim::StepTerrain{kPi, 0.0, 0.2, {}});
+  sim::RampTerrain ramp{kPi, -2.0, 0.0, 0.2, {}};
+  ramp.region.min[0] = 0.01, ramp.region.max[0] = 2.0;
+  ramp.region.min[1] = 3.0, ramp.region.max[1] = 6.0;
+  t.generators.push_back(ramp);
+  const sim::Heightfield hf = sim::build_heightfield(t, 1);
+  EXPECT_NEAR(hf.height(-1.0, 0.0), 0.2, kFloat);  // the plateau
+  EXPECT_NEAR(hf.height(1.0, 0.0), 0.0, kFloat);   // below its edge, outside the region
+  EXPECT_NEAR(hf.height(1.0, 4.5), 0.1, kFloat);   // half way down the ramp
+  EXPECT_NEAR(hf.height(-1.0, 4.5), 0.2, kFloat);  // the ramp adds nothing on the plateau
+  EXPECT_NEAR(hf.height(3.0, 4.5), 0.0, kFloat);   // nor beyond its foot
+}
+
 TEST(Terrain, GeneratorsAdd) {
   sim::TerrainConfig t = grid(10.0, 0.1);
   t.generators.push_back(sim::FlatTerrain{0.25});
-  t.generators.push_back(sim::RampTerrain{0.0, 0.0, 4.0, 1.0});
+  t.generators.push_back(sim::RampTerrain{0.0, 0.0, 4.0, 1.0, {}});
   const sim::Heightfield hf = sim::build_heightfield(t, 1);
   EXPECT_NEAR(hf.height(2.0, 0.0), 0.75, kFloat);
 }

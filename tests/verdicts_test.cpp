@@ -94,7 +94,7 @@ TEST(Verdicts, AStepTallerThanTheWheelsIsStuckButHoldingStillIsNot) {
   // A terrain wall 1 m high, three times the wheel diameter, on soil of friction 0.5: the
   // front tyres press on the wall with at most the rear tyres' traction, 0.5 of the rear
   // load, and its friction lifts them by 0.5 of that again, far short of their load.
-  sim::WorldConfig world = world_with(sim::StepTerrain{0.0, 2.0, 1.0}, 20.0);
+  sim::WorldConfig world = world_with(sim::StepTerrain{0.0, 2.0, 1.0, {}}, 20.0);
   world.materials[0].friction = 0.5;
   sim::SimulatorConfig config;
   config.mission.time_limit_s = 60.0;

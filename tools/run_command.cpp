@@ -136,7 +136,7 @@ int run_command(const RunOptions& options) {
     maps.emplace(scenario.mapping, scenario.robot, sensor_mounts(scenario),
                  scenario.simulation.start_xy_yaw.head<2>());
     if (scenario.autonomy == "navigator") {
-      navigation::NavigatorConfig nc;
+      navigation::NavigatorConfig nc = scenario.navigator;
       nc.follow.max_speed_mps = scenario.controller.max_speed_mps;
       nc.follow.max_yaw_rate = scenario.controller.max_yaw_rate;
       nc.follow.slow_down_distance_m = scenario.controller.slow_down_distance_m;
@@ -172,7 +172,10 @@ int run_command(const RunOptions& options) {
   summary.wall_time_s = wall_s;
   summary.threads = options.threads;
   summary.outcome = outcome;
-  if (navigator) summary.planning = navigator->stats();
+  if (navigator) {
+    summary.planning = navigator->stats();
+    write_plans(dir, navigator->plans());
+  }
   summary.min_clearance_m =
       min_clearance(*world, observer.true_path(), inscribed_radius(scenario.robot),
                     scenario.mapping.occupancy.obstacle_min_height_m);

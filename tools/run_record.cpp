@@ -44,6 +44,27 @@ void write_text(const std::filesystem::path& file, const std::string& text) {
   if (!out) throw std::runtime_error("cannot write " + file.string());
 }
 
+void write_plans(const std::filesystem::path& dir,
+                 const std::vector<navigation::PlanRecord>& plans) {
+  std::ostringstream out;
+  out << "time_s,plan,waypoint,x,y\n";
+  char line[128];
+  for (std::size_t i = 0; i < plans.size(); ++i) {
+    const auto& p = plans[i];
+    if (p.path.empty()) {
+      std::snprintf(line, sizeof line, "%.3f,%zu,%zu,,\n", robot::to_seconds(p.stamp), i,
+                    p.waypoint);
+      out << line;
+    }
+    for (const auto& q : p.path) {
+      std::snprintf(line, sizeof line, "%.3f,%zu,%zu,%.3f,%.3f\n", robot::to_seconds(p.stamp), i,
+                    p.waypoint, q.x(), q.y());
+      out << line;
+    }
+  }
+  write_text(dir / "plans.csv", out.str());
+}
+
 void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
   using nlohmann::json;
   const Provenance p = provenance();

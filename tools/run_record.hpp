@@ -56,6 +56,10 @@ class TrajectoryRecorder : public sim::SimulatorObserver {
 std::string tum_line(robot::TimeNs stamp, const Eigen::Isometry3d& T);
 
 void write_summary(const std::filesystem::path& dir, const RunSummary& summary);
+// plans.csv: one row per path point of every plan, "time_s,plan,waypoint,x,y"; a plan that
+// found no path is one row with empty x and y.
+void write_plans(const std::filesystem::path& dir,
+                 const std::vector<navigation::PlanRecord>& plans);
 void write_text(const std::filesystem::path& file, const std::string& text);
 
 }  // namespace crossbench::tools

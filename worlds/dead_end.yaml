@@ -21,14 +21,15 @@ robot:
   start: {x: -4, y: 0}
 mission:
   goal: {x: 4, y: 0}
-  # Round the pen to its open side and in is about 16 m; at 0.4 m/s or more that is 40 s,
+  # Round the pen to its open side and in is about 19 m; at 0.4 m/s or more that is 48 s,
   # and 120 s leaves room for the turns and the replans.
   time_limit_s: 120
 
-# Into the pen, at the wall, round to its open side and in: about 16 m; 1.5 times that at
-# 0.4 m/s is 60 s.
+# Round the pen's north-east corner and in: 15 m corner to corner at the footprint's margin,
+# about 19 m keeping the cost map's caution margin (0.6 m) from the walls; 1.5 times that at
+# 0.4 m/s is 71 s.
 expect:
   result: success
   reason: goal_reached
   max_path_ratio: 1.5
-  max_time_s: 60
+  max_time_s: 75

@@ -38,6 +38,7 @@ class ScenarioParser {
     autonomy_node_ = root.at("autonomy");
     read_controller(root.map("controller"), s.controller);
     read_mapping(root.map("mapping"), s.mapping);
+    read_planner(root.map("planner"), s.navigator);
     if (root.has("expect")) read_expect(root.map("expect"), s.expect);
     const auto sensors = root.maps("sensors");
     for (std::size_t i = 0; i < sensors.size(); ++i) {
@@ -161,6 +162,7 @@ class ScenarioParser {
         st.direction = g.angle_deg("direction_deg", 0.0);
         st.at_m = g.number("at_m", 0.0);
         st.height_m = g.number("height_m", st.height_m);
+        st.region = read_region(g);
         terrain.generators.push_back(st);
       } else if (type == "ramp") {
         sim::RampTerrain r;
@@ -169,6 +171,7 @@ class ScenarioParser {
         r.to_m = g.number("to_m", r.to_m);
         r.height_m = g.number("height_m", r.height_m);
         if (!(r.to_m > r.from_m)) g.error("to_m", "must be greater than from_m");
+        r.region = read_region(g);
         terrain.generators.push_back(r);
       } else if (type == "heightmap") {
         sim::HeightmapTerrain h;
@@ -185,6 +188,23 @@ class ScenarioParser {
       g.finish();
     }
     t.finish();
+  }
+
+  // `region: {x_m: [min, max], y_m: [min, max]}`, either interval optional.
+  static sim::Region read_region(MapReader& g) {
+    sim::Region region;
+    if (!g.has("region")) return region;
+    MapReader r = g.map("region");
+    for (int axis = 0; axis < 2; ++axis) {
+      const std::string key = axis == 0 ? "x_m" : "y_m";
+      if (const auto v = r.vector(key, 2)) {
+        if (!((*v)[1] > (*v)[0])) r.error(key, "must be [min, max] with max > min");
+        region.min[axis] = (*v)[0];
+        region.max[axis] = (*v)[1];
+      }
+    }
+    r.finish();
+    return region;
   }
 
   static std::string world_default_material() { return "default"; }
@@ -441,6 +461,7 @@ class ScenarioParser {
     l.roll_rad = m.angle_deg("roll_deg", l.roll_rad / kDeg, Range::between(0.0, 89.0));
     step_up_ = m.optional_number("step_up_m", Range::between(0.0, 5.0));
     step_down_ = m.optional_number("step_down_m", Range::between(0.0, 5.0));
+    step_window_ = m.optional_number("step_window_m", Range::between(0.01, 2.0));
     m.finish();
   }
 
@@ -456,6 +477,26 @@ class ScenarioParser {
     e.max_path_ratio = m.optional_number("max_path_ratio", Range::between(1.0, 100.0));
     e.no_collision = m.boolean("no_collision", e.no_collision);
     e.no_tip_over = m.boolean("no_tip_over", e.no_tip_over);
+    m.finish();
+  }
+
+  void read_planner(MapReader m, navigation::NavigatorConfig& n) {
+    m.choice("type", "grid_astar", {"grid_astar"});
+    n.replan_period_s = m.number("replan_period_s", n.replan_period_s, Range::between(0.05, 60.0));
+    n.failures_before_unreachable = m.integer(
+        "failures_before_unreachable", n.failures_before_unreachable, Range::between(1, 1000));
+    n.grid.resolution_m = m.number("resolution_m", n.grid.resolution_m, Range::between(0.02, 1.0));
+    auto& cost = n.cost;
+    cost.unknown = m.choice("unknown", "optimistic", {"optimistic", "pessimistic"}) == "pessimistic"
+                       ? navigation::UnknownPolicy::kPessimistic
+                       : navigation::UnknownPolicy::kOptimistic;
+    cost.unknown_cost =
+        static_cast<float>(m.number("unknown_cost", cost.unknown_cost, Range::between(0.0, 100.0)));
+    cost.caution_radius_m =
+        m.number("caution_radius_m", cost.caution_radius_m, Range::between(0.0, 5.0));
+    cost.caution_cost =
+        static_cast<float>(m.number("caution_cost", cost.caution_cost, Range::between(0.0, 100.0)));
+    cost.use_crossability = m.boolean("crossability", cost.use_crossability);
     m.finish();
   }
 
@@ -504,6 +545,7 @@ class ScenarioParser {
     for (const auto& w : s.robot.wheels) radius = std::max(radius, w.radius);
     limits.step_up_m = step_up_.value_or(0.5 * radius);
     limits.step_down_m = step_down_.value_or(1.2 * radius);
+    if (step_window_) limits.step_window_m = *step_window_;
     if (s.simulation.imu.frame != "base" && !s.robot.frames.count(s.simulation.imu.frame)) {
       d_.error(imu_node_, "robot.imu.frame",
                "link '" + s.simulation.imu.frame + "' is not in " + s.urdf.string());
@@ -511,7 +553,7 @@ class ScenarioParser {
   }
 
   std::vector<InputProblem> robot_problems_;
-  std::optional<double> step_up_, step_down_;
+  std::optional<double> step_up_, step_down_, step_window_;
 
  private:
   // The node at a dotted key path, for the line of a problem found after reading.

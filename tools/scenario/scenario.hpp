@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "mapping/map_builder.hpp"
+#include "navigation/navigator.hpp"
 #include "robot/robot_model.hpp"
 #include "sim/simulator.hpp"
 #include "sim/world_config.hpp"
@@ -43,6 +44,9 @@ struct Scenario {
   // (maps, cost-optimal plans, path following; needs a scanner).
   std::string autonomy = "go_to_goal";
   mapping::MappingConfig mapping;  // limits filled from the robot's geometry
+  // The navigator's planning (`planner:`); its follower's limits come from `controller`, its
+  // footprint from the robot.
+  navigation::NavigatorConfig navigator;
   Expectations expect;
   std::string resolved_yaml;  // the scenario as run: overrides applied, defaults filled in
 };
