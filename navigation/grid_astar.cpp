@@ -79,4 +79,22 @@ std::optional<GridPath> plan_grid_path(const CostMap& map, mapping::CellIndex st
   return path;
 }
 
+std::optional<double> grid_path_cost(const CostMap& map,
+                                     const std::vector<mapping::CellIndex>& cells) {
+  double total = 0.0;
+  const double res = map.window().resolution();
+  for (std::size_t i = 1; i < cells.size(); ++i) {
+    const int dx = cells[i].x - cells[i - 1].x, dy = cells[i].y - cells[i - 1].y;
+    int k = -1;
+    for (int j = 0; j < 8; ++j) {
+      if (kStep[j][0] == dx && kStep[j][1] == dy) k = j;
+    }
+    if (k < 0 || !map.allows(cells[i], k)) return std::nullopt;
+    const float cost = map.cost(cells[i]);
+    if (std::isinf(cost)) return std::nullopt;
+    total += (k % 2 ? std::sqrt(2.0) : 1.0) * res * (1.0 + cost);
+  }
+  return total;
+}
+
 }  // namespace crossbench::navigation

@@ -28,4 +28,10 @@ struct AStarOptions {
 std::optional<GridPath> plan_grid_path(const CostMap& map, mapping::CellIndex start,
                                        mapping::CellIndex goal, const AStarOptions& options = {});
 
+// The cost of following `cells` (each an 8-neighbour of the one before) on `map`, by the
+// planner's own step costs; nullopt when a step leaves the map, enters a lethal cell or a
+// cell that forbids its heading. How the navigator judges whether its current path got worse.
+std::optional<double> grid_path_cost(const CostMap& map,
+                                     const std::vector<mapping::CellIndex>& cells);
+
 }  // namespace crossbench::navigation

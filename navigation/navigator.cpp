@@ -2,12 +2,15 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 namespace crossbench::navigation {
 
 namespace {
 // A waypoint is reached this far inside the mission's tolerance (by odometry).
 constexpr double kReachedFraction = 0.3;
+// A current path ending short of the planning target is kept only with this much left [m].
+constexpr double kMinRestM = 3.0;
 
 double yaw_of(const Eigen::Isometry3d& T) { return std::atan2(T.linear()(1, 0), T.linear()(0, 0)); }
 }  // namespace
@@ -18,6 +21,7 @@ Navigator::Navigator(const NavigatorConfig& config, mapping::MapBuilder& maps)
 void Navigator::start(const robot::MissionGoal& goal) {
   goal_ = goal;
   next_ = 0;
+  current_cells_.clear();
   // Count a waypoint reached well inside the mission's tolerance, so that the verdict,
   // which judges the true position, sees it reached despite odometry's error; the follower
   // stops a little inside that, so that it never halts just short of it.
@@ -31,6 +35,28 @@ void Navigator::on_odometry(const robot::Odometry& odometry) {
   maps_.on_odometry(odometry);
   odometry_ = odometry;
   have_odometry_ = true;
+}
+
+bool Navigator::keep_current(const CostMap& map, const GridPath& fresh, const Eigen::Vector2d& here,
+                             const Eigen::Vector2d& target) const {
+  if (current_cells_.size() < 2) return false;
+  const mapping::GridWindow& w = map.window();
+  // The rest of the current path: from its cell nearest the robot on.
+  std::size_t nearest = 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < current_cells_.size(); ++i) {
+    const double d = (w.centre_of(current_cells_[i]) - here).squaredNorm();
+    if (d < best) best = d, nearest = i;
+  }
+  if (std::sqrt(best) > 2.0 * w.resolution() + 0.5) return false;  // the robot left it
+  const std::vector<mapping::CellIndex> rest(current_cells_.begin() + nearest,
+                                             current_cells_.end());
+  const auto rest_cost = grid_path_cost(map, rest);
+  if (!rest_cost) return false;  // blocked now: replace it
+  const double on = (w.centre_of(rest.back()) - target).norm();
+  // A path that stops short of the target is kept only while plenty of it is left ahead.
+  if (on > 2.0 * w.resolution() && rest.size() * w.resolution() < kMinRestM) return false;
+  return fresh.cost >= config_.switch_fraction * (*rest_cost + on);
 }
 
 bool Navigator::plan(const Eigen::Vector2d& goal, robot::TimeNs now) {
@@ -60,6 +86,12 @@ bool Navigator::plan(const Eigen::Vector2d& goal, robot::TimeNs now) {
     ++stats_.failed_plans;
     return false;
   }
+  if (keep_current(map, *path, here, target)) {
+    ++stats_.kept;
+    plans_.back().path = follower_.path();
+    return true;
+  }
+  current_cells_ = path->cells;
   std::vector<Eigen::Vector2d> points{here};
   for (std::size_t i = 1; i < path->cells.size(); ++i)
     points.push_back(w.centre_of(path->cells[i]));
@@ -80,6 +112,7 @@ robot::DriveCommand Navigator::command(robot::TimeNs now) {
   if ((here - goal).norm() <= kReachedFraction * goal_.tolerance) {
     if (last) return stop;
     ++next_;
+    current_cells_.clear();
     last_plan_ = -1;
     return stop;
   }

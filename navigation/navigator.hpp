@@ -23,12 +23,18 @@ struct NavigatorConfig {
   CostMapConfig cost;
   FollowerConfig follow;
   double replan_period_s = 1.0;
+  // A new plan replaces the current path only if it costs less than this fraction of what
+  // the rest of the current path costs on the new map (plus a straight line on to the new
+  // target), or if the current path turned lethal or forbidden: otherwise a robot weaves
+  // between near-equal plans as small map changes tip the balance.
+  double switch_fraction = 0.85;
   // Planning fails this many times in a row: the goal is declared unreachable.
   int failures_before_unreachable = 5;
 };
 
 struct NavigatorStats {
   std::size_t plans = 0;
+  std::size_t kept = 0;  // plans that kept the current path (not better enough)
   std::size_t failed_plans = 0;
   double planning_cpu_s = 0.0;  // for the figures only; never used to decide anything
   double last_path_length_m = 0.0;
@@ -59,6 +65,8 @@ class Navigator : public robot::Autonomy {
 
  private:
   bool plan(const Eigen::Vector2d& goal, robot::TimeNs now);
+  bool keep_current(const CostMap& map, const GridPath& fresh, const Eigen::Vector2d& here,
+                    const Eigen::Vector2d& target) const;
 
   NavigatorConfig config_;
   mapping::MapBuilder& maps_;
@@ -68,6 +76,7 @@ class Navigator : public robot::Autonomy {
   robot::Odometry odometry_;
   bool have_odometry_ = false;
   robot::TimeNs last_plan_ = -1;
+  std::vector<mapping::CellIndex> current_cells_;  // the path being followed, as planned
   int failures_ = 0;
   std::optional<std::string> gave_up_;
   NavigatorStats stats_;

@@ -22,6 +22,7 @@ robot::DriveCommand PathFollower::command(
     const Eigen::Vector3d& pose, const std::function<double(const Eigen::Vector2d&)>& cost) {
   robot::DriveCommand cmd;
   const Eigen::Vector2d p = pose.head<2>();
+  last_speed_ = 0.0;
   if (path_.size() < 2 || at_goal(p)) return cmd;
   // The nearest point on the path, searching forward from the last segment.
   double best = 1e18, best_s = along_[segment_];
@@ -40,7 +41,9 @@ robot::DriveCommand PathFollower::command(
   cross_track_ = best;
   progress_ = best_s;
   // The lookahead point.
-  const double target_s = std::min(best_s + config_.lookahead_m, along_.back());
+  const double lookahead =
+      std::max(config_.lookahead_m, config_.lookahead_time_s * std::abs(last_speed_));
+  const double target_s = std::min(best_s + lookahead, along_.back());
   std::size_t j = segment_;
   while (j + 1 < path_.size() - 1 && along_[j + 1] < target_s) ++j;
   const double seg = along_[j + 1] - along_[j];
@@ -66,6 +69,7 @@ robot::DriveCommand PathFollower::command(
     v = config_.max_yaw_rate / std::abs(curvature);
   cmd.linear = v;
   cmd.angular = v * curvature;
+  last_speed_ = v;
   return cmd;
 }
 

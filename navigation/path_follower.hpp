@@ -16,6 +16,9 @@ struct FollowerConfig {
   double max_speed_mps = 0.6;
   double max_yaw_rate = 0.8;  // [rad/s]
   double lookahead_m = 0.6;
+  // At speed the lookahead grows to this many seconds of travel at the last commanded speed:
+  // a short one makes a fast robot weave round each replan's small changes.
+  double lookahead_time_s = 0.6;
   double turn_in_place_above = 1.0;   // [rad] of heading error to the lookahead point
   double curvature_slowdown_m = 1.0;  // v = v_max / (1 + this * |curvature|)
   double cost_slowdown = 1.0;         // v /= 1 + this * cost of the ground under the robot
@@ -42,6 +45,7 @@ class PathFollower {
   std::vector<Eigen::Vector2d> path_;
   std::vector<double> along_;  // arc length at each vertex
   std::size_t segment_ = 0;    // the robot never goes back along the path
+  double last_speed_ = 0.0;    // of the last command [m/s]
   double cross_track_ = 0.0, progress_ = 0.0;
 };
 
