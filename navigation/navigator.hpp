@@ -1,8 +1,9 @@
 #pragma once
 // The bench's own autonomy stack, behind the one Autonomy interface: it builds the maps from
 // its scanner and odometry, plans a cost-optimal path on the local elevation map pooled to
-// the planning resolution (grid A* on the cost map of its crossability), follows it, and replans
-// every `replan_period_s` or when the path ahead turns lethal. A goal beyond the local map is
+// the planning resolution (grid A* on the cost map of its crossability), follows it, and plans
+// again every `replan_period_s`; the new plan replaces the path when the path turned lethal or
+// forbidden on the new map or the new plan is clearly cheaper. A goal beyond the local map is
 // planned to towards the map's edge on the line to it (unknown ground is optimistic by default).
 // Waypoints are visited in order.
 #include <Eigen/Core>
