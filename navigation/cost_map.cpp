@@ -29,11 +29,22 @@ void CostMap::add_caution(double radius_m, float cost) {
   const double res = window_.resolution();
   const int r = static_cast<int>(std::ceil(radius_m / res));
   std::vector<float> extra(cost_.size(), 0.f);
+  const auto lethal_inside = [&](mapping::CellIndex c) {
+    for (const auto& d : {mapping::CellIndex{1, 0}, mapping::CellIndex{-1, 0},
+                          mapping::CellIndex{0, 1}, mapping::CellIndex{0, -1}}) {
+      const mapping::CellIndex q{c.x + d.x, c.y + d.y};
+      if (window_.contains(q) && !std::isinf(cost_[window_.index(q)])) return false;
+    }
+    return true;
+  };
   for (int j = 0; j < window_.cells(); ++j) {
     for (int i = 0; i < window_.cells(); ++i) {
       const mapping::CellIndex c = window_.at(i, j);
       const std::size_t k = window_.index(c);
       if (!std::isinf(cost_[k]) && headings_[k] == 0xFF) continue;
+      // Inside a lethal blob: the nearest lethal cell to any free cell is on the blob's
+      // border (a step from an inner one towards it stays lethal), so inner ones add nothing.
+      if (std::isinf(cost_[k]) && lethal_inside(c)) continue;
       for (int dy = -r; dy <= r; ++dy) {
         for (int dx = -r; dx <= r; ++dx) {
           const mapping::CellIndex q{c.x + dx, c.y + dy};
