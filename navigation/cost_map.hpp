@@ -12,8 +12,10 @@
 //     paths keep a margin from edges that odometry drift would otherwise put a wheel over;
 //   - unknown cells follow the policy: optimistic (cost `unknown_cost`, every heading
 //     allowed: explore an unknown field) or pessimistic (lethal: a careful robot).
+#include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 #include <vector>
 
 #include "mapping/crossability.hpp"
@@ -38,6 +40,12 @@ struct CostMapConfig {
 };
 
 constexpr float kLethal = std::numeric_limits<float>::infinity();
+
+// The crossability heading (0 = +x, counter-clockwise by 45 deg) nearest to a direction.
+inline int heading_bin(double yaw) {
+  const int k = static_cast<int>(std::lround(yaw / (std::numbers::pi / 4.0)));
+  return ((k % 8) + 8) % 8;
+}
 
 class CostMap {
  public:

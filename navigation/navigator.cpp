@@ -76,29 +76,45 @@ bool Navigator::plan(const Eigen::Vector2d& goal, robot::TimeNs now) {
   const Eigen::Vector2d d = goal - centre;
   const double reach = std::max(std::abs(d.x()), std::abs(d.y()));
   if (reach > half) target = centre + d * (half / reach);
-  const auto path =
-      plan_grid_path(map, w.cell_of(here.x(), here.y()), w.cell_of(target.x(), target.y()));
+  std::vector<Eigen::Vector2d> points{here};
+  double length = 0.0;
+  bool found = false, kept = false;
+  if (config_.ompl) {
+    const Eigen::Vector3d start(here.x(), here.y(), yaw_of(odometry_.T_odom_base));
+    if (const auto path = plan_ompl_path(map, start, target, *config_.ompl)) {
+      found = true;
+      length = path->length_m;
+      for (std::size_t i = 1; i < path->poses.size(); ++i)
+        points.push_back(path->poses[i].head<2>());
+    }
+  } else if (const auto path = plan_grid_path(map, w.cell_of(here.x(), here.y()),
+                                              w.cell_of(target.x(), target.y()))) {
+    found = true;
+    kept = keep_current(map, *path, here, target);
+    if (!kept) {
+      current_cells_ = path->cells;
+      length = path->length_m;
+      for (std::size_t i = 1; i < path->cells.size(); ++i)
+        points.push_back(w.centre_of(path->cells[i]));
+    }
+  }
   stats_.planning_cpu_s +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ++stats_.plans;
   plans_.push_back(PlanRecord{now, next_, {}});
-  if (!path) {
+  if (!found) {
     ++stats_.failed_plans;
     return false;
   }
-  if (keep_current(map, *path, here, target)) {
+  if (kept) {
     ++stats_.kept;
     plans_.back().path = follower_.path();
     return true;
   }
-  current_cells_ = path->cells;
-  std::vector<Eigen::Vector2d> points{here};
-  for (std::size_t i = 1; i < path->cells.size(); ++i)
-    points.push_back(w.centre_of(path->cells[i]));
   if (target == goal) points.back() = goal;
   plans_.back().path = points;
   follower_.set_path(std::move(points));
-  stats_.last_path_length_m = path->length_m;
+  stats_.last_path_length_m = length;
   return true;
 }
 

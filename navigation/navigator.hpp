@@ -13,6 +13,7 @@
 #include "mapping/map_builder.hpp"
 #include "navigation/cost_map.hpp"
 #include "navigation/grid_astar.hpp"
+#include "navigation/ompl_planner.hpp"
 #include "navigation/path_follower.hpp"
 #include "navigation/planning_grid.hpp"
 #include "robot/autonomy.hpp"
@@ -21,6 +22,9 @@ namespace crossbench::navigation {
 
 struct NavigatorConfig {
   PlanningGridConfig grid;
+  // nullopt: grid A*; else an OMPL planner on the same cost map. With OMPL every plan
+  // replaces the path (the hysteresis below compares grid paths).
+  std::optional<OmplPlannerConfig> ompl;
   CostMapConfig cost;
   FollowerConfig follow;
   double replan_period_s = 1.0;

@@ -156,6 +156,24 @@ TEST(Cli, APlannerIgnoringCrossabilityFailsTheStepWorld) {
   EXPECT_FALSE(s["expect"]["passed"].get<bool>());
 }
 
+TEST(Cli, BitStarDrivesRoundTheWallAndItsPlansDependOnTheSeedOnly) {
+  // OMPL's BIT* on the navigator's cost map, its budget in iterations and its generator
+  // seeded from the scenario: the same plans with one thread or two.
+  const std::string world = source_dir() + "/worlds/detour.yaml";
+  const fs::path a = run_dir("bit_a"), b = run_dir("bit_b");
+  const std::vector<std::string> planner = {"--set", "planner.type=bit_star", "--set",
+                                            "planner.iterations=1500"};
+  std::vector<std::string> args_a = {"run", world, "--out", a.string(), "--threads", "1"};
+  std::vector<std::string> args_b = {"run", world, "--out", b.string(), "--threads", "2"};
+  args_a.insert(args_a.end(), planner.begin(), planner.end());
+  args_b.insert(args_b.end(), planner.begin(), planner.end());
+  EXPECT_EQ(run(args_a), 0);
+  EXPECT_EQ(run(args_b), 0);
+  EXPECT_TRUE(summary(a)["expect"]["passed"].get<bool>());
+  EXPECT_EQ(read(a / "plans.csv"), read(b / "plans.csv"));
+  EXPECT_EQ(read(a / "trajectory_gt.tum"), read(b / "trajectory_gt.tum"));
+}
+
 TEST(Cli, SameSeedGivesByteIdenticalTrajectoriesWithOneOrTwoThreads) {
   const fs::path a = run_dir("det_a"), b = run_dir("det_b"), c = run_dir("det_c");
   ASSERT_EQ(run({"run", kWorld, "--out", a.string(), "--threads", "1"}), 0);

@@ -2,9 +2,12 @@
 // follower driving the simulated rover along straight and curved paths.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <set>
 
 #include "navigation/grid_astar.hpp"
+#include "navigation/ompl_planner.hpp"
 #include "navigation/path_follower.hpp"
 #include "sim/random_stream.hpp"
 #include "tests/test_support.hpp"
@@ -93,6 +96,74 @@ TEST(GridAStar, OneWayCellsArePassedOnlyTheirWay) {
   // Round its end, 40 cells east and back: two octile legs of 4 x 2 m, 9.66 m.
   EXPECT_NEAR(up->length_m, 2 * (2.0 * std::sqrt(2.0) + 2.0), 1e-9);
   for (const CellIndex& c : up->cells) EXPECT_FALSE(c.y == w.at(0, 30).y && c.x < w.at(50, 0).x);
+}
+
+// A ramp across an 8 x 8 m map, y in [-1, 1], steeper than the roll limit: crossable heading
+// north or south only. From (-2.5, -3) to (2.5, 3) the straight line crosses it at 50 deg.
+CostMap ramp_map(bool one_way) {
+  CostMap map(mapping::GridWindow(0.1, 80, Eigen::Vector2d::Zero()));
+  const auto& w = map.window();
+  constexpr std::uint8_t kNorthSouth = (1 << 2) | (1 << 6);
+  for (int j = 0; j < 80; ++j) {
+    for (int i = 0; i < 80; ++i) {
+      const double y = w.centre_of(w.at(i, j)).y();
+      map.set(w.at(i, j), 0.f, one_way && std::abs(y) <= 1.0 ? kNorthSouth : 0xFF);
+    }
+  }
+  return map;
+}
+
+// Headings (0..7) in which the path moves while on the ramp.
+std::set<int> headings_on_ramp(const navigation::OmplPath& path) {
+  std::set<int> seen;
+  for (std::size_t i = 1; i < path.poses.size(); ++i) {
+    const Eigen::Vector3d a = path.poses[i - 1], b = path.poses[i];
+    if (std::abs(a.y()) > 1.0 || std::abs(b.y()) > 1.0) continue;
+    if ((b - a).head<2>().norm() < 1e-6) continue;
+    seen.insert(navigation::heading_bin(std::atan2(b.y() - a.y(), b.x() - a.x())));
+  }
+  return seen;
+}
+
+TEST(OmplPlanner, CrossesARampOnlyAlongItsSlope) {
+  const Eigen::Vector3d start(-2.5, -3.0, 0.0);
+  const Eigen::Vector2d goal(2.5, 3.0);
+  using navigation::OmplMotion;
+  using navigation::OmplPlannerType;
+  const std::pair<OmplPlannerType, OmplMotion> cases[] = {
+      {OmplPlannerType::kRrtStar, OmplMotion::kSkidSteer},
+      {OmplPlannerType::kInformedRrtStar, OmplMotion::kSkidSteer},
+      {OmplPlannerType::kBitStar, OmplMotion::kSkidSteer},
+      {OmplPlannerType::kRrtStar, OmplMotion::kDubins}};
+  const CostMap ramp = ramp_map(true), open = ramp_map(false);
+  const auto& w = ramp.window();
+  // The grid A*'s optimum on the one-way map: up the ramp heading north, diagonals beside it.
+  const auto grid = navigation::plan_grid_path(ramp, w.cell_of(start.x(), start.y()),
+                                               w.cell_of(goal.x(), goal.y()));
+  ASSERT_TRUE(grid);
+  for (const auto& [type, motion] : cases) {
+    SCOPED_TRACE(static_cast<int>(type) * 10 + static_cast<int>(motion));
+    navigation::OmplPlannerConfig config;
+    config.type = type;
+    config.motion = motion;
+    // Dubins RRT* finds its neighbours by a linear scan (the Dubins distance is no metric),
+    // so its iterations grow dearer with the tree: 1000 of them.
+    config.iterations = motion == OmplMotion::kDubins ? 1000 : 3000;
+    const auto constrained = navigation::plan_ompl_path(ramp, start, goal, config);
+    ASSERT_TRUE(constrained);
+    EXPECT_LE(constrained->iterations, config.iterations + 1);
+    EXPECT_LE((constrained->poses.back().head<2>() - goal).norm(), config.goal_tolerance_m + 1e-9);
+    for (int k : headings_on_ramp(*constrained)) EXPECT_TRUE(k == 2 || k == 6) << k;
+    // Near the optimum: asymptotically optimal planners after their iterations, against an
+    // 8-connected grid whose own paths run up to 8 % long.
+    EXPECT_LT(constrained->cost, 1.25 * grid->cost);
+    // Where every heading is allowed the same planner cuts across: the check above can fail.
+    const auto free = navigation::plan_ompl_path(open, start, goal, config);
+    ASSERT_TRUE(free);
+    const std::set<int> across = headings_on_ramp(*free);
+    EXPECT_TRUE(std::any_of(across.begin(), across.end(), [](int k) { return k != 2 && k != 6; }));
+    EXPECT_LT(free->cost, constrained->cost);
+  }
 }
 
 // The follower on the simulated rover, steering on its odometry.

@@ -39,6 +39,7 @@ class ScenarioParser {
     read_controller(root.map("controller"), s.controller);
     read_mapping(root.map("mapping"), s.mapping);
     read_planner(root.map("planner"), s.navigator);
+    if (s.navigator.ompl) s.navigator.ompl->seed = static_cast<std::uint32_t>(s.seed);
     if (root.has("expect")) read_expect(root.map("expect"), s.expect);
     const auto sensors = root.maps("sensors");
     for (std::size_t i = 0; i < sensors.size(); ++i) {
@@ -481,7 +482,26 @@ class ScenarioParser {
   }
 
   void read_planner(MapReader m, navigation::NavigatorConfig& n) {
-    m.choice("type", "grid_astar", {"grid_astar"});
+    const std::string type =
+        m.choice("type", "grid_astar", {"grid_astar", "rrt_star", "informed_rrt_star", "bit_star"});
+    if (type != "grid_astar") {
+      navigation::OmplPlannerConfig o;
+      o.type = type == "rrt_star"            ? navigation::OmplPlannerType::kRrtStar
+               : type == "informed_rrt_star" ? navigation::OmplPlannerType::kInformedRrtStar
+                                             : navigation::OmplPlannerType::kBitStar;
+      const std::string motion = m.choice("motion", "skid_steer", {"skid_steer", "dubins"});
+      o.motion =
+          motion == "dubins" ? navigation::OmplMotion::kDubins : navigation::OmplMotion::kSkidSteer;
+      if (o.motion == navigation::OmplMotion::kDubins && type != "rrt_star")
+        m.error("motion",
+                "dubins needs type rrt_star (Informed RRT* and BIT* need a symmetric distance)");
+      o.iterations = static_cast<unsigned>(
+          m.integer("iterations", static_cast<int>(o.iterations), Range::between(1, 1000000)));
+      o.range_m = m.number("range_m", o.range_m, Range::positive());
+      o.turning_radius_m = m.number("turning_radius_m", o.turning_radius_m, Range::positive());
+      o.goal_tolerance_m = m.number("goal_tolerance_m", o.goal_tolerance_m, Range::positive());
+      n.ompl = o;
+    }
     n.replan_period_s = m.number("replan_period_s", n.replan_period_s, Range::between(0.05, 60.0));
     n.failures_before_unreachable = m.integer(
         "failures_before_unreachable", n.failures_before_unreachable, Range::between(1, 1000));
