@@ -96,7 +96,7 @@ CostMap build_cost_map(const mapping::HeightGrid& heights,
       }
     }
   }
-  map.inflate(config.inscribed_radius_m);
+  map.inflate(config.inflation_radius_m);
   map.add_caution(config.caution_radius_m, config.caution_cost);
   return map;
 }

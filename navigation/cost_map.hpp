@@ -1,8 +1,10 @@
 #pragma once
 // The planner's view of the ground: a cost per cell and, per heading, whether the robot may
 // drive through it that way. Built from the maps of mapping/:
-//   - a cell is lethal where it is blocked for every heading, or within the robot's
-//     inscribed radius of such a cell (the footprint);
+//   - a cell is lethal where it is blocked for every heading, or within the inflation
+//     radius of such a cell: the part of the footprint that reaches beyond the
+//     crossability baselines (half the wheelbase), which the blocked cells already keep
+//     clear;
 //   - otherwise its cost is the drivability cost (0 for flat ground, up to the sum of its
 //     weights, 1, where the small scale sees a step: crossability says which way it goes);
 //   - a move along heading k may enter a cell only if that heading is traversable there, so
@@ -27,11 +29,11 @@ namespace crossbench::navigation {
 enum class UnknownPolicy { kOptimistic, kPessimistic };
 
 struct CostMapConfig {
-  double inscribed_radius_m =
-      0.35;  // half the rover's width: its centre stays this far from lethal cells
+  // The rover's half-width out to its tyres (0.43 m) less half its wheelbase (0.28 m).
+  double inflation_radius_m = 0.15;
   UnknownPolicy unknown = UnknownPolicy::kOptimistic;
   float unknown_cost = 0.5f;
-  double caution_radius_m = 0.6;  // beyond the inscribed radius
+  double caution_radius_m = 0.6;  // beyond the inflation
   float caution_cost = 1.0f;      // next to a hazard
   // An ablation: false ignores crossability (every heading allowed, nothing lethal for it;
   // the drivability cost stays), the planner that CI shows failing the step world.

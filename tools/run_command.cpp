@@ -76,6 +76,15 @@ double inscribed_radius(const robot::RobotModel& robot) {
   return 0.5 * robot.track_width() + tyre;
 }
 
+// How far the cost map inflates cells that no heading may enter. Crossability already asks
+// for drivable ground under the robot's wheelbase and track centred on a cell, so those
+// cells end half a wheelbase from an obstacle at the least; inflating them by the whole
+// half-width as well counted the footprint twice and shut a 1.4 m gap to a 0.86 m rover.
+double inflation_radius(const robot::RobotModel& robot) {
+  const double covered = 0.5 * std::min(robot.wheelbase(), robot.track_width());
+  return std::max(0.0, inscribed_radius(robot) - covered);
+}
+
 int report_invalid(const fs::path& dir, const RunOptions& options, const robot::InputError& error) {
   std::fprintf(stderr, "crossbench: invalid input:\n");
   for (const auto& p : error.problems()) std::fprintf(stderr, "  %s\n", p.to_string().c_str());
@@ -140,7 +149,7 @@ int run_command(const RunOptions& options) {
       nc.follow.max_speed_mps = scenario.controller.max_speed_mps;
       nc.follow.max_yaw_rate = scenario.controller.max_yaw_rate;
       nc.follow.slow_down_distance_m = scenario.controller.slow_down_distance_m;
-      nc.cost.inscribed_radius_m = inscribed_radius(scenario.robot);
+      nc.cost.inflation_radius_m = inflation_radius(scenario.robot);
       navigator.emplace(nc, *maps);
     } else {
       mapped.emplace(controller, *maps);
@@ -181,7 +190,7 @@ int run_command(const RunOptions& options) {
                     scenario.mapping.occupancy.obstacle_min_height_m);
   if (navigator || scenario.expect.max_path_ratio) {
     navigation::CostMapConfig cost;
-    cost.inscribed_radius_m = inscribed_radius(scenario.robot);
+    cost.inflation_radius_m = inflation_radius(scenario.robot);
     summary.optimal_path_m =
         optimal_path_length(*world, scenario.simulation.start_xy_yaw.head<2>(),
                             scenario.simulation.mission.waypoints, scenario.mapping.limits, cost);
