@@ -18,7 +18,7 @@ world:
 sensors:
   - {preset: helpmate_spiral, name: spiral, rpm: 750}
 robot:
-  urdf: ../../robot/models/lab_rover.urdf
+  urdf: ../robot/models/lab_rover.urdf
   start: {x: -15, y: 0}
 controller:
   max_speed_mps: 3.0
