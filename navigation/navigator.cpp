@@ -12,6 +12,14 @@ constexpr double kReachedFraction = 0.3;
 // A current path ending short of the planning target is kept only with this much left [m].
 constexpr double kMinRestM = 3.0;
 
+// Adds the wall time of f() to `total` (for the figures).
+template <class F>
+void timed(double& total, F&& f) {
+  const auto t0 = std::chrono::steady_clock::now();
+  f();
+  total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 double yaw_of(const Eigen::Isometry3d& T) { return std::atan2(T.linear()(1, 0), T.linear()(0, 0)); }
 }  // namespace
 
@@ -31,8 +39,12 @@ void Navigator::start(const robot::MissionGoal& goal) {
   last_plan_ = -1;
 }
 
+void Navigator::on_laser_scan(const robot::LaserScan& scan) {
+  timed(stats_.maps_cpu_s, [&] { maps_.on_laser_scan(scan); });
+}
+
 void Navigator::on_odometry(const robot::Odometry& odometry) {
-  maps_.on_odometry(odometry);
+  timed(stats_.maps_cpu_s, [&] { maps_.on_odometry(odometry); });
   odometry_ = odometry;
   have_odometry_ = true;
 }
@@ -60,8 +72,8 @@ bool Navigator::keep_current(const CostMap& map, const GridPath& fresh, const Ei
 }
 
 bool Navigator::plan(const Eigen::Vector2d& goal, robot::TimeNs now) {
+  timed(stats_.maps_cpu_s, [&] { maps_.update_composites(); });
   const auto t0 = std::chrono::steady_clock::now();
-  maps_.update_composites();
   // Crossability at the planning resolution, over the pooled and filled local map.
   const mapping::HeightGrid heights = planning_grid(maps_.local_elevation().grid(), config_.grid);
   mapping::CrossabilityMap crossability(heights.window, maps_.config().limits);
@@ -144,7 +156,8 @@ robot::DriveCommand Navigator::command(robot::TimeNs now) {
     }
   }
   const Eigen::Vector3d pose(here.x(), here.y(), yaw_of(odometry_.T_odom_base));
-  robot::DriveCommand cmd = follower_.command(pose);
+  robot::DriveCommand cmd;
+  timed(stats_.control_cpu_s, [&] { cmd = follower_.command(pose); });
   cmd.stamp = now;
   return cmd;
 }

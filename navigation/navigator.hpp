@@ -41,7 +41,10 @@ struct NavigatorStats {
   std::size_t plans = 0;
   std::size_t kept = 0;  // plans that kept the current path (not better enough)
   std::size_t failed_plans = 0;
-  double planning_cpu_s = 0.0;  // for the figures only; never used to decide anything
+  // Wall-clock figures only; never used to decide anything.
+  double maps_cpu_s = 0.0;      // scans and odometry into the maps, composites brought up
+  double planning_cpu_s = 0.0;  // planning grid, cost map, planner
+  double control_cpu_s = 0.0;   // the path follower
   double last_path_length_m = 0.0;
 };
 
@@ -57,7 +60,7 @@ class Navigator : public robot::Autonomy {
   Navigator(const NavigatorConfig& config, mapping::MapBuilder& maps);
   std::string name() const override { return "navigator"; }
   void start(const robot::MissionGoal& goal) override;
-  void on_laser_scan(const robot::LaserScan& scan) override { maps_.on_laser_scan(scan); }
+  void on_laser_scan(const robot::LaserScan& scan) override;
   void on_odometry(const robot::Odometry& odometry) override;
   robot::DriveCommand command(robot::TimeNs now) override;
 

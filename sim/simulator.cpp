@@ -191,12 +191,14 @@ EndReason Simulator::step(robot::Autonomy& autonomy) {
   if (s.now >= s.next_imu) {
     const robot::Imu sample =
         s.imu.sample(s.now, s.state.T_world_base, s.state.angular_velocity_world, imu_acceleration);
-    s.odometry.add_imu(sample, s.imu.T_base_imu().linear());
+    Impl::timed(s.compute.localization_s,
+                [&] { s.odometry.add_imu(sample, s.imu.T_base_imu().linear()); });
     Impl::timed(s.compute.autonomy_s, [&] { autonomy.on_imu(sample); });
     s.next_imu += period_ns(s.config.imu.rate_hz);
   }
   if (s.now >= s.next_odometry) {
-    s.last_odometry = s.odometry.update(s.now, s.state.wheel_angles);
+    Impl::timed(s.compute.localization_s,
+                [&] { s.last_odometry = s.odometry.update(s.now, s.state.wheel_angles); });
     if (s.config.oracle_pose) s.last_odometry.T_odom_base = s.state.T_world_base;
     Impl::timed(s.compute.autonomy_s, [&] { autonomy.on_odometry(s.last_odometry); });
     s.next_odometry += period_ns(s.config.odometry.rate_hz);

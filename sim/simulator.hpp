@@ -71,6 +71,9 @@ struct ComputeTimes {
   double physics_s = 0.0;
   double laser_s = 0.0;     // pattern, tracing, noise; not the autonomy's handling of scans
   double autonomy_s = 0.0;  // every call into the autonomy: maps, planning, control
+  // Wheel odometry fused with the IMU, the localization until SLAM (computed here, where
+  // the wheel encoders are read).
+  double localization_s = 0.0;
 };
 
 struct RunOutcome {

@@ -129,8 +129,13 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
     const double per = s.sim_time_s > 0.0 ? 1e3 / s.sim_time_s : 0.0;
     j["compute_ms_per_sim_s"] = {{"physics", c.physics_s * per},
                                  {"laser", c.laser_s * per},
+                                 {"localization", c.localization_s * per},
                                  {"autonomy", c.autonomy_s * per}};
-    if (s.planning) j["compute_ms_per_sim_s"]["planning"] = s.planning->planning_cpu_s * per;
+    if (s.planning) {  // the navigator's share of `autonomy`
+      j["compute_ms_per_sim_s"]["maps"] = s.planning->maps_cpu_s * per;
+      j["compute_ms_per_sim_s"]["planning"] = s.planning->planning_cpu_s * per;
+      j["compute_ms_per_sim_s"]["control"] = s.planning->control_cpu_s * per;
+    }
   }
   if (s.outcome.reason == sim::EndReason::kGoalReached)
     j["metrics"]["time_to_goal_s"] = s.sim_time_s;
