@@ -18,3 +18,9 @@ add_executable(map_bench map_bench.cpp)
 target_include_directories(map_bench SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(map_bench PRIVATE crossbench_sim crossbench_mapping crossbench_warnings benchmark::benchmark ${OCTOMAP_LIBRARIES})
 target_compile_definitions(map_bench PRIVATE CROSSBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The whole closed loop, as `crossbench run` does it.
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(mission_bench mission_bench.cpp)
+target_link_libraries(mission_bench PRIVATE crossbench_tools crossbench_warnings benchmark::benchmark nlohmann_json::nlohmann_json)
+target_compile_definitions(mission_bench PRIVATE CROSSBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
