@@ -37,6 +37,18 @@ void CostMap::add_caution(double radius_m, float cost) {
     }
     return true;
   };
+  // The extra cost at each offset within the radius, once.
+  struct Offset {
+    int dx, dy;
+    float extra;
+  };
+  std::vector<Offset> kernel;
+  for (int dy = -r; dy <= r; ++dy) {
+    for (int dx = -r; dx <= r; ++dx) {
+      const double d = std::sqrt(double(dx * dx + dy * dy)) * res;
+      if (d < radius_m) kernel.push_back({dx, dy, static_cast<float>(cost * (1.0 - d / radius_m))});
+    }
+  }
   for (int j = 0; j < window_.cells(); ++j) {
     for (int i = 0; i < window_.cells(); ++i) {
       const mapping::CellIndex c = window_.at(i, j);
@@ -45,15 +57,11 @@ void CostMap::add_caution(double radius_m, float cost) {
       // Inside a lethal blob: the nearest lethal cell to any free cell is on the blob's
       // border (a step from an inner one towards it stays lethal), so inner ones add nothing.
       if (std::isinf(cost_[k]) && lethal_inside(c)) continue;
-      for (int dy = -r; dy <= r; ++dy) {
-        for (int dx = -r; dx <= r; ++dx) {
-          const mapping::CellIndex q{c.x + dx, c.y + dy};
-          if (!window_.contains(q)) continue;
-          const double d = std::sqrt(double(dx * dx + dy * dy)) * res;
-          if (d >= radius_m) continue;
-          float& e = extra[window_.index(q)];
-          e = std::max(e, static_cast<float>(cost * (1.0 - d / radius_m)));
-        }
+      for (const Offset& o : kernel) {
+        const mapping::CellIndex q{c.x + o.dx, c.y + o.dy};
+        if (!window_.contains(q)) continue;
+        float& e = extra[window_.index(q)];
+        e = std::max(e, o.extra);
       }
     }
   }
