@@ -77,6 +77,22 @@ TEST(Cli, DefaultMissionSucceedsAndWritesTheRunDirectory) {
   EXPECT_NEAR(x, -8.0, 1e-6);  // the scenario's start
   EXPECT_NEAR(qx * qx + qy * qy + qz * qz + qw * qw, 1.0, 1e-5);
   EXPECT_FALSE(read(dir / "odometry.tum").empty());
+
+  // The summary's localization accuracy is what `crossbench eval` computes from the files.
+  ASSERT_TRUE(s.contains("localization"));
+  const double ate = s["localization"]["ate_m"]["rmse"];
+  EXPECT_GT(ate, 0.0);
+  const std::string json_file = (dir / "ate.json").string();
+  const std::string eval = kBinary + " eval ate --gt '" + (dir / "trajectory_gt.tum").string() +
+                           "' --est '" + (dir / "odometry.tum").string() + "' --json > '" +
+                           json_file + "'";
+  ASSERT_EQ(std::system(eval.c_str()), 0);
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(read(json_file))["translation"]["rmse"].get<double>(),
+                   ate);
+  const std::string bad = kBinary + " eval rpe --gt '" + (dir / "summary.json").string() +
+                          "' --est '" + (dir / "odometry.tum").string() + "' 2> /dev/null";
+  const int status = std::system(bad.c_str());
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2);
 }
 
 // The maps of a run: every picture, the map_server pair, and metrics against the world's

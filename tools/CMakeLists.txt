@@ -14,6 +14,7 @@ configure_file(build_info.hpp.in ${PROJECT_BINARY_DIR}/generated/tools/build_inf
 
 # Everything the CLI does, as a library so that tests drive the same code.
 add_library(crossbench_tools
+  eval_command.cpp
   expectations.cpp
   go_to_goal.cpp
   map_pictures.cpp
@@ -26,6 +27,7 @@ add_library(crossbench_tools
   run_record.cpp
   scan_command.cpp
   suite_command.cpp
+  trajectory_eval.cpp
   scenario/overrides.cpp
   scenario/scenario.cpp
   scenario/yaml_reader.cpp

@@ -100,6 +100,21 @@ int report_invalid(const fs::path& dir, const RunOptions& options, const robot::
   return 2;
 }
 
+// ATE and RPE of one of the run's estimate files against trajectory_gt.tum; none for a run
+// too short to have pose pairs 1 m apart.
+std::optional<RunSummary::Localization> evaluate_localization(const fs::path& dir,
+                                                              const std::string& estimate) {
+  const auto gt = read_tum(dir / "trajectory_gt.tum");
+  const auto est = read_tum(dir / estimate);
+  try {
+    return RunSummary::Localization{estimate,
+                                    absolute_trajectory_error(gt, est, 0.02, Alignment::se3),
+                                    relative_pose_error(gt, est, 0.02, 1.0, DeltaUnit::metres)};
+  } catch (const std::invalid_argument&) {
+    return std::nullopt;
+  }
+}
+
 }  // namespace
 
 int run_command(const RunOptions& options) {
@@ -195,6 +210,7 @@ int run_command(const RunOptions& options) {
         optimal_path_length(*world, scenario.simulation.start_xy_yaw.head<2>(),
                             scenario.simulation.mission.waypoints, scenario.mapping.limits, cost);
   }
+  summary.localization = evaluate_localization(dir, "odometry.tum");
   summary.expect =
       check_expectations(scenario.expect, summary.result, outcome, summary.optimal_path_m);
   write_summary(dir, summary);  // first without the maps: an error below still leaves a record

@@ -90,6 +90,18 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
       {"laser_pulses", m.laser_pulses},
       {"laser_returns", m.laser_returns},
   };
+  if (s.localization) {
+    const auto stats = [](const ErrorStats& e) {
+      return json{{"rmse", e.rmse}, {"mean", e.mean}, {"median", e.median}, {"std", e.std},
+                  {"min", e.min},   {"max", e.max},   {"count", e.count}};
+    };
+    j["localization"] = {{"estimate", s.localization->estimate},
+                         {"ate_m", stats(s.localization->ate.translation_m)},
+                         {"ate_align", "se3"},
+                         {"rpe_per_m",
+                          {{"translation_m", stats(s.localization->rpe.translation_m)},
+                           {"rotation_deg", stats(s.localization->rpe.rotation_deg)}}}};
+  }
   if (s.outcome.collided_object >= 0) j["metrics"]["collided_object"] = s.outcome.collided_object;
   if (!s.outcome.gave_up.empty()) j["gave_up"] = s.outcome.gave_up;
   if (s.map_metrics) {

@@ -13,6 +13,7 @@
 #include "sim/simulator.hpp"
 #include "tools/expectations.hpp"
 #include "tools/map_truth.hpp"
+#include "tools/trajectory_eval.hpp"
 
 namespace crossbench::tools {
 
@@ -39,6 +40,13 @@ struct RunSummary {
   // The cost-optimal path on the true map, when the robot drove its own way there.
   std::optional<double> optimal_path_m;
   std::optional<double> min_clearance_m;  // footprint to the nearest static obstacle
+  // The autonomy's pose estimate against ground truth.
+  struct Localization {
+    std::string estimate;  // the TUM file in the run directory that was evaluated
+    AteResult ate;         // se3 alignment
+    RpeResult rpe;         // over 1 m of travel
+  };
+  std::optional<Localization> localization;
 };
 
 class TrajectoryRecorder : public sim::SimulatorObserver {

@@ -6,7 +6,9 @@
 #include <filesystem>
 #include <limits>
 #include <string>
+#include <vector>
 
+#include "tools/eval_command.hpp"
 #include "tools/provenance.hpp"
 #include "tools/run_command.hpp"
 #include "tools/scan_command.hpp"
@@ -19,6 +21,7 @@ constexpr const char* kUsage =
     "[--quiet]\n"
     "       crossbench scan SCENARIO [--out DIR] [--seed N] [--set PATH=VALUE]...\n"
     "       crossbench suite SCENARIO... [-j N] [--out DIR] [--junit FILE]\n"
+    "       crossbench eval ate|rpe --gt A.tum --est B.tum [options]   (crossbench eval --help)\n"
     "       crossbench version\n"
     "\n"
     "run      runs the closed-loop mission of SCENARIO (a YAML file, see worlds/README.md) and\n"
@@ -60,6 +63,10 @@ int main(int argc, char** argv) {
     std::printf("crossbench %s (%s, %s, %s)\n", p.version.c_str(), p.commit.c_str(),
                 p.build_type.c_str(), p.compiler.c_str());
     return 0;
+  }
+  if (command == "eval") {
+    const std::vector<std::string> args(argv + 2, argv + argc);
+    return crossbench::tools::eval_command(args);
   }
   if (command == "suite") {
     crossbench::tools::SuiteOptions suite;
