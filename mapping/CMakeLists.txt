@@ -11,6 +11,8 @@ add_library(crossbench_mapping
   pose_buffer.cpp
   scan_projection.cpp
   self_filter.cpp
+  surfel_map.cpp
+  surfel_registration.cpp
 )
 target_include_directories(crossbench_mapping PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(crossbench_mapping

@@ -1,0 +1,103 @@
+#pragma once
+// The mapping paper's local multiresolution surfel map: `levels` cubic grids of 2R cells per
+// axis around one centre, cell size doubling per level, orientation fixed to the map frame.
+// A point goes into every level whose window holds it; each cell keeps a ring buffer of its
+// latest points and the incremental mean and covariance of what the buffer holds (a surfel,
+// valid from `min_surfel_points`). Like GridWindow, each level is a circular buffer over the
+// infinite grid: recentring re-labels storage and copies no cell; the cells that left the
+// window are emptied, so what left is forgotten. A coarser cell that lies wholly inside the
+// finer level's window is skipped by surfels() and the registration (the finer one is used).
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <vector>
+
+namespace crossbench::mapping {
+
+struct SurfelMapConfig {
+  int levels = 3;
+  int half_cells = 16;             // R: each level is 2R cells per axis
+  double finest_cell_m = 0.5;      // level 0; level l has cells of finest_cell_m * 2^l
+  int max_points_per_cell = 1000;  // ring buffer; 0 keeps no points (statistics only)
+  int min_surfel_points = 10;
+};
+
+struct Surfel {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  int points = 0;
+  int level = 0;
+  Eigen::Vector3i cell = Eigen::Vector3i::Zero();  // global index at its level
+};
+
+class SurfelMap {
+ public:
+  // Throws std::invalid_argument for impossible parameters.
+  explicit SurfelMap(const SurfelMapConfig& config,
+                     const Eigen::Vector3d& centre = Eigen::Vector3d::Zero());
+
+  const SurfelMapConfig& config() const { return config_; }
+  double cell_size(int level) const { return levels_[static_cast<std::size_t>(level)].size; }
+  Eigen::Vector3i cell_of(int level, const Eigen::Vector3d& p) const;
+  bool in_window(int level, const Eigen::Vector3i& cell) const;
+  // Whether the finer level's window covers this cell whole (so it is skipped here).
+  bool covered_by_finer(int level, const Eigen::Vector3i& cell) const;
+
+  // Moves every level's window so that `centre` lies in its middle cell.
+  void recentre(const Eigen::Vector3d& centre);
+  void insert(const Eigen::Vector3d& p);
+  // A laser return with its range noise: `beam` is the unit direction from the sensor and
+  // `sigma_m` the range noise's standard deviation. The cell also sums the noise's own
+  // covariance (sigma^2 beam beam^T), which surfel() takes out of the points' scatter: on
+  // grazing beams that scatter lies along the beam, and left in it tilts the surfel's normal
+  // towards the sensor (a 6 cm bias between a noisy and an exact UTM scan of the lab).
+  void insert(const Eigen::Vector3d& p, const Eigen::Vector3d& beam, double sigma_m);
+  // Drops a cell's points and statistics (the occupancy update's removal of the dynamic).
+  void clear_cell(int level, const Eigen::Vector3i& cell);
+
+  // The surfel of a cell, when the cell is in the window and holds enough points.
+  bool surfel(int level, const Eigen::Vector3i& cell, Surfel& out) const;
+  // Every valid surfel of one level, by default skipping the cells the finer level covers.
+  std::vector<Surfel> surfels(int level, bool skip_covered = true) const;
+  // Every valid surfel of the map, each at the finest level that holds it.
+  std::vector<Surfel> all_surfels() const;
+
+  // Points held by one cell (its ring buffer, oldest first not guaranteed).
+  const std::vector<Eigen::Vector3f>* points(int level, const Eigen::Vector3i& cell) const;
+  // Every point of the map, each from the finest level that holds it (for export).
+  std::vector<Eigen::Vector3f> all_points() const;
+  std::size_t occupied_cells(int level) const;
+
+ private:
+  struct Cell {
+    Eigen::Vector3i key = Eigen::Vector3i::Constant(INT32_MIN);
+    // Sums relative to the cell centre, so that the covariance from incremental sums keeps
+    // its precision far from the origin.
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d sum_outer = Eigen::Matrix3d::Zero();
+    Eigen::Matrix3d sum_noise = Eigen::Matrix3d::Zero();  // of sigma^2 beam beam^T
+    int count = 0;
+    std::uint32_t next = 0;  // ring buffer write position once full
+    std::vector<Eigen::Vector3f> points;
+  };
+  struct Level {
+    double size = 0.0;
+    double inverse_size = 0.0;
+    Eigen::Vector3i origin = Eigen::Vector3i::Zero();  // global index of the window's lower corner
+    std::vector<std::int32_t> slot;  // (2R)^3 storage slots -> index into cells, -1 when empty
+    std::vector<Cell> cells;
+  };
+
+  std::size_t slot_of(const Eigen::Vector3i& cell) const;
+  const Cell* find(int level, const Eigen::Vector3i& cell) const;
+  Eigen::Vector3d centre_of(int level, const Eigen::Vector3i& cell) const;
+  void reset(Cell& cell, const Eigen::Vector3i& key);
+  void add(Cell& cell, const Eigen::Vector3d& centre, const Eigen::Vector3f& p,
+           const Eigen::Matrix3d& noise);
+
+  SurfelMapConfig config_;
+  int side_ = 0;  // 2R
+  std::vector<Level> levels_;
+};
+
+}  // namespace crossbench::mapping

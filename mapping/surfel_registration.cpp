@@ -1,0 +1,252 @@
+#include "mapping/surfel_registration.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+
+#include <cmath>
+#include <unordered_map>
+#include <vector>
+
+namespace crossbench::mapping {
+
+namespace {
+
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
+using Vector6 = Eigen::Matrix<double, 6, 1>;
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d S;
+  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return S;
+}
+
+// The surfel's covariance as a plane, as generalized ICP models every local patch: its
+// normal keeps the measured thickness (at least `floor`), and both in-plane directions get a
+// standard deviation of kInPlaneCells cells, so that only the distance along the normal
+// counts. A surfel's mean within its plane depends on where in the cell the scan happened to
+// sample, and a scanner's pattern travels with the sensor: with the measured in-plane spread
+// the floor held two UTM scans 0.3 m apart at 8-12 cm from their true offset in the lab,
+// with 1 cell about as much on open terrain; with 10 cells 2 mm in the lab (tests/surfel_test).
+constexpr double kInPlaneCells = 10.0;
+
+// Deterministic annealing: each level's first assignments blur every Gaussian by a fraction
+// of the cell (isotropic), shrinking geometrically, so that matches 0.3 m off along a normal
+// still pull before the Gaussians become as sharp as the surfels (without it a noisy scan
+// stopped 0.2 m short of its offset in the lab, every far match given to the outlier term).
+constexpr double kAnnealingStart = 0.5;
+constexpr double kAnnealingDecay = 0.6;
+constexpr std::size_t kMinStageSurfels = 20;
+Eigen::Matrix3d plane_covariance(const Eigen::Matrix3d& covariance, double size, double floor) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(covariance);
+  const double in_plane = kInPlaneCells * kInPlaneCells * size * size;
+  const Eigen::Vector3d shape(std::max(es.eigenvalues()(0), floor * floor), in_plane, in_plane);
+  return es.eigenvectors() * shape.asDiagonal() * es.eigenvectors().transpose();
+}
+
+// One scene-to-model pairing of the current assignment: its weight and the Gaussian it is
+// measured with, both held fixed through the M-step.
+struct Pairing {
+  int scene = 0;
+  Eigen::Vector3d model_mean;
+  Eigen::Matrix3d information;
+  double weight = 0.0;
+};
+
+// The model's surfels by (level, cell), computed once per registration rather than per
+// lookup: each is looked up by up to 27 scene surfels in every iteration.
+class ModelSurfels {
+ public:
+  ModelSurfels(const SurfelMap& model, double floor) : model_(model), floor_(floor) {}
+  const Surfel* get(int level, const Eigen::Vector3i& cell) {
+    const std::uint64_t key = (static_cast<std::uint64_t>(level) << 60) ^
+                              (static_cast<std::uint64_t>(cell.x() & 0xFFFFF) << 40) ^
+                              (static_cast<std::uint64_t>(cell.y() & 0xFFFFF) << 20) ^
+                              static_cast<std::uint64_t>(cell.z() & 0xFFFFF);
+    auto [it, inserted] = cache_.try_emplace(key);
+    if (inserted) {
+      Surfel& s = it->second.surfel;
+      it->second.valid = model_.surfel(level, cell, s);
+      if (it->second.valid) {
+        const double size = model_.cell_size(level);
+        s.covariance = plane_covariance(s.covariance, size, floor_ * size);
+      }
+    }
+    return it->second.valid ? &it->second.surfel : nullptr;
+  }
+
+ private:
+  struct Entry {
+    bool valid = false;
+    Surfel surfel;
+  };
+  const SurfelMap& model_;
+  double floor_;
+  std::unordered_map<std::uint64_t, Entry> cache_;
+};
+
+// The scene surfels of one coarse-to-fine stage, their covariances as planes: the stage's
+// level whole, and each coarser level where the finer windows do not reach.
+std::vector<Surfel> stage_surfels(const SurfelMap& scene, int stage, double floor) {
+  std::vector<Surfel> out;
+  for (int l = stage; l < scene.config().levels; ++l) {
+    const double size = scene.cell_size(l);
+    for (Surfel s : scene.surfels(l, l != stage)) {
+      s.covariance = plane_covariance(s.covariance, size, floor * size);
+      out.push_back(s);
+    }
+  }
+  return out;
+}
+
+class Registration {
+ public:
+  Registration(const SurfelMap& model, const SurfelRegistrationConfig& config)
+      : model_(model), cache_(model, config.covariance_floor), config_(config) {}
+
+  // E-step: the soft assignment of every scene surfel under the pose T.
+  std::vector<Pairing> assign(const std::vector<Surfel>& scene, const Eigen::Isometry3d& T,
+                              double annealing, int& matched) {
+    std::vector<Pairing> pairings;
+    matched = 0;
+    const Eigen::Matrix3d R = T.linear();
+    for (int i = 0; i < static_cast<int>(scene.size()); ++i) {
+      const Surfel& s = scene[static_cast<std::size_t>(i)];
+      const Eigen::Vector3d p = T * s.mean;
+      const double size = model_.cell_size(s.level);
+      const Eigen::Matrix3d scene_cov = R * s.covariance * R.transpose();
+      const Eigen::Vector3i centre = model_.cell_of(s.level, p);
+      const std::size_t first = pairings.size();
+      double total = 0.0;
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const Surfel* m = cache_.get(s.level, centre + Eigen::Vector3i(dx, dy, dz));
+            if (!m) continue;
+            const double blur = annealing * size;
+            const Eigen::Matrix3d cov =
+                m->covariance + scene_cov + blur * blur * Eigen::Matrix3d::Identity();
+            const Eigen::LLT<Eigen::Matrix3d> llt(cov);
+            if (llt.info() != Eigen::Success) continue;
+            const Eigen::Vector3d d = p - m->mean;
+            const double mahalanobis = d.dot(llt.solve(d));
+            const Eigen::Matrix3d L = llt.matrixL();
+            const double sqrt_det = L(0, 0) * L(1, 1) * L(2, 2);
+            const double density =
+                std::exp(-0.5 * mahalanobis) / (std::pow(2.0 * M_PI, 1.5) * sqrt_det);
+            Pairing pairing;
+            pairing.scene = i;
+            pairing.model_mean = m->mean;
+            pairing.information = llt.solve(Eigen::Matrix3d::Identity());
+            pairing.weight = density;
+            pairings.push_back(pairing);
+            total += density;
+          }
+      const std::size_t count = pairings.size() - first;
+      if (count == 0) continue;
+      ++matched;
+      // Mixture: each candidate with prior (1 - p_out) / count, and an outlier density that
+      // is uniform over the 3x3x3 neighbourhood.
+      const double prior = (1.0 - config_.outlier_probability) / static_cast<double>(count);
+      const double outlier = config_.outlier_probability / (27.0 * size * size * size);
+      const double normalizer = prior * total + outlier;
+      for (std::size_t k = first; k < pairings.size(); ++k)
+        pairings[k].weight = prior * pairings[k].weight / normalizer;
+    }
+    return pairings;
+  }
+
+  // The M-step's objective and its Gauss-Newton system under a fixed assignment.
+  static double cost(const std::vector<Surfel>& scene, const std::vector<Pairing>& pairings,
+                     const Eigen::Isometry3d& T, Matrix6* H = nullptr, Vector6* g = nullptr) {
+    double c = 0.0;
+    if (H) H->setZero();
+    if (g) g->setZero();
+    for (const Pairing& pr : pairings) {
+      const Eigen::Vector3d p = T * scene[static_cast<std::size_t>(pr.scene)].mean;
+      const Eigen::Vector3d d = p - pr.model_mean;
+      const Eigen::Vector3d Wd = pr.information * d;
+      c += pr.weight * d.dot(Wd);
+      if (!H) continue;
+      Eigen::Matrix<double, 3, 6> J;
+      J.leftCols<3>().setIdentity();
+      J.rightCols<3>() = -skew(p);
+      const Eigen::Matrix<double, 6, 3> JtW = J.transpose() * pr.information;
+      H->noalias() += pr.weight * JtW * J;
+      g->noalias() += pr.weight * J.transpose() * Wd;
+    }
+    return c;
+  }
+
+ private:
+  const SurfelMap& model_;
+  ModelSurfels cache_;
+  const SurfelRegistrationConfig& config_;
+};
+
+Eigen::Isometry3d apply(const Vector6& delta, const Eigen::Isometry3d& T) {
+  const Eigen::Vector3d phi = delta.tail<3>();
+  const double angle = phi.norm();
+  Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
+  if (angle > 0.0) D.linear() = Eigen::AngleAxisd(angle, phi / angle).toRotationMatrix();
+  D.translation() = delta.head<3>();
+  Eigen::Isometry3d out = D * T;
+  // Re-orthonormalize so that many small updates do not let the rotation drift from SO(3).
+  out.linear() = Eigen::Quaterniond(out.linear()).normalized().toRotationMatrix();
+  return out;
+}
+
+}  // namespace
+
+SurfelRegistrationResult register_surfels(const SurfelMap& scene, const SurfelMap& model,
+                                          const Eigen::Isometry3d& initial_T_model_scene,
+                                          const SurfelRegistrationConfig& config) {
+  SurfelRegistrationResult result;
+  result.T_model_scene = initial_T_model_scene;
+  Registration registration(model, config);
+  const int levels = std::min(scene.config().levels, model.config().levels);
+  const int first_stage = config.coarse_to_fine ? levels - 1 : 0;
+  Matrix6 H = Matrix6::Zero();
+  for (int stage = first_stage; stage >= 0; --stage) {
+    const std::vector<Surfel> surfels = stage_surfels(scene, stage, config.covariance_floor);
+    result.surfels = static_cast<int>(surfels.size());
+    // A stage of a handful of surfels cannot fix six degrees of freedom: a coarse level that
+    // holds a small object whole is skipped rather than allowed to turn it over.
+    if (stage > 0 && surfels.size() < kMinStageSurfels) continue;
+    bool level_converged = false;
+    double lambda = 1e-4;
+    for (int it = 0; it < config.max_iterations_per_level && !level_converged; ++it) {
+      ++result.iterations;
+      const double annealing = kAnnealingStart * std::pow(kAnnealingDecay, it);
+      const auto pairings =
+          registration.assign(surfels, result.T_model_scene, annealing, result.matched);
+      if (pairings.empty()) break;
+      Vector6 g;
+      const double before = Registration::cost(surfels, pairings, result.T_model_scene, &H, &g);
+      // Levenberg-Marquardt on the fixed assignment: damp until the step lowers the cost.
+      for (int attempt = 0; attempt < 10; ++attempt) {
+        Matrix6 A = H;
+        A.diagonal() += lambda * H.diagonal().cwiseMax(1e-12);
+        const Vector6 delta = A.ldlt().solve(-g);
+        const Eigen::Isometry3d candidate = apply(delta, result.T_model_scene);
+        if (Registration::cost(surfels, pairings, candidate) <= before) {
+          result.T_model_scene = candidate;
+          lambda = std::max(lambda * 0.3, 1e-9);
+          level_converged = annealing < 1e-3 &&
+                            delta.head<3>().norm() < config.converged_translation_m &&
+                            delta.tail<3>().norm() < config.converged_rotation_rad;
+          break;
+        }
+        lambda *= 10.0;
+        if (attempt == 9) level_converged = true;  // no step lowers the cost: at the optimum
+      }
+    }
+    if (stage == 0) result.converged = level_converged;
+  }
+  // The covariance of the final assignment's Gaussian likelihood.
+  Eigen::FullPivLU<Matrix6> lu(H);
+  if (lu.isInvertible()) result.covariance = lu.inverse();
+  return result;
+}
+
+}  // namespace crossbench::mapping

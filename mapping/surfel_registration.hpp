@@ -1,0 +1,41 @@
+#pragma once
+// Surfel registration as in the mapping paper: the scene (a new scan's own multiresolution
+// map) is aligned to the model (the local map). Every scene surfel is softly assigned to the
+// model surfels in the 3x3x3 neighbourhood of its transformed mean, at its own level, by a
+// Gaussian mixture with a uniform outlier component (each surfel's Gaussian shaped as a plane,
+// as generalized ICP does); the pose maximizing that likelihood is
+// found by expectation-maximization whose M-step is a Levenberg-Marquardt step on SE(3).
+// Levels run coarse to fine, so that the basin of convergence is that of the coarsest cells.
+#include <Eigen/Geometry>
+
+#include "mapping/surfel_map.hpp"
+
+namespace crossbench::mapping {
+
+struct SurfelRegistrationConfig {
+  int max_iterations_per_level = 30;  // E-steps per level
+  double outlier_probability = 0.1;   // prior of a scene surfel matching nothing
+  // The least thickness of a surfel as a fraction of its cell, so that a perfectly flat
+  // surfel keeps an invertible Gaussian; 0.02 of a 0.5 m cell is 1 cm.
+  double covariance_floor = 0.02;
+  double converged_translation_m = 1e-5;  // a step smaller than both ends a level
+  double converged_rotation_rad = 1e-5;
+  bool coarse_to_fine = true;  // false: all levels from the start
+};
+
+struct SurfelRegistrationResult {
+  Eigen::Isometry3d T_model_scene = Eigen::Isometry3d::Identity();
+  // Of the pose, in a left perturbation (translation, rotation), from the inverse Hessian of
+  // the last assignment's objective.
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
+  int iterations = 0;
+  int matched = 0;  // scene surfels with a model surfel in their neighbourhood, at the end
+  int surfels = 0;  // scene surfels used at the end
+  bool converged = false;
+};
+
+SurfelRegistrationResult register_surfels(const SurfelMap& scene, const SurfelMap& model,
+                                          const Eigen::Isometry3d& initial_T_model_scene,
+                                          const SurfelRegistrationConfig& config = {});
+
+}  // namespace crossbench::mapping

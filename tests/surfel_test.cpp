@@ -1,0 +1,299 @@
+// The multiresolution surfel map and surfel registration, on geometry with known answers and
+// on simulated scans of the planetary world with known offsets.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <numbers>
+#include <random>
+
+#include <Eigen/Eigenvalues>
+#include <sstream>
+
+#include "mapping/surfel_map.hpp"
+#include "mapping/surfel_registration.hpp"
+#include "sim/laser/embree_scene.hpp"
+#include "sim/laser/laser_model.hpp"
+#include "sim/world.hpp"
+#include "tests/test_support.hpp"
+#include "tools/scenario/scenario.hpp"
+
+namespace crossbench::test {
+namespace {
+
+using mapping::SurfelMap;
+using mapping::SurfelMapConfig;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+TEST(SurfelMap, ASurfelIsTheMeanAndCovarianceOfItsCellsPoints) {
+  SurfelMapConfig c;
+  c.levels = 2;
+  c.half_cells = 4;
+  c.finest_cell_m = 1.0;
+  SurfelMap map(c);
+  // A 5 x 5 grid of points on z = 0.3 inside cell (0, 0, 0), 0.1 m apart.
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j) map.insert(Eigen::Vector3d(0.3 + 0.1 * i, 0.3 + 0.1 * j, 0.3));
+  mapping::Surfel s;
+  ASSERT_TRUE(map.surfel(0, Eigen::Vector3i::Zero(), s));
+  EXPECT_EQ(s.points, 25);
+  EXPECT_NEAR((s.mean - Eigen::Vector3d(0.5, 0.5, 0.3)).norm(), 0.0, 1e-6);
+  // Sample variance of x: 5 points each at -0.2, -0.1, 0, 0.1, 0.2, so 0.5 / 24; the points
+  // lie in a plane.
+  EXPECT_NEAR(s.covariance(0, 0), 0.5 / 24, 1e-6);
+  EXPECT_NEAR(s.covariance(1, 1), 0.5 / 24, 1e-6);
+  EXPECT_NEAR(s.covariance(2, 2), 0.0, 1e-9);
+  EXPECT_NEAR(s.covariance(0, 1), 0.0, 1e-9);
+  // The level-1 cell holding them is inside the finer window, so surfels(1) skips it.
+  EXPECT_TRUE(map.covered_by_finer(1, Eigen::Vector3i::Zero()));
+  EXPECT_EQ(map.surfels(1).size(), 0u);
+  EXPECT_EQ(map.surfels(1, false).size(), 1u);
+  EXPECT_EQ(map.all_surfels().size(), 1u);
+}
+
+TEST(SurfelMap, TheRingBufferKeepsTheLatestPointsAndTheirStatistics) {
+  SurfelMapConfig c;
+  c.levels = 1;
+  c.half_cells = 2;
+  c.max_points_per_cell = 100;
+  SurfelMap map(c);
+  for (int i = 0; i < 100; ++i) map.insert(Eigen::Vector3d(0.01 * (i % 10), 0.01 * (i / 10), 0.1));
+  for (int i = 0; i < 100; ++i) map.insert(Eigen::Vector3d(0.01 * (i % 10), 0.01 * (i / 10), 0.4));
+  mapping::Surfel s;
+  ASSERT_TRUE(map.surfel(0, Eigen::Vector3i::Zero(), s));
+  EXPECT_EQ(s.points, 100);
+  EXPECT_NEAR(s.mean.z(), 0.4, 1e-6);  // the first hundred left the buffer and the surfel
+  EXPECT_NEAR(s.covariance(2, 2), 0.0, 1e-9);
+  EXPECT_EQ(map.points(0, Eigen::Vector3i::Zero())->size(), 100u);
+}
+
+TEST(SurfelMap, RecentringForgetsWhatLeftTheWindowAndCopiesNothing) {
+  SurfelMapConfig c;
+  c.levels = 1;
+  c.half_cells = 2;  // 4 cells of 0.5 m: [-1, 1) around the centre
+  SurfelMap map(c);
+  for (int i = 0; i < 20; ++i) map.insert(Eigen::Vector3d(0.1 + 0.01 * i, 0.1, 0.1));
+  EXPECT_EQ(map.occupied_cells(0), 1u);
+  map.recentre(Eigen::Vector3d(3.0, 0, 0));  // cell 0 is out of the window now
+  EXPECT_EQ(map.occupied_cells(0), 0u);
+  map.insert(Eigen::Vector3d(3.1, 0.1, 0.1));
+  map.recentre(Eigen::Vector3d::Zero());  // back: the old points are not there any more
+  mapping::Surfel s;
+  EXPECT_FALSE(map.surfel(0, Eigen::Vector3i::Zero(), s));
+  EXPECT_EQ(map.occupied_cells(0), 0u);
+}
+
+TEST(SurfelMap, RangeNoiseAlongGrazingBeamsDoesNotTiltTheSurfel) {
+  // A 40 cm floor patch seen from 5 m away and 1 m up (11 deg grazing), 5 cm range noise: the
+  // noise smears points along the beams, which tilts the scatter's normal towards the sensor
+  // by about sigma^2 sin cos / var(x) = 1.7 deg; the cell takes the noise's known covariance
+  // out. (The patch sits mid-cell, so that the noise does not carry points across borders.)
+  SurfelMapConfig c;
+  c.levels = 1;
+  c.finest_cell_m = 1.0;
+  c.max_points_per_cell = 0;
+  SurfelMap aware(c), plain(c);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> in_cell(0.3, 0.7);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  const Eigen::Vector3d sensor(-4.5, 0.5, 1.5);
+  for (int i = 0; i < 4000; ++i) {
+    const Eigen::Vector3d surface(in_cell(rng), in_cell(rng), 0.5);
+    const Eigen::Vector3d beam = (surface - sensor).normalized();
+    const Eigen::Vector3d p = surface + noise(rng) * beam;
+    aware.insert(p, beam, 0.05);
+    plain.insert(p);
+  }
+  const auto tilt_deg = [](const SurfelMap& map) {
+    mapping::Surfel s;
+    EXPECT_TRUE(map.surfel(0, Eigen::Vector3i::Zero(), s));
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(s.covariance);
+    return std::acos(std::abs(es.eigenvectors().col(0).z())) / kDeg;
+  };
+  EXPECT_GT(tilt_deg(plain), 1.0);
+  EXPECT_LT(tilt_deg(aware), 0.3);
+}
+
+TEST(SurfelMap, ImpossibleParametersAreRefused) {
+  SurfelMapConfig c;
+  c.finest_cell_m = 0.0;
+  EXPECT_THROW(SurfelMap{c}, std::invalid_argument);
+  c = {};
+  c.levels = 0;
+  EXPECT_THROW(SurfelMap{c}, std::invalid_argument);
+}
+
+struct Return {
+  Eigen::Vector3d point, beam;
+  double sigma_m;
+};
+
+// Full 3D scans of the rotating UTM-30 in the report's industrial lab (walls, cabinets,
+// cartons), as world points, the rover parked out of the rays' way. The lab, not the
+// planetary field: one scan of gently rolling ground constrains the pose along the ground
+// only through its few rocks, which is the SLAM's business (many scans), not this test's.
+class LabScans : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    scenario_ = new tools::Scenario(tools::load_scenario(source_dir() + "/worlds/lab.yaml"));
+    world_ = new sim::World(sim::World::build(scenario_->world, scenario_->seed));
+    scene_ = new sim::laser::EmbreeScene(*world_, scenario_->robot);
+    scene_->update(0, Eigen::Isometry3d(Eigen::Translation3d(0, 0, -100)),
+                   std::vector<double>(scenario_->robot.wheels.size(), 0.0));
+  }
+  static void TearDownTestSuite() {
+    delete scene_;
+    delete world_;
+    delete scenario_;
+  }
+
+  static std::vector<Return> scan(const Eigen::Isometry3d& T_world_sensor, bool noise,
+                                  std::uint64_t seed = 1) {
+    sim::laser::LaserConfig config = sim::laser::rotating_utm30();
+    config.noise = noise;
+    config.quantize = noise;
+    config.mixed_pixels = false;
+    sim::laser::LaserModel laser(config, world_->materials(), sim::Material{}, seed);
+    std::vector<robot::LaserReturn> returns;
+    laser.scan(0, config.pattern->scan_period(), T_world_sensor, T_world_sensor, *scene_, 1,
+               returns);
+    std::vector<Return> points;
+    for (std::size_t i = 0; i < returns.size(); ++i) {
+      if (returns[i].range <= 0.f) continue;
+      const auto& ray = laser.last_rays()[i];
+      const double sigma = !noise                                    ? 0.0
+                           : returns[i].range < config.sigma_break_m ? config.sigma_near_m
+                                                                     : config.sigma_far_m;
+      points.push_back({(ray.origin + returns[i].range * ray.direction).cast<double>(),
+                        ray.direction.cast<double>(), sigma});
+    }
+    return points;
+  }
+
+  // The sensor 0.8 m over the floor at (x, y), level.
+  static Eigen::Isometry3d sensor_at(double x, double y) {
+    return Eigen::Isometry3d(Eigen::Translation3d(x, y, world_->terrain().height(x, y) + 0.8));
+  }
+
+  static tools::Scenario* scenario_;
+  static sim::World* world_;
+  static sim::laser::EmbreeScene* scene_;
+};
+tools::Scenario* LabScans::scenario_ = nullptr;
+sim::World* LabScans::world_ = nullptr;
+sim::laser::EmbreeScene* LabScans::scene_ = nullptr;
+
+// Cells of 0.25 / 0.5 / 1 m spanning 8 / 16 / 32 m: the lab is 20 m long.
+SurfelMap map_of(const std::vector<Return>& points, const Eigen::Vector3d& centre,
+                 int max_points = 1000) {
+  SurfelMapConfig c;
+  c.finest_cell_m = 0.25;
+  c.max_points_per_cell = max_points;
+  SurfelMap map(c, centre);
+  for (const auto& r : points) map.insert(r.point, r.beam, r.sigma_m);
+  return map;
+}
+
+struct PoseError {
+  double translation_m, rotation_deg;
+};
+PoseError error_of(const Eigen::Isometry3d& estimate, const Eigen::Isometry3d& truth) {
+  const Eigen::Isometry3d E = truth.inverse() * estimate;
+  return {E.translation().norm(), Eigen::AngleAxisd(E.linear()).angle() / kDeg};
+}
+
+// The second scan is taken 0.3 m and 5 deg away from the first (about an axis tilted off the
+// vertical), but its points are placed as if it had been taken from the first pose:
+// registration from the identity must find the offset between them. Returns the error.
+PoseError register_offset_scan(
+    const Eigen::Isometry3d& T1,
+    const std::function<std::vector<Return>(const Eigen::Isometry3d&, std::uint64_t)>& scan) {
+  const Eigen::Isometry3d offset =
+      Eigen::Translation3d(0.2, -0.2, 0.1) *
+      Eigen::AngleAxisd(5 * kDeg, Eigen::Vector3d(0.1, 0.1, 1).normalized()) *
+      Eigen::Isometry3d::Identity();
+  const Eigen::Isometry3d T2 = T1 * offset;
+  const Eigen::Isometry3d T_believed_true = T1 * T2.inverse();
+  std::vector<Return> scene_points;
+  for (auto r : scan(T2, 2)) {
+    r.point = T_believed_true * r.point;
+    r.beam = T_believed_true.linear() * r.beam;
+    scene_points.push_back(r);
+  }
+  const SurfelMap model = map_of(scan(T1, 1), T1.translation());
+  const SurfelMap scene = map_of(scene_points, T1.translation(), 0);
+  const auto result = mapping::register_surfels(scene, model, Eigen::Isometry3d::Identity());
+  const auto e = error_of(result.T_model_scene, T_believed_true.inverse());
+  std::printf("at (%.0f, %.0f): %d surfels (%d matched), %d iterations, error %.2f mm %.3f deg\n",
+              T1.translation().x(), T1.translation().y(), result.surfels, result.matched,
+              result.iterations, 1e3 * e.translation_m, e.rotation_deg);
+  EXPECT_TRUE(result.converged);
+  return e;
+}
+
+const Eigen::Vector2d kLabPlaces[] = {{0, 0}, {4, -1}, {-4, 1}};
+
+TEST_F(LabScans, RegistrationFromTheIdentityRecoversAKnownOffsetWithoutNoise) {
+  for (const auto& xy : kLabPlaces) {
+    const auto e = register_offset_scan(
+        sensor_at(xy.x(), xy.y()),
+        [](const Eigen::Isometry3d& T, std::uint64_t seed) { return scan(T, false, seed); });
+    EXPECT_LT(e.translation_m, 0.01) << xy.transpose();
+    EXPECT_LT(e.rotation_deg, 0.2) << xy.transpose();
+  }
+}
+
+}  // namespace
+}  // namespace crossbench::test
+namespace crossbench::test {
+namespace {
+
+// The x y z of every point of an ASCII PCD file.
+std::vector<Eigen::Vector3d> read_ascii_pcd(const std::string& file) {
+  std::ifstream in(file);
+  std::string line;
+  while (std::getline(in, line) && line.rfind("DATA", 0) != 0) {
+  }
+  EXPECT_EQ(line, "DATA ascii") << file;
+  std::vector<Eigen::Vector3d> points;
+  double x, y, z;
+  while (std::getline(in, line))
+    if (std::istringstream(line) >> x >> y >> z) points.emplace_back(x, y, z);
+  return points;
+}
+
+TEST(SurfelRegistration, RecoversAKnownTransformOfTheBunnyOntoItself) {
+  // bun0 is 397 points over about 15 cm. Cells of 1.5 / 3 / 6 cm and surfels from 4 points:
+  // 47 surfels. This is a narrow setting, measured: 1 or 2 cm cells, or 5 points per surfel,
+  // leave 2-53 surfels and miss by 4-33 mm and 4-20 deg, so the test pins this one.
+  const auto bunny = read_ascii_pcd(source_dir() + "/../shared/data/pcl/bun0.pcd");
+  ASSERT_EQ(bunny.size(), 397u);
+  SurfelMapConfig c;
+  c.levels = 3;
+  c.half_cells = 16;
+  c.finest_cell_m = 0.015;
+  c.min_surfel_points = 4;
+  const Eigen::Isometry3d truth =
+      Eigen::Translation3d(0.03, -0.03, 0.025) *
+      Eigen::AngleAxisd(10 * kDeg, Eigen::Vector3d(1, 2, 3).normalized()) *
+      Eigen::Isometry3d::Identity();
+  ASSERT_NEAR(truth.translation().norm(), 0.05, 0.001);
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const auto& p : bunny) centre += p / static_cast<double>(bunny.size());
+  SurfelMap model(c, centre), scene(c, centre);
+  for (const auto& p : bunny) {
+    model.insert(p);
+    scene.insert(truth.inverse() * p);
+  }
+  const auto result = mapping::register_surfels(scene, model, Eigen::Isometry3d::Identity());
+  const auto e = error_of(result.T_model_scene, truth);
+  std::printf("bunny: %d surfels (%d matched), %d iterations, error %.2f mm %.3f deg\n",
+              result.surfels, result.matched, result.iterations, 1e3 * e.translation_m,
+              e.rotation_deg);
+  EXPECT_LT(e.translation_m, 0.002);
+  EXPECT_LT(e.rotation_deg, 1.0);
+}
+
+}  // namespace
+}  // namespace crossbench::test
