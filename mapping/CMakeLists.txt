@@ -1,5 +1,8 @@
-# The autonomy's maps: sees robot/ messages and Eigen only (Ceres and PCL will come in with
-# the surfel map, inside .cpp files).
+# The autonomy's maps: sees robot/ messages and Eigen only; PCL (the registration baselines)
+# stays inside pcl_registration.cpp.
+# Through pkg-config: Debian's PCLConfig.cmake drags in VTK, whose targets want MPI.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PCL_REGISTRATION REQUIRED IMPORTED_TARGET pcl_registration>=1.13)
 add_library(crossbench_mapping
   crossability.cpp
   drivability.cpp
@@ -8,6 +11,7 @@ add_library(crossbench_mapping
   map_builder.cpp
   occupancy_map.cpp
   occupancy_table.cpp
+  pcl_registration.cpp
   pose_buffer.cpp
   scan_projection.cpp
   self_filter.cpp
@@ -17,4 +21,8 @@ add_library(crossbench_mapping
 target_include_directories(crossbench_mapping PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(crossbench_mapping
   PUBLIC crossbench_robot Eigen3::Eigen
-  PRIVATE crossbench_warnings)
+  PRIVATE crossbench_warnings PkgConfig::PCL_REGISTRATION)
+# PCL's templates instantiate Eigen code that GCC 12 warns about in our translation unit
+# (maybe-uninitialized in JacobiSVD, array-bounds in SSE loads): theirs, not ours.
+set_source_files_properties(pcl_registration.cpp PROPERTIES
+  COMPILE_OPTIONS "-Wno-maybe-uninitialized;-Wno-array-bounds")

@@ -11,6 +11,7 @@
 #include <Eigen/Eigenvalues>
 #include <sstream>
 
+#include "mapping/pcl_registration.hpp"
 #include "mapping/surfel_map.hpp"
 #include "mapping/surfel_registration.hpp"
 #include "sim/laser/embree_scene.hpp"
@@ -293,6 +294,25 @@ TEST(SurfelRegistration, RecoversAKnownTransformOfTheBunnyOntoItself) {
               e.rotation_deg);
   EXPECT_LT(e.translation_m, 0.002);
   EXPECT_LT(e.rotation_deg, 1.0);
+}
+
+TEST(PclBaseline, IcpSetUpAsPclsOwnTestReproducesItsBunnyMatrix) {
+  // PCL's test/registration: bun0 onto bun4, point-to-point ICP, correspondences within
+  // 0.05, 50 iterations, transformation epsilon 1e-8, from the identity. Its matrix is a local
+  // optimum, not the truth: this checks that the baseline is configured as PCL means it.
+  const auto bun0 = read_ascii_pcd(source_dir() + "/../shared/data/pcl/bun0.pcd");
+  const auto bun4 = read_ascii_pcd(source_dir() + "/../shared/data/pcl/bun4.pcd");
+  ASSERT_EQ(bun4.size(), 361u);
+  const auto r =
+      mapping::pcl_register(mapping::PclMethod::icp, bun0, bun4, Eigen::Matrix4d::Identity());
+  EXPECT_TRUE(r.converged);
+  const double expected[3][4] = {{0.8806, 0.0365, -0.4724, 0.03453},
+                                 {-0.02354, 0.9992, 0.03326, -0.001519},
+                                 {0.4732, -0.01817, 0.8808, 0.04116}};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 4; ++j)
+      EXPECT_NEAR(r.T_target_source(i, j), expected[i][j], i == 0 && j == 1 ? 1e-2 : 1e-3)
+          << "entry (" << i << ", " << j << ")";
 }
 
 }  // namespace
