@@ -24,3 +24,8 @@ find_package(nlohmann_json 3 REQUIRED)
 add_executable(mission_bench mission_bench.cpp)
 target_link_libraries(mission_bench PRIVATE crossbench_tools crossbench_warnings benchmark::benchmark nlohmann_json::nlohmann_json)
 target_compile_definitions(mission_bench PRIVATE CROSSBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Surfel registration beside PCL's ICP, GICP and NDT on the same pair of simulated scans.
+add_executable(registration_bench registration_bench.cpp)
+target_link_libraries(registration_bench PRIVATE crossbench_tools crossbench_warnings benchmark::benchmark)
+target_compile_definitions(registration_bench PRIVATE CROSSBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
