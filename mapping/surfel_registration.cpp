@@ -31,12 +31,16 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
 constexpr double kInPlaneCells = 10.0;
 
 // Deterministic annealing: each level's first assignments blur every Gaussian by a fraction
-// of the cell (isotropic), shrinking geometrically, so that matches 0.3 m off along a normal
-// still pull before the Gaussians become as sharp as the surfels (without it a noisy scan
-// stopped 0.2 m short of its offset in the lab, every far match given to the outlier term).
+// of the cell (isotropic), shrinking geometrically, so that matches far off along a normal
+// still pull before the Gaussians become as sharp as the surfels rather than going to the
+// outlier term. (Measured: the noise-free lab pairs land where they did without it; it does
+// not make noisy pairs converge, see the mapping README.)
 constexpr double kAnnealingStart = 0.5;
 constexpr double kAnnealingDecay = 0.6;
+
+// Fewer scene surfels than this in a coarse stage, and the stage is skipped.
 constexpr std::size_t kMinStageSurfels = 20;
+
 Eigen::Matrix3d plane_covariance(const Eigen::Matrix3d& covariance, double size, double floor) {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(covariance);
   const double in_plane = kInPlaneCells * kInPlaneCells * size * size;
