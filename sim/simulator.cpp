@@ -1,9 +1,9 @@
 #include "sim/simulator.hpp"
 
-#include <chrono>
-
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 namespace crossbench::sim {
@@ -239,8 +239,12 @@ RunOutcome Simulator::run(robot::Autonomy& autonomy, SimulatorObserver* observer
                           const std::atomic<bool>* stop) {
   Impl& s = *impl_;
   s.observer = observer;
+  std::optional<robot::TimeNs> last_recorded;
   const auto record = [&] {
-    if (observer == nullptr) return;
+    // One sample per stamp: a run that ends on a sample's own step (a give-up, Ctrl-C) must
+    // not repeat it, or the trajectory files would have a stamp twice.
+    if (observer == nullptr || last_recorded == s.now) return;
+    last_recorded = s.now;
     TrajectorySample sample;
     sample.stamp = s.now;
     sample.T_world_base = s.state.T_world_base;

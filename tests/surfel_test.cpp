@@ -268,7 +268,7 @@ TEST(SurfelRegistration, RecoversAKnownTransformOfTheBunnyOntoItself) {
   // bun0 is 397 points over about 15 cm. Cells of 1.5 / 3 / 6 cm and surfels from 4 points:
   // 47 surfels. This is a narrow setting, measured: 1 or 2 cm cells, or 5 points per surfel,
   // leave 2-53 surfels and miss by 4-33 mm and 4-20 deg, so the test pins this one.
-  const auto bunny = read_ascii_pcd(source_dir() + "/../shared/data/pcl/bun0.pcd");
+  const auto bunny = read_ascii_pcd(source_dir() + "/tests/data/pcl/bun0.pcd");
   ASSERT_EQ(bunny.size(), 397u);
   SurfelMapConfig c;
   c.levels = 3;
@@ -300,8 +300,8 @@ TEST(PclBaseline, IcpSetUpAsPclsOwnTestReproducesItsBunnyMatrix) {
   // PCL's test/registration: bun0 onto bun4, point-to-point ICP, correspondences within
   // 0.05, 50 iterations, transformation epsilon 1e-8, from the identity. Its matrix is a local
   // optimum, not the truth: this checks that the baseline is configured as PCL means it.
-  const auto bun0 = read_ascii_pcd(source_dir() + "/../shared/data/pcl/bun0.pcd");
-  const auto bun4 = read_ascii_pcd(source_dir() + "/../shared/data/pcl/bun4.pcd");
+  const auto bun0 = read_ascii_pcd(source_dir() + "/tests/data/pcl/bun0.pcd");
+  const auto bun4 = read_ascii_pcd(source_dir() + "/tests/data/pcl/bun4.pcd");
   ASSERT_EQ(bun4.size(), 361u);
   const auto r =
       mapping::pcl_register(mapping::PclMethod::icp, bun0, bun4, Eigen::Matrix4d::Identity());

@@ -112,6 +112,9 @@ std::optional<RunSummary::Localization> evaluate_localization(const fs::path& di
                                     relative_pose_error(gt, est, 0.02, 1.0, DeltaUnit::metres)};
   } catch (const std::invalid_argument&) {
     return std::nullopt;
+  } catch (const robot::InputError& e) {
+    std::fprintf(stderr, "crossbench: no localization figures: %s\n", e.what());
+    return std::nullopt;
   }
 }
 
