@@ -1,8 +1,9 @@
 # The autonomy's maps: sees robot/ messages and Eigen only; PCL (the registration baselines)
-# stays inside pcl_registration.cpp.
+# stays inside pcl_registration.cpp, Ceres inside pose_graph.cpp.
 # Through pkg-config: Debian's PCLConfig.cmake drags in VTK, whose targets want MPI.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PCL_REGISTRATION REQUIRED IMPORTED_TARGET pcl_registration>=1.13)
+find_package(Ceres 2.1 REQUIRED)
 add_library(crossbench_mapping
   crossability.cpp
   drivability.cpp
@@ -12,6 +13,7 @@ add_library(crossbench_mapping
   occupancy_map.cpp
   occupancy_table.cpp
   pcl_registration.cpp
+  pose_graph.cpp
   pose_buffer.cpp
   scan_projection.cpp
   self_filter.cpp
@@ -21,7 +23,7 @@ add_library(crossbench_mapping
 target_include_directories(crossbench_mapping PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(crossbench_mapping
   PUBLIC crossbench_robot Eigen3::Eigen
-  PRIVATE crossbench_warnings PkgConfig::PCL_REGISTRATION)
+  PRIVATE crossbench_warnings PkgConfig::PCL_REGISTRATION Ceres::ceres)
 # PCL's templates instantiate Eigen code that GCC 12 warns about in our translation unit
 # (maybe-uninitialized in JacobiSVD, array-bounds in SSE loads): theirs, not ours.
 set_source_files_properties(pcl_registration.cpp PROPERTIES
