@@ -18,6 +18,7 @@ add_library(crossbench_mapping
   scan_projection.cpp
   self_filter.cpp
   surfel_map.cpp
+  surfel_occupancy.cpp
   surfel_registration.cpp
 )
 target_include_directories(crossbench_mapping PUBLIC ${PROJECT_SOURCE_DIR})

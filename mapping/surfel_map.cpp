@@ -70,7 +70,7 @@ void SurfelMap::recentre(const Eigen::Vector3d& centre) {
     // What left the window is forgotten, so that it cannot come back when the window does.
     // The slot table and the cells' storage stay; only the departed cells are emptied.
     for (Cell& c : lv.cells)
-      if (c.count > 0 && !in_window(l, c.key)) reset(c, c.key);
+      if ((c.count > 0 || c.log_odds != 0.f) && !in_window(l, c.key)) reset(c, c.key);
   }
 }
 
@@ -80,6 +80,7 @@ void SurfelMap::reset(Cell& cell, const Eigen::Vector3i& key) {
   cell.sum_outer.setZero();
   cell.sum_noise.setZero();
   cell.count = 0;
+  cell.log_odds = 0.f;
   cell.next = 0;
   cell.points.clear();
 }
@@ -130,6 +131,18 @@ void SurfelMap::add(Cell& cell, const Eigen::Vector3d& centre, const Eigen::Vect
   ++cell.count;
 }
 
+SurfelMap::Cell& SurfelMap::claim(int level, const Eigen::Vector3i& key) {
+  Level& lv = levels_[static_cast<std::size_t>(level)];
+  std::int32_t& slot = lv.slot[slot_of(key)];
+  if (slot < 0) {
+    slot = static_cast<std::int32_t>(lv.cells.size());
+    lv.cells.emplace_back();
+  }
+  Cell& cell = lv.cells[static_cast<std::size_t>(slot)];
+  if (cell.key != key) reset(cell, key);  // empty, or left behind by a cell that scrolled out
+  return cell;
+}
+
 void SurfelMap::insert(const Eigen::Vector3d& point) {
   insert(point, Eigen::Vector3d::Zero(), 0.0);
 }
@@ -141,15 +154,7 @@ void SurfelMap::insert(const Eigen::Vector3d& point, const Eigen::Vector3d& beam
   for (int l = 0; l < config_.levels; ++l) {
     const Eigen::Vector3i key = cell_of(l, stored);
     if (!in_window(l, key)) continue;
-    Level& lv = levels_[static_cast<std::size_t>(l)];
-    std::int32_t& slot = lv.slot[slot_of(key)];
-    if (slot < 0) {
-      slot = static_cast<std::int32_t>(lv.cells.size());
-      lv.cells.emplace_back();
-    }
-    Cell& cell = lv.cells[static_cast<std::size_t>(slot)];
-    if (cell.key != key) reset(cell, key);  // empty, or left behind by a cell that scrolled out
-    add(cell, centre_of(l, key), p, noise);
+    add(claim(l, key), centre_of(l, key), p, noise);
   }
 }
 
@@ -214,7 +219,12 @@ std::vector<Eigen::Vector3f> SurfelMap::all_points() const {
   return out;
 }
 
-std::size_t SurfelMap::occupied_cells(int level) const {
+float SurfelMap::log_odds(int level, const Eigen::Vector3i& cell) const {
+  const Cell* c = find(level, cell);
+  return c ? c->log_odds : 0.f;
+}
+
+std::size_t SurfelMap::cells_with_points(int level) const {
   std::size_t n = 0;
   for (const Cell& c : levels_[static_cast<std::size_t>(level)].cells)
     if (c.count > 0 && find(level, c.key) == &c) ++n;

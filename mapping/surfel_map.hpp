@@ -20,6 +20,18 @@ struct SurfelMapConfig {
   double finest_cell_m = 0.5;      // level 0; level l has cells of finest_cell_m * 2^l
   int max_points_per_cell = 1000;  // ring buffer; 0 keeps no points (statistics only)
   int min_surfel_points = 10;
+  // Beam-based occupancy per level (log-odds), the mapping paper's values.
+  float hit_log_odds = 0.85f;
+  float miss_log_odds = -0.4f;
+  float min_log_odds = -2.0f;  // reaching it removes the cell's points (the dynamic leaves)
+  float max_log_odds = 3.5f;
+};
+
+// One return of a scan: where the beam started and where it ended, and its range noise.
+struct ScanBeam {
+  Eigen::Vector3d origin;
+  Eigen::Vector3d point;
+  double sigma_m = 0.0;
 };
 
 struct Surfel {
@@ -55,6 +67,17 @@ class SurfelMap {
   // Drops a cell's points and statistics (the occupancy update's removal of the dynamic).
   void clear_cell(int level, const Eigen::Vector3i& cell);
 
+  // A whole 3D scan: every return's point is inserted (with its noise) and, at every level,
+  // its cell gets a hit; every cell that a beam passes through before its end gets a miss,
+  // unless the same scan hit it. A cell that reaches min_log_odds loses its points, so what
+  // moved away leaves the map. Only cells that exist (were ever hit) keep log-odds: free
+  // space costs nothing. (3D DDA, surfel_occupancy.cpp.)
+  void insert_scan(const std::vector<ScanBeam>& beams);
+  float log_odds(int level, const Eigen::Vector3i& cell) const;
+  bool occupied(int level, const Eigen::Vector3i& cell) const {
+    return log_odds(level, cell) > 0.f;
+  }
+
   // The surfel of a cell, when the cell is in the window and holds enough points.
   bool surfel(int level, const Eigen::Vector3i& cell, Surfel& out) const;
   // Every valid surfel of one level, by default skipping the cells the finer level covers.
@@ -66,7 +89,7 @@ class SurfelMap {
   const std::vector<Eigen::Vector3f>* points(int level, const Eigen::Vector3i& cell) const;
   // Every point of the map, each from the finest level that holds it (for export).
   std::vector<Eigen::Vector3f> all_points() const;
-  std::size_t occupied_cells(int level) const;
+  std::size_t cells_with_points(int level) const;
 
  private:
   struct Cell {
@@ -77,6 +100,7 @@ class SurfelMap {
     Eigen::Matrix3d sum_outer = Eigen::Matrix3d::Zero();
     Eigen::Matrix3d sum_noise = Eigen::Matrix3d::Zero();  // of sigma^2 beam beam^T
     int count = 0;
+    float log_odds = 0.f;
     std::uint32_t next = 0;  // ring buffer write position once full
     std::vector<Eigen::Vector3f> points;
   };
@@ -89,6 +113,9 @@ class SurfelMap {
   };
 
   std::size_t slot_of(const Eigen::Vector3i& cell) const;
+  Cell& claim(int level, const Eigen::Vector3i& key);  // the cell, created or reset if stale
+  void traverse_misses(int level, const Eigen::Vector3d& from, const Eigen::Vector3d& to,
+                       const std::vector<std::uint64_t>& hit_cells);
   const Cell* find(int level, const Eigen::Vector3i& cell) const;
   Eigen::Vector3d centre_of(int level, const Eigen::Vector3i& cell) const;
   void reset(Cell& cell, const Eigen::Vector3i& key);

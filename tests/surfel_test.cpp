@@ -2,6 +2,7 @@
 // on simulated scans of the planetary world with known offsets.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -75,14 +76,14 @@ TEST(SurfelMap, RecentringForgetsWhatLeftTheWindowAndCopiesNothing) {
   c.half_cells = 2;  // 4 cells of 0.5 m: [-1, 1) around the centre
   SurfelMap map(c);
   for (int i = 0; i < 20; ++i) map.insert(Eigen::Vector3d(0.1 + 0.01 * i, 0.1, 0.1));
-  EXPECT_EQ(map.occupied_cells(0), 1u);
+  EXPECT_EQ(map.cells_with_points(0), 1u);
   map.recentre(Eigen::Vector3d(3.0, 0, 0));  // cell 0 is out of the window now
-  EXPECT_EQ(map.occupied_cells(0), 0u);
+  EXPECT_EQ(map.cells_with_points(0), 0u);
   map.insert(Eigen::Vector3d(3.1, 0.1, 0.1));
   map.recentre(Eigen::Vector3d::Zero());  // back: the old points are not there any more
   mapping::Surfel s;
   EXPECT_FALSE(map.surfel(0, Eigen::Vector3i::Zero(), s));
-  EXPECT_EQ(map.occupied_cells(0), 0u);
+  EXPECT_EQ(map.cells_with_points(0), 0u);
 }
 
 TEST(SurfelMap, RangeNoiseAlongGrazingBeamsDoesNotTiltTheSurfel) {
@@ -114,6 +115,73 @@ TEST(SurfelMap, RangeNoiseAlongGrazingBeamsDoesNotTiltTheSurfel) {
   };
   EXPECT_GT(tilt_deg(plain), 1.0);
   EXPECT_LT(tilt_deg(aware), 0.3);
+}
+
+// Ray casting against a floor (z = 0), a wall (x = 6) and, when `person`, a person-sized box
+// at x = 3: the beams of one scan from a sensor 1 m up.
+std::vector<mapping::ScanBeam> room_scan(bool person) {
+  const Eigen::Vector3d origin(0, 0, 1);
+  std::vector<mapping::ScanBeam> beams;
+  for (double az = -30; az <= 30; az += 0.5)
+    for (double el = -30; el <= 15; el += 0.5) {
+      const Eigen::Vector3d d(std::cos(el * kDeg) * std::cos(az * kDeg),
+                              std::cos(el * kDeg) * std::sin(az * kDeg), std::sin(el * kDeg));
+      double t = (6.0 - origin.x()) / d.x();                // wall
+      if (d.z() < 0) t = std::min(t, -origin.z() / d.z());  // floor
+      if (person) {  // slabs of the box [2.8, 3.2] x [-0.2, 0.2] x [0, 1.8]
+        const Eigen::Vector3d lo(2.8, -0.2, 0.0), hi(3.2, 0.2, 1.8);
+        double t0 = 0, t1 = 1e9;
+        for (int a = 0; a < 3; ++a) {
+          if (std::abs(d[a]) < 1e-12) {
+            if (origin[a] < lo[a] || origin[a] > hi[a]) t0 = 1e9;
+            continue;
+          }
+          double ta = (lo[a] - origin[a]) / d[a], tb = (hi[a] - origin[a]) / d[a];
+          if (ta > tb) std::swap(ta, tb);
+          t0 = std::max(t0, ta);
+          t1 = std::min(t1, tb);
+        }
+        if (t0 <= t1 && t0 < t) t = t0;
+      }
+      beams.push_back({origin, origin + t * d, 0.0});
+    }
+  return beams;
+}
+
+TEST(SurfelMap, APersonWhoWalkedAwayLeavesNoGhostAfterThreeScans) {
+  SurfelMapConfig c;
+  c.finest_cell_m = 0.25;
+  SurfelMap map(c);
+  for (int k = 0; k < 3; ++k) map.insert_scan(room_scan(true));
+  // The cells that only the person's points reached, at every level.
+  SurfelMap statics(c);
+  statics.insert_scan(room_scan(false));
+  std::vector<std::pair<int, Eigen::Vector3i>> person_cells;
+  for (const auto& b : room_scan(true))
+    for (int l = 0; l < c.levels; ++l) {
+      const Eigen::Vector3i key = map.cell_of(l, b.point);
+      if (!map.in_window(l, key)) continue;
+      const auto* static_points = statics.points(l, key);
+      if (static_points && !static_points->empty()) continue;
+      if (std::find(person_cells.begin(), person_cells.end(), std::make_pair(l, key)) ==
+          person_cells.end())
+        person_cells.emplace_back(l, key);
+    }
+  ASSERT_GT(person_cells.size(), 10u);
+  for (const auto& [l, key] : person_cells) ASSERT_TRUE(map.occupied(l, key));
+
+  for (int k = 0; k < 3; ++k) map.insert_scan(room_scan(false));
+  int ghosts = 0;
+  for (const auto& [l, key] : person_cells) {
+    const auto* points = map.points(l, key);
+    if ((points && !points->empty()) || map.occupied(l, key)) ++ghosts;
+  }
+  EXPECT_EQ(ghosts, 0) << "of " << person_cells.size() << " cells on the person's place";
+  // The wall behind the person's place stays, at the levels that reach it (6 m: not the
+  // finest, whose window ends at 4 m).
+  const Eigen::Vector3d wall = room_scan(false)[static_cast<std::size_t>(60 * 91 + 60)].point;
+  ASSERT_NEAR(wall.x(), 6.0, 1e-9);
+  for (int l = 1; l < c.levels; ++l) EXPECT_TRUE(map.occupied(l, map.cell_of(l, wall)));
 }
 
 TEST(SurfelMap, ImpossibleParametersAreRefused) {
