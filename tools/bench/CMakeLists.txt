@@ -27,5 +27,6 @@ target_compile_definitions(mission_bench PRIVATE CROSSBENCH_SOURCE_DIR="${PROJEC
 
 # Surfel registration beside PCL's ICP, GICP and NDT on the same pair of simulated scans.
 add_executable(registration_bench registration_bench.cpp)
-target_link_libraries(registration_bench PRIVATE crossbench_tools crossbench_warnings benchmark::benchmark)
+target_include_directories(registration_bench SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(registration_bench PRIVATE crossbench_tools crossbench_warnings benchmark::benchmark ${OCTOMAP_LIBRARIES})
 target_compile_definitions(registration_bench PRIVATE CROSSBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

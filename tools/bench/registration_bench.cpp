@@ -6,6 +6,8 @@
 // range noise.
 #include <benchmark/benchmark.h>
 
+#include <octomap/OcTree.h>
+
 #include <cstdio>
 
 #include "mapping/pcl_registration.hpp"
@@ -27,6 +29,7 @@ struct ScanPair {
   double sigma_m = 0.0;
   Eigen::Isometry3d T_model_scene;  // the truth
   Eigen::Vector3d centre;
+  Eigen::Vector3d origin;  // of the model scan
 };
 
 ScanPair make_pair(bool noise) {
@@ -44,6 +47,7 @@ ScanPair make_pair(bool noise) {
       T1 * Eigen::Translation3d(0.2, -0.2, 0.1) *
       Eigen::AngleAxisd(5 * M_PI / 180, Eigen::Vector3d(0.1, 0.1, 1).normalized());
   ScanPair pair;
+  pair.origin = T1.translation();
   pair.sigma_m = noise ? config.sigma_near_m : 0.0;
   pair.T_model_scene = T2 * T1.inverse();
   pair.centre = T1.translation();
@@ -115,8 +119,39 @@ void BM_Pcl(benchmark::State& state, mapping::PclMethod method) {
   report_error(state, estimate, p.T_model_scene);
 }
 
+// The beam-based occupancy update of one whole scan (about 21k returns) into a map that
+// already holds it, beside OctoMap's insertPointCloud of the same returns from the same origin
+// at the finest cell size.
+void BM_SurfelOccupancy(benchmark::State& state) {
+  const ScanPair& p = pair(false);
+  mapping::SurfelMapConfig config;
+  config.finest_cell_m = 0.25;
+  std::vector<mapping::ScanBeam> beams;
+  for (const auto& q : p.model) beams.push_back({p.origin, q, 0.0});
+  mapping::SurfelMap map(config, p.centre);
+  map.insert_scan(beams);
+  for (auto _ : state) map.insert_scan(beams);
+  state.counters["returns"] = static_cast<double>(beams.size());
+}
+
+void BM_OctoMapInsert(benchmark::State& state) {
+  const ScanPair& p = pair(false);
+  octomap::Pointcloud cloud;
+  for (const auto& q : p.model)
+    cloud.push_back(static_cast<float>(q.x()), static_cast<float>(q.y()),
+                    static_cast<float>(q.z()));
+  const octomap::point3d origin(static_cast<float>(p.origin.x()), static_cast<float>(p.origin.y()),
+                                static_cast<float>(p.origin.z()));
+  octomap::OcTree tree(0.25);
+  tree.insertPointCloud(cloud, origin);
+  for (auto _ : state) tree.insertPointCloud(cloud, origin);
+  state.counters["returns"] = static_cast<double>(cloud.size());
+}
+
 }  // namespace
 
+BENCHMARK(BM_SurfelOccupancy)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OctoMapInsert)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Surfel)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK_CAPTURE(BM_Pcl, icp, mapping::PclMethod::icp)
     ->Arg(0)
