@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <optional>
 #include <stdexcept>
 
@@ -38,6 +39,13 @@ struct Simulator::Impl {
                     -1};
       sensor.T_world_sensor = state.T_world_base * sensor.T_base_sensor;
       sensors.push_back(std::move(sensor));
+    }
+    if (!c.laser_faults.empty()) {
+      std::map<std::string, double> ranges;
+      for (const auto& lc : c.lasers) ranges[lc.name] = lc.max_range_m;
+      faults.emplace(c.laser_faults, c.seed,
+                     static_cast<robot::TimeNs>(c.mission.time_limit_s * robot::kNsPerSecond),
+                     std::move(ranges));
     }
   }
 
@@ -77,10 +85,29 @@ struct Simulator::Impl {
   void publish(Sensor& s, robot::Autonomy& autonomy, SimulatorObserver* observer) {
     s.slice.sensor = s.model.config().name;
     s.slice.frame = s.model.config().name;
-    timed(compute.autonomy_s, [&] { autonomy.on_laser_scan(s.slice); });
-    if (observer != nullptr) observer->on_laser_scan(s.slice);
+    if (faults) {
+      delivered.clear();
+      faults->on_slice(s.slice, now, delivered);
+      for (const auto& slice : delivered) deliver(slice, autonomy, observer);
+    } else {
+      deliver(s.slice, autonomy, observer);
+    }
     ++s.slice.sequence;
     s.slice.returns.clear();
+  }
+
+  void deliver(const robot::LaserScan& slice, robot::Autonomy& autonomy,
+               SimulatorObserver* observer) {
+    timed(compute.autonomy_s, [&] { autonomy.on_laser_scan(slice); });
+    if (observer != nullptr) observer->on_laser_scan(slice);
+  }
+
+  // Slices that a slow link held back and that arrive by now.
+  void release_delayed(robot::Autonomy& autonomy, SimulatorObserver* observer) {
+    if (!faults) return;
+    delivered.clear();
+    faults->release(now, delivered);
+    for (const auto& slice : delivered) deliver(slice, autonomy, observer);
   }
 
   // Adds the wall time of f() to `total` (figures only).
@@ -101,6 +128,8 @@ struct Simulator::Impl {
   std::unique_ptr<laser::EmbreeScene> scene;
   std::vector<Sensor> sensors;
   std::vector<robot::LaserReturn> returns;
+  std::optional<LaserFaultInjector> faults;
+  std::vector<robot::LaserScan> delivered;
   SimulatorObserver* observer = nullptr;
   SimulatorConfig config;
   PhysicsWorld physics;
@@ -180,7 +209,10 @@ EndReason Simulator::step(robot::Autonomy& autonomy) {
   {
     const double autonomy_before = s.compute.autonomy_s;
     double laser = 0.0;
-    Impl::timed(laser, [&] { s.scan_lasers(s.now - dt, s.now, autonomy, s.observer); });
+    Impl::timed(laser, [&] {
+      s.scan_lasers(s.now - dt, s.now, autonomy, s.observer);
+      s.release_delayed(autonomy, s.observer);
+    });
     s.compute.laser_s += laser - (s.compute.autonomy_s - autonomy_before);
   }
 

@@ -12,6 +12,7 @@
 #include "robot/robot_model.hpp"
 #include "sim/imu_model.hpp"
 #include "sim/laser/laser_model.hpp"
+#include "sim/laser_faults.hpp"
 #include "sim/physics_world.hpp"
 #include "sim/verdicts.hpp"
 #include "sim/wheel_odometry.hpp"
@@ -45,6 +46,8 @@ struct SimulatorConfig {
   std::vector<laser::LaserConfig> lasers;
   // Reflectivity and angles of the robot's own body, which the scanners see too.
   Material robot_material{"robot", 0.5, 0.0, 0.5, 1.4};
+  // Faults of the scanners and their link, applied to the slices on their way out.
+  std::vector<LaserFaultConfig> laser_faults;
 };
 
 struct TrajectorySample {

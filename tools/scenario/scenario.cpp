@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -45,6 +46,9 @@ class ScenarioParser {
     for (std::size_t i = 0; i < sensors.size(); ++i) {
       s.simulation.lasers.push_back(read_laser(sensors[i], i, s.laser_mount));
     }
+    const auto faults = root.maps("faults");
+    for (std::size_t i = 0; i < faults.size(); ++i)
+      s.simulation.laser_faults.push_back(read_fault(faults[i], s.simulation.lasers));
     if (s.autonomy == "navigator" && s.simulation.lasers.empty()) {
       d_.error(autonomy_node_, "autonomy", "the navigator needs a scanner: add one under sensors");
     }
@@ -466,13 +470,38 @@ class ScenarioParser {
     m.finish();
   }
 
+  sim::LaserFaultConfig read_fault(MapReader m,
+                                   const std::vector<sim::laser::LaserConfig>& lasers) {
+    sim::LaserFaultConfig f;
+    f.type = *sim::laser_fault_type(m.choice(
+        "type", "breakdown",
+        {"breakdown", "link_loss", "range_degradation", "spurious_returns", "latency"}));
+    f.sensor = m.text("sensor", "");
+    if (!f.sensor.empty() && std::none_of(lasers.begin(), lasers.end(), [&](const auto& l) {
+          return l.name == f.sensor;
+        }))
+      m.error("sensor", "no scanner is named '" + f.sensor + "' under sensors");
+    if (lasers.empty()) m.error("type", "a laser fault needs a scanner under sensors");
+    f.at_s = m.number("at_s", f.at_s, Range::non_negative());
+    f.until_s = m.optional_number("until_s", Range::positive());
+    if (f.until_s && *f.until_s <= f.at_s) m.error("until_s", "must come after at_s");
+    f.rate_hz = m.number("rate_hz", f.rate_hz, Range::non_negative());
+    f.duration_s = m.number("duration_s", f.duration_s, Range::positive());
+    f.severity = m.number("severity", f.severity, Range::between(0.0, 1.0));
+    f.delay_s = m.number("delay_s", f.delay_s, Range::non_negative());
+    f.jitter_s = m.number("jitter_s", f.jitter_s, Range::non_negative());
+    f.clock_offset_s = m.number("clock_offset_s", f.clock_offset_s, Range::between(-1e3, 1e3));
+    m.finish();
+    return f;
+  }
+
   void read_expect(MapReader m, Expectations& e) {
     e.given = true;
     if (m.has("result")) e.result = m.choice("result", "success", {"success", "failure", "error"});
     if (m.has("reason")) {
       e.reason = m.choice("reason", "goal_reached",
                           {"goal_reached", "time_limit", "tip_over", "collision", "stuck",
-                           "unreachable", "interrupted", "invalid_input"});
+                           "unreachable", "stopped_safely", "interrupted", "invalid_input"});
     }
     e.max_time_s = m.optional_number("max_time_s", Range::positive());
     e.max_path_ratio = m.optional_number("max_path_ratio", Range::between(1.0, 100.0));

@@ -1,0 +1,83 @@
+#pragma once
+// The seed report's ways for a laser to fail, as faults a scenario schedules: each acts on
+// the slices between the laser model and the autonomy, as a failing device or link would.
+// Nothing here writes into a SensorStatus: the autonomy must find the fault in the data.
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "robot/messages.hpp"
+#include "sim/random_stream.hpp"
+
+namespace crossbench::sim {
+
+enum class LaserFaultType {
+  kBreakdown,         // no data from at_s on (the report's laser died before its final test)
+  kLinkLoss,          // slices lost (the report's unreliable Ethernet link)
+  kRangeDegradation,  // dirty window, fog: shorter range, more noise, more no-returns
+  kSpuriousReturns,   // dust: short returns where nothing is
+  kLatency,           // delivery delay and jitter; stamps off by a clock offset
+};
+
+std::string to_string(LaserFaultType type);
+std::optional<LaserFaultType> laser_fault_type(const std::string& name);
+
+struct LaserFaultConfig {
+  LaserFaultType type = LaserFaultType::kBreakdown;
+  std::string sensor;  // the scanner's name; empty: every scanner
+  // When: from at_s to until_s (unset: to the end), or, with rate_hz > 0, episodes of
+  // duration_s starting at random (Poisson, rate_hz) from at_s to until_s.
+  double at_s = 0.0;
+  std::optional<double> until_s;
+  double rate_hz = 0.0;
+  double duration_s = 1.0;
+  double severity = 1.0;  // 0..1
+  // latency: delay at full severity, its jitter, and the device clock's offset.
+  double delay_s = 0.2;
+  double jitter_s = 0.05;
+  double clock_offset_s = 0.0;
+};
+
+// One fault's episodes, as simulated time intervals (for the record and the tests).
+struct FaultEpisode {
+  robot::TimeNs begin = 0;
+  robot::TimeNs end = 0;  // INT64_MAX: to the end of the run
+};
+
+class LaserFaultInjector {
+ public:
+  // Throws std::invalid_argument for impossible parameters (severity outside 0..1, an
+  // interval that ends before it starts, a rate without a duration).
+  // `max_range_m`: each scanner's declared range, by name (what range_degradation shrinks).
+  LaserFaultInjector(std::vector<LaserFaultConfig> faults, std::uint64_t seed,
+                     robot::TimeNs horizon, std::map<std::string, double> max_range_m);
+
+  // A finished slice from the scanner: appended to `deliver` (possibly changed) now, later
+  // (latency) or never (breakdown, link loss). Returns that are changed keep their pulse.
+  void on_slice(const robot::LaserScan& slice, robot::TimeNs now,
+                std::vector<robot::LaserScan>& deliver);
+  // Slices held back by latency whose delivery time has come.
+  void release(robot::TimeNs now, std::vector<robot::LaserScan>& deliver);
+
+  const std::vector<LaserFaultConfig>& faults() const { return faults_; }
+  const std::vector<FaultEpisode>& episodes(std::size_t fault) const { return episodes_[fault]; }
+  bool active(std::size_t fault, robot::TimeNs t) const;
+  std::uint64_t slices_dropped() const { return dropped_; }
+
+ private:
+  std::vector<LaserFaultConfig> faults_;
+  std::map<std::string, double> max_range_m_;
+  std::vector<std::vector<FaultEpisode>> episodes_;
+  std::vector<RandomStream> random_;
+  struct Held {
+    robot::TimeNs due;
+    robot::LaserScan slice;
+  };
+  std::deque<Held> held_;
+  std::uint64_t dropped_ = 0;
+};
+
+}  // namespace crossbench::sim

@@ -1,0 +1,154 @@
+// Each laser fault leaves its signature in the slices the autonomy gets.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sim/laser_faults.hpp"
+
+namespace crossbench::sim {
+namespace {
+
+constexpr robot::TimeNs kMs = 1'000'000;
+
+// A slice of the rotating UTM-30: one line of 1081 returns every 25 ms, ranges 1..30 m.
+robot::LaserScan line(std::uint64_t sequence) {
+  robot::LaserScan s;
+  s.sensor = "utm";
+  s.sequence = sequence;
+  s.stamp = static_cast<robot::TimeNs>(sequence) * 25 * kMs;
+  for (int i = 0; i < 1081; ++i) {
+    robot::LaserReturn r;
+    r.stamp = s.stamp + i * 20'000;
+    r.range = 1.0f + 29.0f * static_cast<float>(i) / 1080.0f;
+    r.beam = static_cast<std::uint32_t>(i);
+    s.returns.push_back(r);
+  }
+  return s;
+}
+
+// Runs `seconds` of slices through the injector; returns what came out.
+std::vector<robot::LaserScan> run(LaserFaultInjector& faults, double seconds) {
+  std::vector<robot::LaserScan> out;
+  const auto slices = static_cast<std::uint64_t>(seconds * 40);
+  for (std::uint64_t k = 0; k < slices; ++k) {
+    const robot::LaserScan s = line(k);
+    faults.on_slice(s, s.stamp + 25 * kMs, out);
+  }
+  faults.release(static_cast<robot::TimeNs>(seconds * 1e9) + 10 * 1'000'000'000LL, out);
+  return out;
+}
+
+LaserFaultInjector injector(LaserFaultConfig f) {
+  return LaserFaultInjector({f}, 1, 1000 * 1'000'000'000LL, {{"utm", 30.0}});
+}
+
+TEST(LaserFaults, ABreakdownLeavesNoSliceAfterItsTime) {
+  LaserFaultConfig f;
+  f.at_s = 3.0;
+  auto faults = injector(f);
+  const auto out = run(faults, 10.0);
+  ASSERT_EQ(out.size(), 120u);  // 3 s of 40 lines per second
+  EXPECT_LT(out.back().stamp, 3'000 * kMs);
+}
+
+TEST(LaserFaults, LinkLossDropsTheSeverityFractionOnlyWhileActive) {
+  LaserFaultConfig f;
+  f.type = LaserFaultType::kLinkLoss;
+  f.at_s = 10.0;
+  f.until_s = 60.0;
+  f.severity = 0.4;
+  auto faults = injector(f);
+  const auto out = run(faults, 70.0);
+  std::size_t inside = 0;
+  for (const auto& s : out) inside += s.stamp >= 10'000 * kMs && s.stamp < 60'000 * kMs;
+  EXPECT_EQ(out.size() - inside, 800u);  // the 20 s outside the interval: all there
+  EXPECT_NEAR(static_cast<double>(inside) / 2000.0, 0.6, 0.03);  // 2000 lines in 50 s
+}
+
+TEST(LaserFaults, RandomEpisodesComeAtTheirRateAndLastTheirDuration) {
+  LaserFaultConfig f;
+  f.type = LaserFaultType::kLinkLoss;
+  f.rate_hz = 0.1;
+  f.duration_s = 0.5;
+  LaserFaultInjector faults({f}, 7, 2000 * 1'000'000'000LL, {});
+  const auto& episodes = faults.episodes(0);
+  EXPECT_NEAR(static_cast<double>(episodes.size()), 200.0, 3 * std::sqrt(200.0));
+  for (const auto& e : episodes) EXPECT_LE(e.end - e.begin, 1'000 * kMs);  // merged pairs at most
+}
+
+TEST(LaserFaults, RangeDegradationShortensTheRangeAndLosesEchoes) {
+  LaserFaultConfig f;
+  f.type = LaserFaultType::kRangeDegradation;
+  f.severity = 0.5;  // reach 0.6 x 30 m = 18 m, and a quarter of the echoes lost anyway
+  auto faults = injector(f);
+  const auto out = run(faults, 5.0);
+  std::size_t kept = 0, total = 0, beyond = 0;
+  for (const auto& s : out)
+    for (const auto& r : s.returns) {
+      ++total;
+      kept += r.range > 0.f;
+      beyond += r.range > 18.2f;
+    }
+  EXPECT_EQ(beyond, 0u);
+  // Within 18 m (beams 0..633 of 1081, ranges 1 + 29 i / 1080), 75 % kept.
+  EXPECT_NEAR(static_cast<double>(kept) / total, 634.0 / 1081.0 * 0.75, 0.01);
+}
+
+TEST(LaserFaults, DustAddsShortReturnsAtItsRate) {
+  LaserFaultConfig f;
+  f.type = LaserFaultType::kSpuriousReturns;
+  f.severity = 0.5;  // a tenth of the pulses
+  auto faults = injector(f);
+  const auto out = run(faults, 5.0);
+  std::size_t dust = 0, total = 0, out_of_band = 0;
+  for (const auto& s : out) {
+    const robot::LaserScan clean = line(s.sequence);
+    for (std::size_t i = 0; i < s.returns.size(); ++i) {
+      ++total;
+      if (s.returns[i].range == clean.returns[i].range) continue;
+      ++dust;
+      out_of_band += s.returns[i].range < 0.3f || s.returns[i].range > 2.0f;
+    }
+  }
+  EXPECT_NEAR(static_cast<double>(dust) / total, 0.1, 0.005);
+  EXPECT_EQ(out_of_band, 0u);
+}
+
+TEST(LaserFaults, LatencyDelaysSlicesInOrderAndShiftsTheirClock) {
+  LaserFaultConfig f;
+  f.type = LaserFaultType::kLatency;
+  f.delay_s = 0.3;
+  f.jitter_s = 0.1;
+  f.clock_offset_s = 0.05;
+  auto faults = injector(f);
+  std::vector<robot::LaserScan> out;
+  std::vector<robot::TimeNs> arrival;
+  for (std::uint64_t k = 0; k < 400; ++k) {
+    const robot::LaserScan s = line(k);
+    const robot::TimeNs now = s.stamp + 25 * kMs;
+    const std::size_t before = out.size();
+    faults.on_slice(s, now, out);
+    for (std::size_t i = before; i < out.size(); ++i) arrival.push_back(now);
+  }
+  ASSERT_GT(out.size(), 380u);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    EXPECT_EQ(out[i].sequence, i);  // in order, none lost
+    EXPECT_EQ(out[i].stamp, line(i).stamp + 50 * kMs);
+    const double delay = robot::to_seconds(arrival[i] - (line(i).stamp + 25 * kMs));
+    EXPECT_GE(delay, 0.3 - 1e-9);
+    EXPECT_LE(delay, 0.4 + 0.025 + 1e-9);
+  }
+}
+
+TEST(LaserFaults, ImpossibleParametersAreRefused) {
+  LaserFaultConfig f;
+  f.severity = 1.5;
+  EXPECT_THROW(injector(f), std::invalid_argument);
+  f.severity = 1.0;
+  f.at_s = 5.0;
+  f.until_s = 4.0;
+  EXPECT_THROW(injector(f), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace crossbench::sim
