@@ -6,6 +6,7 @@ add_library(crossbench_navigation
   navigator.cpp
   ompl_planner.cpp
   path_follower.cpp
+  sensor_health.cpp
   planning_grid.cpp
 )
 target_include_directories(crossbench_navigation PUBLIC ${PROJECT_SOURCE_DIR})

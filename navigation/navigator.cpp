@@ -1,5 +1,7 @@
 #include "navigation/navigator.hpp"
 
+#include <cstdio>
+
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -24,7 +26,7 @@ double yaw_of(const Eigen::Isometry3d& T) { return std::atan2(T.linear()(1, 0), 
 }  // namespace
 
 Navigator::Navigator(const NavigatorConfig& config, mapping::MapBuilder& maps)
-    : config_(config), maps_(maps), follower_(config.follow) {}
+    : config_(config), maps_(maps), follower_(config.follow), health_(config.health) {}
 
 void Navigator::start(const robot::MissionGoal& goal) {
   goal_ = goal;
@@ -40,6 +42,7 @@ void Navigator::start(const robot::MissionGoal& goal) {
 }
 
 void Navigator::on_laser_scan(const robot::LaserScan& scan) {
+  health_.on_scan(scan);
   timed(stats_.maps_cpu_s, [&] { maps_.on_laser_scan(scan); });
 }
 
@@ -133,7 +136,23 @@ bool Navigator::plan(const Eigen::Vector2d& goal, robot::TimeNs now) {
 robot::DriveCommand Navigator::command(robot::TimeNs now) {
   robot::DriveCommand stop;
   stop.stamp = now;
-  if (!have_odometry_ || gave_up_ || next_ >= goal_.waypoints.size()) return stop;
+  if (!have_odometry_ || gave_up_ || stopped_safely_ || next_ >= goal_.waypoints.size())
+    return stop;
+  const robot::SensorStatus health = health_.update(now);
+  if (health.state == robot::SensorStatus::State::kFailed) {
+    // Blind: stop (the wheels brake at once) and wait; a waiting robot is not stuck.
+    if (failed_since_ < 0) failed_since_ = now;
+    if (robot::to_seconds(now - failed_since_) > config_.recovery_timeout_s) {
+      char why[200];
+      std::snprintf(why, sizeof why,
+                    "scanner '%s' failed at %.2f s (%s) and did not recover within %.1f s",
+                    health.sensor.c_str(), robot::to_seconds(failed_since_), health.detail.c_str(),
+                    config_.recovery_timeout_s);
+      stopped_safely_ = why;
+    }
+    return stop;
+  }
+  failed_since_ = -1;
   const Eigen::Vector2d here = odometry_.T_odom_base.translation().head<2>();
   const Eigen::Vector2d goal = goal_.waypoints[next_];
   const bool last = next_ + 1 == goal_.waypoints.size();
@@ -158,6 +177,10 @@ robot::DriveCommand Navigator::command(robot::TimeNs now) {
   const Eigen::Vector3d pose(here.x(), here.y(), yaw_of(odometry_.T_odom_base));
   robot::DriveCommand cmd;
   timed(stats_.control_cpu_s, [&] { cmd = follower_.command(pose); });
+  if (health.state == robot::SensorStatus::State::kDegraded) {
+    cmd.linear *= config_.degraded_speed_fraction;  // both: the same curvature, slower
+    cmd.angular *= config_.degraded_speed_fraction;
+  }
   cmd.stamp = now;
   return cmd;
 }

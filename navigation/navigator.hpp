@@ -16,6 +16,7 @@
 #include "navigation/ompl_planner.hpp"
 #include "navigation/path_follower.hpp"
 #include "navigation/planning_grid.hpp"
+#include "navigation/sensor_health.hpp"
 #include "robot/autonomy.hpp"
 
 namespace crossbench::navigation {
@@ -35,6 +36,11 @@ struct NavigatorConfig {
   double switch_fraction = 0.85;
   // Planning fails this many times in a row: the goal is declared unreachable.
   int failures_before_unreachable = 5;
+  // The scanners' health from their data: degraded, drive at this fraction of the speed;
+  // failed, stop and wait; failed for longer than recovery_timeout_s, stop for good.
+  SensorHealthConfig health;
+  double degraded_speed_fraction = 0.5;
+  double recovery_timeout_s = 10.0;
 };
 
 struct NavigatorStats {
@@ -66,6 +72,9 @@ class Navigator : public robot::Autonomy {
 
   // Why the navigator gave up, once it has, else nullopt.
   std::optional<std::string> gave_up() const override { return gave_up_; }
+  std::optional<std::string> stopped_safely() const override { return stopped_safely_; }
+  // The scanners' state changes as the navigator judged them from the data.
+  const std::vector<HealthEvent>& health_events() const { return health_.events(); }
   const NavigatorStats& stats() const { return stats_; }
   const std::vector<Eigen::Vector2d>& path() const { return follower_.path(); }
   // Every plan of the run, in order: what the run record draws and writes.
@@ -87,6 +96,9 @@ class Navigator : public robot::Autonomy {
   std::vector<mapping::CellIndex> current_cells_;  // the path being followed, as planned
   int failures_ = 0;
   std::optional<std::string> gave_up_;
+  std::optional<std::string> stopped_safely_;
+  SensorHealthMonitor health_;
+  robot::TimeNs failed_since_ = -1;
   NavigatorStats stats_;
   std::vector<PlanRecord> plans_;
 };

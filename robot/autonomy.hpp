@@ -35,6 +35,9 @@ class Autonomy {
   // Set once the stack has given up on the mission (why, in its words): the run ends as a
   // failure, reason "unreachable", instead of running out its time.
   virtual std::optional<std::string> gave_up() const { return std::nullopt; }
+  // Set once the stack has stopped for good because a sensor it needs did not come back
+  // (why, in its words): the run ends as a failure, reason "stopped_safely".
+  virtual std::optional<std::string> stopped_safely() const { return std::nullopt; }
 };
 
 }  // namespace crossbench::robot

@@ -159,6 +159,10 @@ Simulator::Simulator(const World& world, const robot::RobotModel& robot,
 
 Simulator::~Simulator() = default;
 
+const LaserFaultInjector* Simulator::laser_faults() const {
+  return impl_->faults ? &*impl_->faults : nullptr;
+}
+
 robot::TimeNs Simulator::now() const { return impl_->now; }
 const VehicleState& Simulator::state() const { return impl_->state; }
 const robot::Odometry& Simulator::odometry() const { return impl_->last_odometry; }
@@ -197,6 +201,11 @@ EndReason Simulator::step(robot::Autonomy& autonomy) {
     if (autonomy.gave_up()) {
       s.reason = EndReason::kUnreachable;
       s.gave_up = *autonomy.gave_up();
+      return s.reason;
+    }
+    if (autonomy.stopped_safely()) {
+      s.reason = EndReason::kStoppedSafely;
+      s.gave_up = *autonomy.stopped_safely();
       return s.reason;
     }
     s.physics.set_wheel_rates(wheel_rates_for(s.command));

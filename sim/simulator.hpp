@@ -84,7 +84,7 @@ struct RunOutcome {
   robot::TimeNs sim_time = 0;
   std::size_t waypoints_reached = 0;
   int collided_object = -1;
-  std::string gave_up;  // the autonomy's words, for kUnreachable
+  std::string gave_up;  // the autonomy's words, for kUnreachable and kStoppedSafely
   RunMetrics metrics;
   ComputeTimes compute;
 };
@@ -114,6 +114,8 @@ class Simulator {
   RunOutcome outcome() const;
   // Wheel rate targets for a body-frame command, scaled to respect every motor's limit.
   std::vector<double> wheel_rates_for(const robot::DriveCommand& command) const;
+  // The scanners' faults and their episodes; null without faults.
+  const LaserFaultInjector* laser_faults() const;
 
  private:
   struct Impl;

@@ -23,6 +23,8 @@ std::string to_string(EndReason reason) {
       return "interrupted";
     case EndReason::kInvalidInput:
       return "invalid_input";
+    case EndReason::kStoppedSafely:
+      return "stopped_safely";
     case EndReason::kUnreachable:
       return "unreachable";
   }

@@ -19,7 +19,8 @@ enum class EndReason {
   kStuck,
   kInterrupted,
   kInvalidInput,
-  kUnreachable  // the autonomy gave up: no way to the goal on what it has seen
+  kUnreachable,   // the autonomy gave up: no way to the goal on what it has seen
+  kStoppedSafely  // the autonomy stopped for a sensor that did not recover
 };
 
 std::string to_string(EndReason reason);

@@ -16,6 +16,7 @@ configure_file(build_info.hpp.in ${PROJECT_BINARY_DIR}/generated/tools/build_inf
 add_library(crossbench_tools
   eval_command.cpp
   expectations.cpp
+  fault_report.cpp
   go_to_goal.cpp
   map_pictures.cpp
   map_truth.cpp

@@ -102,6 +102,35 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
                           {{"translation_m", stats(s.localization->rpe.translation_m)},
                            {"rotation_deg", stats(s.localization->rpe.rotation_deg)}}}};
   }
+  if (!s.health_events.empty()) {
+    j["sensor_health"] = json::array();
+    for (const auto& e : s.health_events) {
+      const char* state = e.state == robot::SensorStatus::State::kOk         ? "ok"
+                          : e.state == robot::SensorStatus::State::kDegraded ? "degraded"
+                                                                             : "failed";
+      j["sensor_health"].push_back({{"time_s", robot::to_seconds(e.stamp)},
+                                    {"sensor", e.sensor},
+                                    {"state", state},
+                                    {"detail", e.detail}});
+    }
+  }
+  if (!s.faults.empty()) {
+    j["faults"] = json::array();
+    for (const auto& f : s.faults) {
+      json episodes = json::array();
+      for (const auto& [b, e] : f.episodes_s)
+        episodes.push_back({{"begin_s", b}, {"end_s", e ? json(*e) : json(nullptr)}});
+      json record = {{"type", f.type},
+                     {"sensor", f.sensor.empty() ? json("all") : json(f.sensor)},
+                     {"severity", f.severity},
+                     {"episodes", episodes},
+                     {"detected_s", f.detected_s ? json(*f.detected_s) : json(nullptr)},
+                     {"detection_latency_s",
+                      f.detection_latency_s ? json(*f.detection_latency_s) : json(nullptr)},
+                     {"reactions", f.reactions}};
+      j["faults"].push_back(record);
+    }
+  }
   if (s.outcome.collided_object >= 0) j["metrics"]["collided_object"] = s.outcome.collided_object;
   if (!s.outcome.gave_up.empty()) j["gave_up"] = s.outcome.gave_up;
   if (s.map_metrics) {

@@ -12,6 +12,7 @@
 #include "robot/input_error.hpp"
 #include "sim/simulator.hpp"
 #include "tools/expectations.hpp"
+#include "tools/fault_report.hpp"
 #include "tools/map_truth.hpp"
 #include "tools/trajectory_eval.hpp"
 
@@ -47,6 +48,8 @@ struct RunSummary {
     RpeResult rpe;         // over 1 m of travel
   };
   std::optional<Localization> localization;
+  std::vector<FaultRecord> faults;                     // the scenario's faults, what they did
+  std::vector<navigation::HealthEvent> health_events;  // the navigator's view of its scanners
 };
 
 class TrajectoryRecorder : public sim::SimulatorObserver {

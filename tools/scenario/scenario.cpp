@@ -32,7 +32,7 @@ class ScenarioParser {
     s.simulation.seed = s.seed;
     read_world(root.map("world"), s.world);
     read_robot(root.map("robot"), s);
-    read_mission(root.map("mission"), s.simulation.mission);
+    read_mission(root.map("mission"), s.simulation.mission, s.navigator);
     read_verdicts(root.map("verdicts"), s.simulation.verdicts);
     read_simulation(root.map("simulation"), s.simulation);
     s.autonomy = root.choice("autonomy", "go_to_goal", {"go_to_goal", "navigator"});
@@ -300,7 +300,8 @@ class ScenarioParser {
     r.finish();
   }
 
-  void read_mission(MapReader m, sim::MissionConfig& mission) {
+  void read_mission(MapReader m, sim::MissionConfig& mission,
+                    navigation::NavigatorConfig& navigator) {
     if (m.has("goal")) {
       MapReader goal = m.map("goal");
       mission.waypoints.emplace_back(goal.number("x", 0.0), goal.number("y", 0.0));
@@ -315,6 +316,8 @@ class ScenarioParser {
     if (mission.waypoints.empty()) m.error("goal", "the mission needs a goal or waypoints");
     mission.tolerance_m = m.number("tolerance_m", mission.tolerance_m, Range::positive());
     mission.time_limit_s = m.number("time_limit_s", mission.time_limit_s, Range::between(0.1, 1e6));
+    navigator.recovery_timeout_s =
+        m.number("recovery_timeout_s", navigator.recovery_timeout_s, Range::positive());
     m.finish();
   }
 
