@@ -49,10 +49,10 @@ robot::SensorStatus SensorHealthMonitor::update(robot::TimeNs now) {
     } else if (full_window && rate < config_.rate_fraction * t.best_rate) {
       state = State::kDegraded;
       std::snprintf(detail, sizeof detail, "%.0f slices/s of %.0f", rate, t.best_rate);
-    } else if (full_window && share > t.best_no_echo + config_.no_return_rise) {
+    } else if (full_window && 1.0 - share < config_.echo_fraction * (1.0 - t.best_no_echo)) {
       state = State::kDegraded;
-      std::snprintf(detail, sizeof detail, "%.0f %% of pulses without echo (was %.0f %%)",
-                    100 * share, 100 * t.best_no_echo);
+      std::snprintf(detail, sizeof detail, "%.0f %% of pulses with echo (was %.0f %%)",
+                    100 * (1.0 - share), 100 * (1.0 - t.best_no_echo));
     }
     if (full_window && state == State::kOk) {
       t.best_rate = std::max(t.best_rate, rate);

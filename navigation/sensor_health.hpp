@@ -14,12 +14,12 @@ namespace crossbench::navigation {
 struct SensorHealthConfig {
   // Failed when no slice came for this many of its usual periods (once the rate is known),
   // and never sooner than min_silence_s; before the rate is known, after silent_after_s.
-  double silent_after_periods = 4.0;
+  double silent_after_periods = 6.0;
   double min_silence_s = 0.1;
   double silent_after_s = 0.5;
   double window_s = 2.0;        // rates and fractions over this much time
   double rate_fraction = 0.6;   // slices per second under this x the best window: degraded
-  double no_return_rise = 0.3;  // no-echo share this far over the best window: degraded
+  double echo_fraction = 0.7;   // share of pulses with echo under this x the best: degraded
   double healthy_for_s = 1.0;   // a sensor counts as ok again after this long healthy
 };
 
