@@ -32,6 +32,7 @@ crossbench_test(trajectory_eval_test unit trajectory_eval_test.cpp)
 crossbench_test(surfel_test unit surfel_test.cpp)
 crossbench_test(pose_graph_test unit pose_graph_test.cpp)
 crossbench_test(laser_faults_test unit laser_faults_test.cpp)
+crossbench_test(sensor_health_test unit sensor_health_test.cpp)
 
 # The mission suite: every shipped scenario, closed loop, against its expect: block.
 file(GLOB CROSSBENCH_WORLDS ${PROJECT_SOURCE_DIR}/worlds/*.yaml)

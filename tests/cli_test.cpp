@@ -292,5 +292,29 @@ TEST(Cli, InterruptEndsTheRunCleanlyWithItsFilesWritten) {
   }
 }
 
+TEST(Cli, ABlindedRoverStopsWithinItsStoppingDistanceAndEndsStoppedSafely) {
+  const fs::path dir = run_dir("fault_breakdown");
+  ASSERT_EQ(run({"run", source_dir() + "/worlds/fault_breakdown.yaml", "--out", dir.string()}), 1);
+  const auto s = summary(dir);
+  EXPECT_EQ(s["reason"], "stopped_safely");
+  ASSERT_EQ(s["faults"].size(), 1u);
+  const auto& f = s["faults"][0];
+  EXPECT_EQ(f["type"], "breakdown");
+  // Six slice periods of the UTM-30 (150 ms) and one autonomy tick (50 ms).
+  EXPECT_LE(f["detection_latency_s"].get<double>(), 0.2 + 1e-9);
+  // From the breakdown (7 s) to rest: 0.2 s blind at 1 m/s and the braking distance.
+  std::ifstream gt(dir / "trajectory_gt.tum");
+  std::string line;
+  double x_fault = 0, x_rest = 0, t, x;
+  while (std::getline(gt, line)) {
+    if (line[0] == '#' || std::sscanf(line.c_str(), "%lf %lf", &t, &x) != 2) continue;
+    if (std::abs(t - 7.0) < 1e-6) x_fault = x;
+    x_rest = x;
+  }
+  EXPECT_GT(x_fault, 0.0);  // inside the corridor
+  EXPECT_LT(x_rest - x_fault, 0.4);
+  EXPECT_FALSE(s["metrics"].contains("collided_object"));
+}
+
 }  // namespace
 }  // namespace crossbench::test
