@@ -316,5 +316,24 @@ TEST(Cli, ABlindedRoverStopsWithinItsStoppingDistanceAndEndsStoppedSafely) {
   EXPECT_FALSE(s["metrics"].contains("collided_object"));
 }
 
+TEST(Cli, ALinkLossSweepReachesTheGoalUpToAnIntermediateSeverityButNotAtFull) {
+  const fs::path dir = run_dir("sweep_link_loss");
+  const std::string command = kBinary + " sweep '" + source_dir() +
+                              "/worlds/fault_lossy_link.yaml' --param 'faults[0].severity=0:1:0.5'"
+                              " --seeds 1 -j 2 --out '" +
+                              dir.string() + "' > /dev/null 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  std::ifstream csv(dir / "success_rate.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "param,value,runs,successes,success_rate");
+  std::vector<double> rates;
+  while (std::getline(csv, line)) rates.push_back(std::stod(line.substr(line.rfind(',') + 1)));
+  EXPECT_EQ(rates, (std::vector<double>{1.0, 1.0, 0.0}));
+  EXPECT_GT(fs::file_size(dir / "success_rate.png"), 1000u);
+  // The full-severity run stopped for its scanner, it did not time out or crash.
+  EXPECT_EQ(summary(dir / "v2_s1")["reason"], "stopped_safely");
+}
+
 }  // namespace
 }  // namespace crossbench::test

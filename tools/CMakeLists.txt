@@ -28,6 +28,7 @@ add_library(crossbench_tools
   run_record.cpp
   scan_command.cpp
   suite_command.cpp
+  sweep_command.cpp
   trajectory_eval.cpp
   scenario/overrides.cpp
   scenario/scenario.cpp

@@ -10,6 +10,8 @@
 #include <sstream>
 #include <thread>
 
+#include "tools/shell_quote.hpp"
+
 namespace crossbench::tools {
 
 namespace {
@@ -23,12 +25,6 @@ struct Row {
   std::string result, reason, why;
   double sim_s = 0.0, wall_s = 0.0;
 };
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
 std::string xml(const std::string& s) {
   std::string out;
@@ -59,9 +55,10 @@ Row run_one(const SuiteOptions& options, const fs::path& scenario) {
   const fs::path dir = options.out / row.name;
   std::error_code ec;
   fs::remove_all(dir, ec);
-  const std::string command = quote(options.binary.string()) + " run " + quote(scenario.string()) +
-                              " --out " + quote(dir.string()) + " --quiet > " +
-                              quote((options.out / (row.name + ".log")).string()) + " 2>&1";
+  const std::string command = shell_quote(options.binary.string()) + " run " +
+                              shell_quote(scenario.string()) + " --out " +
+                              shell_quote(dir.string()) + " --quiet > " +
+                              shell_quote((options.out / (row.name + ".log")).string()) + " 2>&1";
   const int status = std::system(command.c_str());
   row.ran = WIFEXITED(status);
   std::ifstream in(dir / "summary.json");

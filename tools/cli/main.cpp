@@ -13,6 +13,7 @@
 #include "tools/run_command.hpp"
 #include "tools/scan_command.hpp"
 #include "tools/suite_command.hpp"
+#include "tools/sweep_command.hpp"
 
 namespace {
 
@@ -21,6 +22,7 @@ constexpr const char* kUsage =
     "[--quiet]\n"
     "       crossbench scan SCENARIO [--out DIR] [--seed N] [--set PATH=VALUE]...\n"
     "       crossbench suite SCENARIO... [-j N] [--out DIR] [--junit FILE]\n"
+    "       crossbench sweep SCENARIO --param PATH=START:STOP:STEP [--seeds N] [-j N] [--out DIR]\n"
     "       crossbench eval ate|rpe --gt A.tum --est B.tum [options]   (crossbench eval --help)\n"
     "       crossbench version\n"
     "\n"
@@ -29,6 +31,9 @@ constexpr const char* kUsage =
     "         into DIR (default runs/<scenario>-<time>/). Exit 0 success, 1 failure, 2 error.\n"
     "suite    runs each SCENARIO (N at a time) into DIR/<name>/ (default runs/suite), prints a\n"
     "         table, writes JUnit XML to FILE; exit 0 only if every scenario met its expect:.\n"
+    "sweep    runs SCENARIO for every value of one --set PATH (START to STOP by STEP) and seeds\n"
+    "         1..N, N at a time, into DIR (default runs/sweep); writes sweep.csv,\n"
+    "         success_rate.csv and success_rate.png (the success rate against the value).\n"
     "scan     one full 3D scan of each of the scenario's scanners from its start pose, written\n"
     "         as DIR/<sensor>.ply (returns) and DIR/<sensor>_truth.ply (true hits).\n"
     "--set    overrides one scenario value: dots for keys, [i] for list items, e.g.\n"
@@ -67,6 +72,43 @@ int main(int argc, char** argv) {
   if (command == "eval") {
     const std::vector<std::string> args(argv + 2, argv + argc);
     return crossbench::tools::eval_command(args);
+  }
+  if (command == "sweep") {
+    crossbench::tools::SweepOptions sweep;
+    sweep.binary = std::filesystem::canonical("/proc/self/exe");
+    for (int i = 2; i < argc; ++i) {
+      const std::string arg = argv[i];
+      const auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
+      long long n;
+      if (arg == "-j" || arg == "--jobs") {
+        const char* v = value();
+        if (!v || !parse_integer(v, 1, 64, n))
+          return usage_error("-j needs a whole number from 1 to 64");
+        sweep.jobs = static_cast<int>(n);
+      } else if (arg == "--seeds") {
+        const char* v = value();
+        if (!v || !parse_integer(v, 1, 10000, n))
+          return usage_error("--seeds needs a whole number from 1 to 10000");
+        sweep.seeds = static_cast<int>(n);
+      } else if (arg == "--param") {
+        const char* v = value();
+        if (!v) return usage_error("--param needs PATH=START:STOP:STEP");
+        sweep.param = v;
+      } else if (arg == "--out") {
+        const char* v = value();
+        if (!v) return usage_error("--out needs a directory");
+        sweep.out = v;
+      } else if (!arg.empty() && arg[0] == '-') {
+        return usage_error("unknown option '" + arg + "'");
+      } else if (sweep.scenario.empty()) {
+        sweep.scenario = arg;
+      } else {
+        return usage_error("more than one scenario given ('" + arg + "')");
+      }
+    }
+    if (sweep.scenario.empty()) return usage_error("sweep needs a scenario file");
+    if (sweep.param.empty()) return usage_error("sweep needs --param PATH=START:STOP:STEP");
+    return crossbench::tools::sweep_command(sweep);
   }
   if (command == "suite") {
     crossbench::tools::SuiteOptions suite;
