@@ -7,7 +7,8 @@ namespace crossbench::tools {
 std::vector<ExpectationCheck> check_expectations(const Expectations& expect,
                                                  const std::string& result,
                                                  const sim::RunOutcome& outcome,
-                                                 std::optional<double> optimal_path_m) {
+                                                 std::optional<double> optimal_path_m,
+                                                 const std::vector<FaultRecord>& faults) {
   std::vector<ExpectationCheck> checks;
   const std::string reason = sim::to_string(outcome.reason);
   const auto add = [&](std::string name, std::string expected, std::string actual, bool passed) {
@@ -33,6 +34,18 @@ std::vector<ExpectationCheck> check_expectations(const Expectations& expect,
       add("max_path_ratio", want, got, ratio <= *expect.max_path_ratio);
     } else {
       add("max_path_ratio", want, "no optimal path on the true map", false);
+    }
+  }
+  if (expect.max_detection_latency_s) {
+    char want[32];
+    std::snprintf(want, sizeof want, "<= %.2f s", *expect.max_detection_latency_s);
+    for (std::size_t i = 0; i < faults.size(); ++i) {
+      const auto& f = faults[i];
+      if (f.episodes_s.empty()) continue;  // not due before the run ended
+      char got[48] = "not detected";
+      if (f.detection_latency_s) std::snprintf(got, sizeof got, "%.2f s", *f.detection_latency_s);
+      add("max_detection_latency_s[" + std::to_string(i) + "] (" + f.type + ")", want, got,
+          f.detection_latency_s && *f.detection_latency_s <= *expect.max_detection_latency_s);
     }
   }
   if (expect.no_collision) {

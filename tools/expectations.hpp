@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "sim/simulator.hpp"
+#include "tools/fault_report.hpp"
 #include "tools/scenario/scenario.hpp"
 
 namespace crossbench::tools {
@@ -17,11 +18,13 @@ struct ExpectationCheck {
 };
 
 // `result`: success, failure or error; `optimal_path_m`: the true map's optimal path, if
-// known. Without an expect block: the run must succeed.
+// known; `faults`: what the scenario's faults did. Without an expect block: the run must
+// succeed.
 std::vector<ExpectationCheck> check_expectations(const Expectations& expect,
                                                  const std::string& result,
                                                  const sim::RunOutcome& outcome,
-                                                 std::optional<double> optimal_path_m = {});
+                                                 std::optional<double> optimal_path_m = {},
+                                                 const std::vector<FaultRecord>& faults = {});
 
 bool all_passed(const std::vector<ExpectationCheck>& checks);
 

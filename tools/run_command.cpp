@@ -218,8 +218,8 @@ int run_command(const RunOptions& options) {
                             scenario.simulation.mission.waypoints, scenario.mapping.limits, cost);
   }
   summary.localization = evaluate_localization(dir, "odometry.tum");
-  summary.expect =
-      check_expectations(scenario.expect, summary.result, outcome, summary.optimal_path_m);
+  summary.expect = check_expectations(scenario.expect, summary.result, outcome,
+                                      summary.optimal_path_m, summary.faults);
   write_summary(dir, summary);  // first without the maps: an error below still leaves a record
   if (maps) {
     maps->update_composites();

@@ -136,11 +136,14 @@ int sweep_command(const SweepOptions& options) {
       fs::remove_all(dir, ec);
       char value[64];
       std::snprintf(value, sizeof value, "%.10g", r.value);
-      const std::string command =
-          shell_quote(options.binary.string()) + " run " + shell_quote(options.scenario.string()) +
-          " --out " + shell_quote(dir.string()) + " --set " + shell_quote(path + "=" + value) +
-          " --set " + shell_quote("seed=" + std::to_string(r.seed)) + " --quiet > " +
-          shell_quote((options.out / (r.dir + ".log")).string()) + " 2>&1";
+      std::string sets;
+      for (const auto& o : options.overrides) sets += " --set " + shell_quote(o);
+      const std::string command = shell_quote(options.binary.string()) + " run " +
+                                  shell_quote(options.scenario.string()) + " --out " +
+                                  shell_quote(dir.string()) + sets + " --set " +
+                                  shell_quote(path + "=" + value) + " --set " +
+                                  shell_quote("seed=" + std::to_string(r.seed)) + " --quiet > " +
+                                  shell_quote((options.out / (r.dir + ".log")).string()) + " 2>&1";
       const int status = std::system(command.c_str());
       if (WIFEXITED(status) && WEXITSTATUS(status) == 2) invalid = true;
       std::ifstream in(dir / "summary.json");

@@ -11,8 +11,9 @@ namespace crossbench::tools {
 struct SweepOptions {
   std::filesystem::path binary;  // this crossbench
   std::filesystem::path scenario;
-  std::string param;  // "PATH=START:STOP:STEP", PATH as for --set
-  int seeds = 1;      // seeds 1..seeds
+  std::string param;                   // "PATH=START:STOP:STEP", PATH as for --set
+  std::vector<std::string> overrides;  // --set PATH=VALUE for every run, before --param
+  int seeds = 1;                       // seeds 1..seeds
   int jobs = 1;
   std::filesystem::path out = "runs/sweep";
 };

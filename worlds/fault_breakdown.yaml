@@ -29,10 +29,12 @@ mission:
   recovery_timeout_s: 3
   time_limit_s: 60
 
-# Stopped within the corridor, untouched; the run ends 3 s after the stop is decided, that
-# is by 7 + 0.5 (silence noticed) + 3 + 0.5 = 11 s.
+# Stopped within the corridor, untouched; the silence noticed after six slice periods of
+# the UTM-30 (0.15 s) at the next autonomy tick (0.05 s): 0.2 s. The run ends 3 s after the
+# stop, by 7 + 0.2 + 3 + 0.05 = 10.25 s; 11 s allowed.
 expect:
   result: failure
   reason: stopped_safely
   no_collision: true
+  max_detection_latency_s: 0.2
   max_time_s: 11

@@ -25,7 +25,9 @@ mission:
 
 # The detour's way round the wall (12.9 m at least, 1.5 x that allowed, at 0.4 m/s: 48 s),
 # with the 14 s of fog at half speed: 7 s more, 55 s.
+# The echo share is judged over a 2 s window: noticed within it.
 expect:
   result: success
   reason: goal_reached
+  max_detection_latency_s: 2.0
   max_time_s: 55

@@ -23,6 +23,7 @@ constexpr const char* kUsage =
     "       crossbench scan SCENARIO [--out DIR] [--seed N] [--set PATH=VALUE]...\n"
     "       crossbench suite SCENARIO... [-j N] [--out DIR] [--junit FILE]\n"
     "       crossbench sweep SCENARIO --param PATH=START:STOP:STEP [--seeds N] [-j N] [--out DIR]\n"
+    "                            [--set PATH=VALUE]...\n"
     "       crossbench eval ate|rpe --gt A.tum --est B.tum [options]   (crossbench eval --help)\n"
     "       crossbench version\n"
     "\n"
@@ -90,6 +91,10 @@ int main(int argc, char** argv) {
         if (!v || !parse_integer(v, 1, 10000, n))
           return usage_error("--seeds needs a whole number from 1 to 10000");
         sweep.seeds = static_cast<int>(n);
+      } else if (arg == "--set") {
+        const char* v = value();
+        if (!v || !std::strchr(v, '=')) return usage_error("--set needs PATH=VALUE");
+        sweep.overrides.push_back(v);
       } else if (arg == "--param") {
         const char* v = value();
         if (!v) return usage_error("--param needs PATH=START:STOP:STEP");

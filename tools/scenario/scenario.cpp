@@ -476,13 +476,12 @@ class ScenarioParser {
   sim::LaserFaultConfig read_fault(MapReader m,
                                    const std::vector<sim::laser::LaserConfig>& lasers) {
     sim::LaserFaultConfig f;
-    f.type = *sim::laser_fault_type(m.choice(
-        "type", "breakdown",
-        {"breakdown", "link_loss", "range_degradation", "spurious_returns", "latency"}));
+    f.type = *sim::laser_fault_type(
+        m.choice("type", "breakdown",
+                 {"breakdown", "link_loss", "range_degradation", "spurious_returns", "latency"}));
     f.sensor = m.text("sensor", "");
-    if (!f.sensor.empty() && std::none_of(lasers.begin(), lasers.end(), [&](const auto& l) {
-          return l.name == f.sensor;
-        }))
+    if (!f.sensor.empty() && std::none_of(lasers.begin(), lasers.end(),
+                                          [&](const auto& l) { return l.name == f.sensor; }))
       m.error("sensor", "no scanner is named '" + f.sensor + "' under sensors");
     if (lasers.empty()) m.error("type", "a laser fault needs a scanner under sensors");
     f.at_s = m.number("at_s", f.at_s, Range::non_negative());
@@ -510,6 +509,7 @@ class ScenarioParser {
     e.max_path_ratio = m.optional_number("max_path_ratio", Range::between(1.0, 100.0));
     e.no_collision = m.boolean("no_collision", e.no_collision);
     e.no_tip_over = m.boolean("no_tip_over", e.no_tip_over);
+    e.max_detection_latency_s = m.optional_number("max_detection_latency_s", Range::positive());
     m.finish();
   }
 

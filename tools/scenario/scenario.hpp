@@ -27,6 +27,8 @@ struct Expectations {
   std::optional<double> max_path_ratio;
   bool no_collision = true;
   bool no_tip_over = true;
+  // Every scheduled fault noticed by the navigator within this long of its start.
+  std::optional<double> max_detection_latency_s;
 };
 
 struct Scenario {
