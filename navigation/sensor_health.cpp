@@ -1,14 +1,37 @@
 #include "navigation/sensor_health.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 
 namespace crossbench::navigation {
 
 using State = robot::SensorStatus::State;
 
+namespace {
+
+// The encoder angles of a slice, hashed: equal for two slices only if the pattern stood still.
+std::uint64_t angle_signature(const robot::LaserScan& scan) {
+  std::uint64_t h = 1469598103934665603ull ^ scan.returns.size();
+  const std::size_t n = scan.returns.size();
+  for (std::size_t k : {n / 5, n / 2, 4 * n / 5}) {
+    if (k >= n) continue;
+    for (float a : {scan.returns[k].azimuth, scan.returns[k].elevation}) {
+      const auto q = static_cast<std::int64_t>(std::lround(a * 1e4f));
+      h = (h ^ static_cast<std::uint64_t>(q)) * 1099511628211ull;
+    }
+  }
+  return h;
+}
+
+}  // namespace
+
 void SensorHealthMonitor::on_scan(const robot::LaserScan& scan) {
   Track& t = tracks_[scan.sensor];
+  const std::uint64_t signature = angle_signature(scan);
+  t.same_signature = signature == t.last_signature ? t.same_signature + 1 : 1;
+  t.last_signature = signature;
   ++t.pending_slices;
   t.pending_pulses += scan.returns.size();
   for (const auto& r : scan.returns) t.pending_no_echo += r.range <= 0.f;
@@ -46,6 +69,10 @@ robot::SensorStatus SensorHealthMonitor::update(robot::TimeNs now) {
     if (silent >= silence_limit) {
       state = State::kFailed;
       std::snprintf(detail, sizeof detail, "no data for %.1f s", silent);
+    } else if (t.same_signature >= config_.frozen_after_slices) {
+      state = State::kDegraded;
+      std::snprintf(detail, sizeof detail, "pattern frozen: %d slices with the same angles",
+                    t.same_signature);
     } else if (full_window && rate < config_.rate_fraction * t.best_rate) {
       state = State::kDegraded;
       std::snprintf(detail, sizeof detail, "%.0f slices/s of %.0f", rate, t.best_rate);

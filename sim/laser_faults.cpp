@@ -35,6 +35,8 @@ std::string to_string(LaserFaultType type) {
       return "spurious_returns";
     case LaserFaultType::kLatency:
       return "latency";
+    case LaserFaultType::kMotorStall:
+      return "motor_stall";
   }
   return "unknown";
 }
@@ -42,7 +44,7 @@ std::string to_string(LaserFaultType type) {
 std::optional<LaserFaultType> laser_fault_type(const std::string& name) {
   for (auto t :
        {LaserFaultType::kBreakdown, LaserFaultType::kLinkLoss, LaserFaultType::kRangeDegradation,
-        LaserFaultType::kSpuriousReturns, LaserFaultType::kLatency})
+        LaserFaultType::kSpuriousReturns, LaserFaultType::kLatency, LaserFaultType::kMotorStall})
     if (to_string(t) == name) return t;
   return std::nullopt;
 }
@@ -141,6 +143,8 @@ void LaserFaultInjector::on_slice(const robot::LaserScan& input, robot::TimeNs n
           }
         }
         break;
+      case LaserFaultType::kMotorStall:
+        break;  // the pattern itself stalls
       case LaserFaultType::kLatency: {
         due += to_ns(f.severity * f.delay_s + r.uniform(0) * f.jitter_s);
         const robot::TimeNs offset = to_ns(f.clock_offset_s);

@@ -20,6 +20,9 @@ enum class LaserFaultType {
   kRangeDegradation,  // dirty window, fog: shorter range, more noise, more no-returns
   kSpuriousReturns,   // dust: short returns where nothing is
   kLatency,           // delivery delay and jitter; stamps off by a clock offset
+  // The scanner's mount stops turning and the fan sweeps one plane. It acts in the scan
+  // pattern (RotatingFanConfig::mount_stalls_s), not on the slices.
+  kMotorStall,
 };
 
 std::string to_string(LaserFaultType type);

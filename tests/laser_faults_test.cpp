@@ -1,8 +1,11 @@
 // Each laser fault leaves its signature in the slices the autonomy gets.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
+#include "sim/laser/scan_pattern.hpp"
 #include "sim/laser_faults.hpp"
 
 namespace crossbench::sim {
@@ -138,6 +141,37 @@ TEST(LaserFaults, LatencyDelaysSlicesInOrderAndShiftsTheirClock) {
     EXPECT_GE(delay, 0.3 - 1e-9);
     EXPECT_LE(delay, 0.4 + 0.025 + 1e-9);
   }
+}
+
+TEST(LaserFaults, AStalledMountSweepsOnePlaneAndTurnsOnAfterwards) {
+  laser::RotatingFanConfig c;
+  c.mount_stalls_s = {{1.0, 2.0}};
+  const auto pattern = laser::make_rotating_fan(c);
+  const auto plane_spread = [&](double t0, double t1) {
+    std::vector<laser::Pulse> pulses;
+    pattern->pulses(robot::from_seconds(t0), robot::from_seconds(t1), pulses);
+    // The fan plane's normal from two beams far apart in the first line.
+    const Eigen::Vector3d a(pulses[100].direction[0], pulses[100].direction[1],
+                            pulses[100].direction[2]);
+    const Eigen::Vector3d b(pulses[900].direction[0], pulses[900].direction[1],
+                            pulses[900].direction[2]);
+    const Eigen::Vector3d n = a.cross(b).normalized();
+    double worst = 0.0;
+    for (const auto& p : pulses)
+      worst = std::max(
+          worst, std::abs(n.dot(Eigen::Vector3d(p.direction[0], p.direction[1], p.direction[2]))));
+    return worst;
+  };
+  EXPECT_LT(plane_spread(1.1, 1.9), 1e-6);  // stalled: every pulse in one plane
+  EXPECT_GT(plane_spread(2.1, 2.9), 0.5);   // turning again: 0.4 of a turn
+  // Afterwards the mount is one second behind where it would have been.
+  laser::RotatingFanConfig free;
+  const auto unstalled = laser::make_rotating_fan(free);
+  std::vector<laser::Pulse> late, early;
+  pattern->pulses(robot::from_seconds(3.0), robot::from_seconds(3.025), late);
+  unstalled->pulses(robot::from_seconds(2.0), robot::from_seconds(2.025), early);
+  ASSERT_EQ(late.size(), early.size());
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(late[500].direction[i], early[500].direction[i], 1e-5);
 }
 
 TEST(LaserFaults, ImpossibleParametersAreRefused) {

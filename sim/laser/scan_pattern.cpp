@@ -63,7 +63,8 @@ class Spiral : public ScanPattern {
   void pulses(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& out) const override {
     const std::uint64_t first = first_at_or_after(t0, c_.pulse_rate_hz);
     if (table_.empty()) {
-      for (std::uint64_t k = first; emission_time(k, c_.pulse_rate_hz) < t1; ++k) out.push_back(compute(k));
+      for (std::uint64_t k = first; emission_time(k, c_.pulse_rate_hz) < t1; ++k)
+        out.push_back(compute(k));
       return;
     }
     // The tabulated case is the hot one: whole ns per pulse, one division per call.
@@ -141,14 +142,21 @@ class RotatingFan : public ScanPattern {
       const robot::TimeNs start = emission_time(line, c_.lines_per_second);
       if (start >= t1) break;
       // The mount angle at the line's start; each beam adds its own tabulated advance.
-      const double mount0 = kTwoPi * c_.mount_rev_per_s * robot::to_seconds(start);
+      // (While the mount motor stalls, each beam's angle is the motor's own clock's.)
+      const double mount0 = kTwoPi * c_.mount_rev_per_s * motor_seconds(start);
       const double c0 = std::cos(mount0), s0 = std::sin(mount0);
+      const bool stalls = stalled_near(start);
       for (int b = 0; b < c_.beams; ++b) {
         const robot::TimeNs t = start + beam_offset_[b];
         if (t < t0) continue;
         if (t >= t1) break;
-        const double cm = c0 * advance_cos_[b] - s0 * advance_sin_[b];
-        const double sm = s0 * advance_cos_[b] + c0 * advance_sin_[b];
+        double cm = c0 * advance_cos_[b] - s0 * advance_sin_[b];
+        double sm = s0 * advance_cos_[b] + c0 * advance_sin_[b];
+        if (stalls) {
+          const double mount = kTwoPi * c_.mount_rev_per_s * motor_seconds(t);
+          cm = std::cos(mount);
+          sm = std::sin(mount);
+        }
         // Head forward u at the mount angle, fan in the plane of u and the mount axis.
         double d[3];
         for (int i = 0; i < 3; ++i)
@@ -174,6 +182,21 @@ class RotatingFan : public ScanPattern {
   }
 
  private:
+  // The time the mount's motor has turned for by t: t less the stalls before it.
+  double motor_seconds(robot::TimeNs t) const {
+    double s = robot::to_seconds(t);
+    const double now = s;
+    for (const auto& [b, e] : c_.mount_stalls_s)
+      if (now > b) s -= std::min(now, e) - b;
+    return s;
+  }
+  // Whether a stall begins or ends within a line of t (then each beam's angle is computed).
+  bool stalled_near(robot::TimeNs start) const {
+    const double a = robot::to_seconds(start), z = a + 1.0 / c_.lines_per_second;
+    for (const auto& [b, e] : c_.mount_stalls_s)
+      if (b < z && e > a) return true;
+    return false;
+  }
   using Eigen3 = std::array<double, 3>;
   static Eigen3 cross(const Eigen3& a, const Eigen3& b) {
     return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};

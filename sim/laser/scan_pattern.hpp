@@ -48,6 +48,9 @@ struct RotatingFanConfig {
   double field_of_view = 4.71238898038469;  // [rad], 270 deg
   double mount_rev_per_s = 0.5;             // a 3D scan closes every half rotation
   double mount_axis_x = 0.0, mount_axis_y = 0.0, mount_axis_z = 1.0;  // in the sensor frame
+  // Intervals [begin, end) of simulated seconds in which the mount's motor stands still
+  // (a motor_stall fault): the fan keeps sweeping one plane.
+  std::vector<std::pair<double, double>> mount_stalls_s;
 };
 
 // A multi-beam spinning scanner: `channels` fired together, spread evenly in elevation.

@@ -49,6 +49,7 @@ class ScenarioParser {
     const auto faults = root.maps("faults");
     for (std::size_t i = 0; i < faults.size(); ++i)
       s.simulation.laser_faults.push_back(read_fault(faults[i], s.simulation.lasers));
+    apply_motor_stalls(s.simulation.laser_faults, s.simulation.lasers);
     if (s.autonomy == "navigator" && s.simulation.lasers.empty()) {
       d_.error(autonomy_node_, "autonomy", "the navigator needs a scanner: add one under sensors");
     }
@@ -351,6 +352,7 @@ class ScenarioParser {
     const std::string preset = m.choice(
         "preset", "helpmate_spiral", {"helpmate_spiral", "rotating_utm30", "multi_beam16", "csv"});
     laser::LaserConfig c;
+    std::optional<laser::RotatingFanConfig> fan;
     if (preset == "helpmate_spiral") {
       laser::SpiralConfig p;
       p.pulse_rate_hz = m.number("pulse_rate_hz", p.pulse_rate_hz, Range::between(100.0, 1e7));
@@ -377,6 +379,7 @@ class ScenarioParser {
               std::tuple((*axis)[0], (*axis)[1], (*axis)[2]);
       }
       c = laser::rotating_utm30(p);
+      fan = p;
     } else if (preset == "multi_beam16") {
       laser::MultiBeamConfig p;
       p.channels = m.integer("channels", p.channels, Range::between(1, 512));
@@ -428,6 +431,7 @@ class ScenarioParser {
     c.mixed_pixels = m.boolean("mixed_pixels", c.mixed_pixels);
     mount_nodes_.push_back(
         {"sensors[" + std::to_string(index) + "].mount_link", m.at("mount_link"), c.mount_link});
+    fan_configs_.push_back(fan);
     m.finish();
     return c;
   }
@@ -473,12 +477,29 @@ class ScenarioParser {
     m.finish();
   }
 
+  // A motor_stall stops the mount of the rotating scanners it names: their pattern is built
+  // again with the stall's interval.
+  void apply_motor_stalls(const std::vector<sim::LaserFaultConfig>& faults,
+                          std::vector<sim::laser::LaserConfig>& lasers) {
+    for (std::size_t i = 0; i < lasers.size(); ++i) {
+      if (!fan_configs_[i]) continue;
+      sim::laser::RotatingFanConfig p = *fan_configs_[i];
+      for (const auto& f : faults)
+        if (f.type == sim::LaserFaultType::kMotorStall &&
+            (f.sensor.empty() || f.sensor == lasers[i].name))
+          p.mount_stalls_s.emplace_back(f.at_s, f.until_s.value_or(1e12));
+      if (!p.mount_stalls_s.empty()) lasers[i].pattern = sim::laser::make_rotating_fan(p);
+    }
+  }
+
   sim::LaserFaultConfig read_fault(MapReader m,
                                    const std::vector<sim::laser::LaserConfig>& lasers) {
     sim::LaserFaultConfig f;
-    f.type = *sim::laser_fault_type(
-        m.choice("type", "breakdown",
-                 {"breakdown", "link_loss", "range_degradation", "spurious_returns", "latency"}));
+    // choice() has reported anything else; the fallback keeps reading the rest.
+    f.type = sim::laser_fault_type(m.choice("type", "breakdown",
+                                            {"breakdown", "link_loss", "range_degradation",
+                                             "spurious_returns", "latency", "motor_stall"}))
+                 .value_or(sim::LaserFaultType::kBreakdown);
     f.sensor = m.text("sensor", "");
     if (!f.sensor.empty() && std::none_of(lasers.begin(), lasers.end(),
                                           [&](const auto& l) { return l.name == f.sensor; }))
@@ -493,6 +514,16 @@ class ScenarioParser {
     f.delay_s = m.number("delay_s", f.delay_s, Range::non_negative());
     f.jitter_s = m.number("jitter_s", f.jitter_s, Range::non_negative());
     f.clock_offset_s = m.number("clock_offset_s", f.clock_offset_s, Range::between(-1e3, 1e3));
+    if (f.type == sim::LaserFaultType::kMotorStall) {
+      if (f.rate_hz > 0.0) m.error("rate_hz", "a motor_stall takes at_s and until_s only");
+      bool any_fan = false;
+      for (std::size_t i = 0; i < lasers.size(); ++i)
+        any_fan |= fan_configs_[i].has_value() && (f.sensor.empty() || f.sensor == lasers[i].name);
+      if (!any_fan)
+        m.error("type",
+                "motor_stall is modelled for the rotating_utm30 mount only, and no such "
+                "scanner is named");
+    }
     m.finish();
     return f;
   }
@@ -631,6 +662,7 @@ class ScenarioParser {
   Diagnostics& d_;
   std::vector<std::pair<std::string, std::string>> material_errors_;
   YAML::Node laser_node_, imu_node_;
+  std::vector<std::optional<sim::laser::RotatingFanConfig>> fan_configs_;  // per sensor
   std::vector<std::tuple<std::string, YAML::Node, std::string>> mount_nodes_;
 };
 
