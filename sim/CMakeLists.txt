@@ -10,7 +10,7 @@ add_library(crossbench_sim
   laser/embree_scene.cpp
   laser/laser_model.cpp
   laser/scan_pattern.cpp
-  laser_faults.cpp
+  faults.cpp
   physics_world.cpp
   wheel_terrain_contact.cpp
   png_image.cpp

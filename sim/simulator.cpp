@@ -40,12 +40,12 @@ struct Simulator::Impl {
       sensor.T_world_sensor = state.T_world_base * sensor.T_base_sensor;
       sensors.push_back(std::move(sensor));
     }
-    if (!c.laser_faults.empty()) {
+    if (!c.faults.empty()) {
       std::map<std::string, double> ranges;
       for (const auto& lc : c.lasers) ranges[lc.name] = lc.max_range_m;
-      faults.emplace(c.laser_faults, c.seed,
-                     static_cast<robot::TimeNs>(c.mission.time_limit_s * robot::kNsPerSecond),
-                     std::move(ranges));
+      injector.emplace(c.faults, c.seed,
+                       static_cast<robot::TimeNs>(c.mission.time_limit_s * robot::kNsPerSecond),
+                       std::move(ranges));
     }
   }
 
@@ -85,9 +85,9 @@ struct Simulator::Impl {
   void publish(Sensor& s, robot::Autonomy& autonomy, SimulatorObserver* observer) {
     s.slice.sensor = s.model.config().name;
     s.slice.frame = s.model.config().name;
-    if (faults) {
+    if (injector) {
       delivered.clear();
-      faults->on_slice(s.slice, now, delivered);
+      injector->on_slice(s.slice, now, delivered);
       for (const auto& slice : delivered) deliver(slice, autonomy, observer);
     } else {
       deliver(s.slice, autonomy, observer);
@@ -104,9 +104,9 @@ struct Simulator::Impl {
 
   // Slices that a slow link held back and that arrive by now.
   void release_delayed(robot::Autonomy& autonomy, SimulatorObserver* observer) {
-    if (!faults) return;
+    if (!injector) return;
     delivered.clear();
-    faults->release(now, delivered);
+    injector->release(now, delivered);
     for (const auto& slice : delivered) deliver(slice, autonomy, observer);
   }
 
@@ -128,7 +128,7 @@ struct Simulator::Impl {
   std::unique_ptr<laser::EmbreeScene> scene;
   std::vector<Sensor> sensors;
   std::vector<robot::LaserReturn> returns;
-  std::optional<LaserFaultInjector> faults;
+  std::optional<FaultInjector> injector;
   std::vector<robot::LaserScan> delivered;
   SimulatorObserver* observer = nullptr;
   SimulatorConfig config;
@@ -159,8 +159,8 @@ Simulator::Simulator(const World& world, const robot::RobotModel& robot,
 
 Simulator::~Simulator() = default;
 
-const LaserFaultInjector* Simulator::laser_faults() const {
-  return impl_->faults ? &*impl_->faults : nullptr;
+const FaultInjector* Simulator::faults() const {
+  return impl_->injector ? &*impl_->injector : nullptr;
 }
 
 robot::TimeNs Simulator::now() const { return impl_->now; }
@@ -230,16 +230,20 @@ EndReason Simulator::step(robot::Autonomy& autonomy) {
       (imu_velocity - s.previous_imu_velocity) / robot::to_seconds(dt);
   s.previous_imu_velocity = imu_velocity;
   if (s.now >= s.next_imu) {
-    const robot::Imu sample =
+    robot::Imu sample =
         s.imu.sample(s.now, s.state.T_world_base, s.state.angular_velocity_world, imu_acceleration);
+    if (s.injector) s.injector->apply_to_imu(sample);
     Impl::timed(s.compute.localization_s,
                 [&] { s.odometry.add_imu(sample, s.imu.T_base_imu().linear()); });
     Impl::timed(s.compute.autonomy_s, [&] { autonomy.on_imu(sample); });
     s.next_imu += period_ns(s.config.imu.rate_hz);
   }
   if (s.now >= s.next_odometry) {
-    Impl::timed(s.compute.localization_s,
-                [&] { s.last_odometry = s.odometry.update(s.now, s.state.wheel_angles); });
+    Impl::timed(s.compute.localization_s, [&] {
+      s.last_odometry = s.odometry.update(
+          s.now, s.injector ? s.injector->encoder_angles(s.now, s.state.wheel_angles)
+                            : s.state.wheel_angles);
+    });
     if (s.config.oracle_pose) s.last_odometry.T_odom_base = s.state.T_world_base;
     Impl::timed(s.compute.autonomy_s, [&] { autonomy.on_odometry(s.last_odometry); });
     s.next_odometry += period_ns(s.config.odometry.rate_hz);

@@ -12,7 +12,7 @@
 #include "robot/robot_model.hpp"
 #include "sim/imu_model.hpp"
 #include "sim/laser/laser_model.hpp"
-#include "sim/laser_faults.hpp"
+#include "sim/faults.hpp"
 #include "sim/physics_world.hpp"
 #include "sim/verdicts.hpp"
 #include "sim/wheel_odometry.hpp"
@@ -47,7 +47,7 @@ struct SimulatorConfig {
   // Reflectivity and angles of the robot's own body, which the scanners see too.
   Material robot_material{"robot", 0.5, 0.0, 0.5, 1.4};
   // Faults of the scanners and their link, applied to the slices on their way out.
-  std::vector<LaserFaultConfig> laser_faults;
+  std::vector<FaultConfig> faults;
 };
 
 struct TrajectorySample {
@@ -115,7 +115,7 @@ class Simulator {
   // Wheel rate targets for a body-frame command, scaled to respect every motor's limit.
   std::vector<double> wheel_rates_for(const robot::DriveCommand& command) const;
   // The scanners' faults and their episodes; null without faults.
-  const LaserFaultInjector* laser_faults() const;
+  const FaultInjector* faults() const;
 
  private:
   struct Impl;

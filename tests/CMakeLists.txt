@@ -31,7 +31,8 @@ crossbench_test(navigation_test unit navigation_test.cpp)
 crossbench_test(trajectory_eval_test unit trajectory_eval_test.cpp)
 crossbench_test(surfel_test unit surfel_test.cpp)
 crossbench_test(pose_graph_test unit pose_graph_test.cpp)
-crossbench_test(laser_faults_test unit laser_faults_test.cpp)
+crossbench_test(faults_test unit faults_test.cpp)
+crossbench_test(dead_reckoning_faults_test unit dead_reckoning_faults_test.cpp)
 crossbench_test(sensor_health_test unit sensor_health_test.cpp)
 
 # The mission suite: every shipped scenario, closed loop, against its expect: block.

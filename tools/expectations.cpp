@@ -41,7 +41,8 @@ std::vector<ExpectationCheck> check_expectations(const Expectations& expect,
     std::snprintf(want, sizeof want, "<= %.2f s", *expect.max_detection_latency_s);
     for (std::size_t i = 0; i < faults.size(); ++i) {
       const auto& f = faults[i];
-      if (f.episodes_s.empty()) continue;  // not due before the run ended
+      // Not due before the run ended, or a dead-reckoning fault, which nothing watches yet.
+      if (f.episodes_s.empty() || !f.scanner) continue;
       char got[48] = "not detected";
       if (f.detection_latency_s) std::snprintf(got, sizeof got, "%.2f s", *f.detection_latency_s);
       add("max_detection_latency_s[" + std::to_string(i) + "] (" + f.type + ")", want, got,

@@ -20,7 +20,7 @@ std::string reaction(const navigation::HealthEvent& e) {
 
 }  // namespace
 
-std::vector<FaultRecord> fault_records(const sim::LaserFaultInjector& faults,
+std::vector<FaultRecord> fault_records(const sim::FaultInjector& faults,
                                        const std::vector<navigation::HealthEvent>& events,
                                        double end_s) {
   std::vector<FaultRecord> out;
@@ -30,6 +30,7 @@ std::vector<FaultRecord> fault_records(const sim::LaserFaultInjector& faults,
     r.type = sim::to_string(f.type);
     r.sensor = f.sensor;
     r.severity = f.severity;
+    r.scanner = sim::is_scanner_fault(f.type);
     robot::TimeNs first_begin = -1, last_end = 0;
     for (const auto& e : faults.episodes(i)) {
       const double begin = robot::to_seconds(e.begin);
@@ -40,7 +41,8 @@ std::vector<FaultRecord> fault_records(const sim::LaserFaultInjector& faults,
                                 open ? std::nullopt : std::optional(robot::to_seconds(e.end)));
       last_end = open ? e.end : std::max(last_end, e.end);
     }
-    if (first_begin >= 0) {
+    // Only the scanners' faults can be noticed: the navigator does not watch its odometry.
+    if (first_begin >= 0 && sim::is_scanner_fault(f.type)) {
       for (const auto& e : events) {
         if (e.stamp < first_begin) continue;
         if (!f.sensor.empty() && e.sensor != f.sensor) continue;

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "navigation/sensor_health.hpp"
-#include "sim/laser_faults.hpp"
+#include "sim/faults.hpp"
 
 namespace crossbench::tools {
 
@@ -15,6 +15,7 @@ struct FaultRecord {
   std::string type;
   std::string sensor;  // empty: every scanner
   double severity = 0.0;
+  bool scanner = true;  // a scanner's fault (the navigator's health monitor can see those)
   std::vector<std::pair<double, std::optional<double>>> episodes_s;  // end unset: to the end
   std::optional<double> detected_s;  // simulated time of the first health change
   std::optional<double> detection_latency_s;
@@ -22,7 +23,7 @@ struct FaultRecord {
 };
 
 // `end_s`: when the run ended (episodes after it are left out).
-std::vector<FaultRecord> fault_records(const sim::LaserFaultInjector& faults,
+std::vector<FaultRecord> fault_records(const sim::FaultInjector& faults,
                                        const std::vector<navigation::HealthEvent>& events,
                                        double end_s);
 

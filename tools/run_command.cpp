@@ -202,9 +202,9 @@ int run_command(const RunOptions& options) {
   if (navigator) {
     summary.planning = navigator->stats();
     summary.health_events = navigator->health_events();
-    if (simulator.laser_faults())
+    if (simulator.faults())
       summary.faults =
-          fault_records(*simulator.laser_faults(), navigator->health_events(), summary.sim_time_s);
+          fault_records(*simulator.faults(), navigator->health_events(), summary.sim_time_s);
     write_plans(dir, navigator->plans());
   }
   summary.min_clearance_m =

@@ -48,8 +48,8 @@ class ScenarioParser {
     }
     const auto faults = root.maps("faults");
     for (std::size_t i = 0; i < faults.size(); ++i)
-      s.simulation.laser_faults.push_back(read_fault(faults[i], s.simulation.lasers));
-    apply_motor_stalls(s.simulation.laser_faults, s.simulation.lasers);
+      s.simulation.faults.push_back(read_fault(faults[i], s.simulation.lasers));
+    apply_motor_stalls(s.simulation.faults, s.simulation.lasers);
     if (s.autonomy == "navigator" && s.simulation.lasers.empty()) {
       d_.error(autonomy_node_, "autonomy", "the navigator needs a scanner: add one under sensors");
     }
@@ -479,32 +479,32 @@ class ScenarioParser {
 
   // A motor_stall stops the mount of the rotating scanners it names: their pattern is built
   // again with the stall's interval.
-  void apply_motor_stalls(const std::vector<sim::LaserFaultConfig>& faults,
+  void apply_motor_stalls(const std::vector<sim::FaultConfig>& faults,
                           std::vector<sim::laser::LaserConfig>& lasers) {
     for (std::size_t i = 0; i < lasers.size(); ++i) {
       if (!fan_configs_[i]) continue;
       sim::laser::RotatingFanConfig p = *fan_configs_[i];
       for (const auto& f : faults)
-        if (f.type == sim::LaserFaultType::kMotorStall &&
+        if (f.type == sim::FaultType::kMotorStall &&
             (f.sensor.empty() || f.sensor == lasers[i].name))
           p.mount_stalls_s.emplace_back(f.at_s, f.until_s.value_or(1e12));
       if (!p.mount_stalls_s.empty()) lasers[i].pattern = sim::laser::make_rotating_fan(p);
     }
   }
 
-  sim::LaserFaultConfig read_fault(MapReader m,
-                                   const std::vector<sim::laser::LaserConfig>& lasers) {
-    sim::LaserFaultConfig f;
+  sim::FaultConfig read_fault(MapReader m, const std::vector<sim::laser::LaserConfig>& lasers) {
+    sim::FaultConfig f;
     // choice() has reported anything else; the fallback keeps reading the rest.
-    f.type = sim::laser_fault_type(m.choice("type", "breakdown",
-                                            {"breakdown", "link_loss", "range_degradation",
-                                             "spurious_returns", "latency", "motor_stall"}))
-                 .value_or(sim::LaserFaultType::kBreakdown);
+    f.type = sim::fault_type(m.choice("type", "breakdown",
+                                      {"breakdown", "link_loss", "range_degradation",
+                                       "spurious_returns", "latency", "motor_stall"}))
+                 .value_or(sim::FaultType::kBreakdown);
     f.sensor = m.text("sensor", "");
     if (!f.sensor.empty() && std::none_of(lasers.begin(), lasers.end(),
                                           [&](const auto& l) { return l.name == f.sensor; }))
       m.error("sensor", "no scanner is named '" + f.sensor + "' under sensors");
-    if (lasers.empty()) m.error("type", "a laser fault needs a scanner under sensors");
+    if (lasers.empty() && sim::is_scanner_fault(f.type))
+      m.error("type", "a scanner fault needs a scanner under sensors");
     f.at_s = m.number("at_s", f.at_s, Range::non_negative());
     f.until_s = m.optional_number("until_s", Range::positive());
     if (f.until_s && *f.until_s <= f.at_s) m.error("until_s", "must come after at_s");
@@ -514,7 +514,9 @@ class ScenarioParser {
     f.delay_s = m.number("delay_s", f.delay_s, Range::non_negative());
     f.jitter_s = m.number("jitter_s", f.jitter_s, Range::non_negative());
     f.clock_offset_s = m.number("clock_offset_s", f.clock_offset_s, Range::between(-1e3, 1e3));
-    if (f.type == sim::LaserFaultType::kMotorStall) {
+    f.wheel = m.integer("wheel", f.wheel, Range::between(-1, 64));
+    f.bias_radps = m.number("bias_radps", f.bias_radps, Range::between(-10.0, 10.0));
+    if (f.type == sim::FaultType::kMotorStall) {
       if (f.rate_hz > 0.0) m.error("rate_hz", "a motor_stall takes at_s and until_s only");
       bool any_fan = false;
       for (std::size_t i = 0; i < lasers.size(); ++i)

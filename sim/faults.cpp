@@ -1,4 +1,4 @@
-#include "sim/laser_faults.hpp"
+#include "sim/faults.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -23,38 +23,48 @@ robot::TimeNs to_ns(double seconds) {
 
 }  // namespace
 
-std::string to_string(LaserFaultType type) {
+std::string to_string(FaultType type) {
   switch (type) {
-    case LaserFaultType::kBreakdown:
+    case FaultType::kBreakdown:
       return "breakdown";
-    case LaserFaultType::kLinkLoss:
+    case FaultType::kLinkLoss:
       return "link_loss";
-    case LaserFaultType::kRangeDegradation:
+    case FaultType::kRangeDegradation:
       return "range_degradation";
-    case LaserFaultType::kSpuriousReturns:
+    case FaultType::kSpuriousReturns:
       return "spurious_returns";
-    case LaserFaultType::kLatency:
+    case FaultType::kLatency:
       return "latency";
-    case LaserFaultType::kMotorStall:
+    case FaultType::kMotorStall:
       return "motor_stall";
+    case FaultType::kWheelSlip:
+      return "wheel_slip";
+    case FaultType::kEncoderStall:
+      return "encoder_stall";
+    case FaultType::kGyroBias:
+      return "gyro_bias";
   }
   return "unknown";
 }
 
-std::optional<LaserFaultType> laser_fault_type(const std::string& name) {
-  for (auto t :
-       {LaserFaultType::kBreakdown, LaserFaultType::kLinkLoss, LaserFaultType::kRangeDegradation,
-        LaserFaultType::kSpuriousReturns, LaserFaultType::kLatency, LaserFaultType::kMotorStall})
+bool is_scanner_fault(FaultType type) {
+  return type != FaultType::kWheelSlip && type != FaultType::kEncoderStall &&
+         type != FaultType::kGyroBias;
+}
+
+std::optional<FaultType> fault_type(const std::string& name) {
+  for (auto t : {FaultType::kBreakdown, FaultType::kLinkLoss, FaultType::kRangeDegradation,
+                 FaultType::kSpuriousReturns, FaultType::kLatency, FaultType::kMotorStall,
+                 FaultType::kWheelSlip, FaultType::kEncoderStall, FaultType::kGyroBias})
     if (to_string(t) == name) return t;
   return std::nullopt;
 }
 
-LaserFaultInjector::LaserFaultInjector(std::vector<LaserFaultConfig> faults, std::uint64_t seed,
-                                       robot::TimeNs horizon,
-                                       std::map<std::string, double> max_range_m)
+FaultInjector::FaultInjector(std::vector<FaultConfig> faults, std::uint64_t seed,
+                             robot::TimeNs horizon, std::map<std::string, double> max_range_m)
     : faults_(std::move(faults)), max_range_m_(std::move(max_range_m)) {
   for (std::size_t i = 0; i < faults_.size(); ++i) {
-    const LaserFaultConfig& f = faults_[i];
+    const FaultConfig& f = faults_[i];
     const std::string what = "fault " + std::to_string(i) + " (" + to_string(f.type) + "): ";
     if (!(f.severity >= 0.0 && f.severity <= 1.0))
       throw std::invalid_argument(what + "severity must be within 0..1");
@@ -65,7 +75,7 @@ LaserFaultInjector::LaserFaultInjector(std::vector<LaserFaultConfig> faults, std
       throw std::invalid_argument(what + "rate_hz needs a positive duration_s");
     if (f.delay_s < 0.0 || f.jitter_s < 0.0)
       throw std::invalid_argument(what + "delay_s and jitter_s must be >= 0");
-    random_.emplace_back(seed, "laser_fault_" + std::to_string(i));
+    random_.emplace_back(seed, "fault_" + std::to_string(i));
     std::vector<FaultEpisode> episodes;
     const robot::TimeNs begin = to_ns(f.at_s);
     const robot::TimeNs end = f.until_s ? to_ns(*f.until_s) : kForever;
@@ -90,31 +100,31 @@ LaserFaultInjector::LaserFaultInjector(std::vector<LaserFaultConfig> faults, std
   }
 }
 
-bool LaserFaultInjector::active(std::size_t fault, robot::TimeNs t) const {
+bool FaultInjector::active(std::size_t fault, robot::TimeNs t) const {
   for (const auto& e : episodes_[fault])
     if (t >= e.begin && t < e.end) return true;
   return false;
 }
 
-void LaserFaultInjector::on_slice(const robot::LaserScan& input, robot::TimeNs now,
-                                  std::vector<robot::LaserScan>& deliver) {
+void FaultInjector::on_slice(const robot::LaserScan& input, robot::TimeNs now,
+                             std::vector<robot::LaserScan>& deliver) {
   robot::LaserScan slice = input;
   robot::TimeNs due = now;
   for (std::size_t i = 0; i < faults_.size(); ++i) {
-    const LaserFaultConfig& f = faults_[i];
+    const FaultConfig& f = faults_[i];
     if ((!f.sensor.empty() && f.sensor != slice.sensor) || !active(i, slice.stamp)) continue;
     const RandomStream r = random_[i].child(fnv1a(slice.sensor)).child(slice.sequence);
     switch (f.type) {
-      case LaserFaultType::kBreakdown:
+      case FaultType::kBreakdown:
         ++dropped_;
         return;
-      case LaserFaultType::kLinkLoss:
+      case FaultType::kLinkLoss:
         if (r.uniform(0) < f.severity) {
           ++dropped_;
           return;
         }
         break;
-      case LaserFaultType::kRangeDegradation: {
+      case FaultType::kRangeDegradation: {
         // Fog and dirt: the declared range shrinks to (1 - 0.8 s) of itself, a fraction s / 2
         // of the echoes is lost anyway, and what comes back is noisier by 5 cm x s.
         const auto declared = max_range_m_.find(slice.sensor);
@@ -133,7 +143,7 @@ void LaserFaultInjector::on_slice(const robot::LaserScan& input, robot::TimeNs n
         }
         break;
       }
-      case LaserFaultType::kSpuriousReturns:
+      case FaultType::kSpuriousReturns:
         // Dust: a fraction 0.2 s of the pulses echoes off a particle 0.3-2 m out.
         for (std::size_t k = 0; k < slice.returns.size(); ++k) {
           auto& p = slice.returns[k];
@@ -143,9 +153,12 @@ void LaserFaultInjector::on_slice(const robot::LaserScan& input, robot::TimeNs n
           }
         }
         break;
-      case LaserFaultType::kMotorStall:
-        break;  // the pattern itself stalls
-      case LaserFaultType::kLatency: {
+      case FaultType::kMotorStall:  // the pattern itself stalls
+      case FaultType::kWheelSlip:   // not the scanner's
+      case FaultType::kEncoderStall:
+      case FaultType::kGyroBias:
+        break;
+      case FaultType::kLatency: {
         due += to_ns(f.severity * f.delay_s + r.uniform(0) * f.jitter_s);
         const robot::TimeNs offset = to_ns(f.clock_offset_s);
         slice.stamp += offset;
@@ -164,7 +177,36 @@ void LaserFaultInjector::on_slice(const robot::LaserScan& input, robot::TimeNs n
   release(now, deliver);
 }
 
-void LaserFaultInjector::release(robot::TimeNs now, std::vector<robot::LaserScan>& deliver) {
+std::vector<double> FaultInjector::encoder_angles(robot::TimeNs t,
+                                                  const std::vector<double>& truth) {
+  if (last_truth_.size() != truth.size()) {
+    last_truth_ = truth;
+    encoder_offset_.assign(truth.size(), 0.0);
+  }
+  for (std::size_t i = 0; i < faults_.size(); ++i) {
+    const FaultConfig& f = faults_[i];
+    if ((f.type != FaultType::kWheelSlip && f.type != FaultType::kEncoderStall) || !active(i, t))
+      continue;
+    for (std::size_t w = 0; w < truth.size(); ++w) {
+      const double turned = truth[w] - last_truth_[w];
+      if (f.type == FaultType::kWheelSlip) encoder_offset_[w] += f.severity * turned;
+      if (f.type == FaultType::kEncoderStall && (f.wheel < 0 || f.wheel == static_cast<int>(w)))
+        encoder_offset_[w] -= turned;  // counts nothing
+    }
+  }
+  last_truth_ = truth;
+  std::vector<double> measured = truth;
+  for (std::size_t w = 0; w < truth.size(); ++w) measured[w] += encoder_offset_[w];
+  return measured;
+}
+
+void FaultInjector::apply_to_imu(robot::Imu& sample) const {
+  for (std::size_t i = 0; i < faults_.size(); ++i)
+    if (faults_[i].type == FaultType::kGyroBias && active(i, sample.stamp))
+      sample.angular_velocity.z() += faults_[i].severity * faults_[i].bias_radps;
+}
+
+void FaultInjector::release(robot::TimeNs now, std::vector<robot::LaserScan>& deliver) {
   while (!held_.empty() && held_.front().due <= now) {
     deliver.push_back(std::move(held_.front().slice));
     held_.pop_front();

@@ -1,7 +1,8 @@
 #pragma once
-// The seed report's ways for a laser to fail, as faults a scenario schedules: each acts on
-// the slices between the laser model and the autonomy, as a failing device or link would.
-// Nothing here writes into a SensorStatus: the autonomy must find the fault in the data.
+// The seed report's ways for a laser to fail, and dead reckoning's, as faults a scenario
+// schedules: each acts on the slices between the laser model and the autonomy, or on the
+// wheel encoders and the gyro, as a failing device or link would. Nothing here writes into
+// a SensorStatus: the autonomy must find the fault in the data.
 #include <cstdint>
 #include <deque>
 #include <map>
@@ -14,7 +15,7 @@
 
 namespace crossbench::sim {
 
-enum class LaserFaultType {
+enum class FaultType {
   kBreakdown,         // no data from at_s on (the report's laser died before its final test)
   kLinkLoss,          // slices lost (the report's unreliable Ethernet link)
   kRangeDegradation,  // dirty window, fog: shorter range, more noise, more no-returns
@@ -23,13 +24,22 @@ enum class LaserFaultType {
   // The scanner's mount stops turning and the fan sweeps one plane. It acts in the scan
   // pattern (RotatingFanConfig::mount_stalls_s), not on the slices.
   kMotorStall,
+  // Dead reckoning: the wheel encoders count (1 + severity) times the wheels' turning (a
+  // slip burst), or one wheel's encoder (`wheel`, or all) stops counting; the gyro's yaw
+  // rate gains a bias of severity x bias_radps.
+  kWheelSlip,
+  kEncoderStall,
+  kGyroBias,
 };
 
-std::string to_string(LaserFaultType type);
-std::optional<LaserFaultType> laser_fault_type(const std::string& name);
+// Whether a fault acts on the scanners (the navigator's health monitor can see it).
+bool is_scanner_fault(FaultType type);
 
-struct LaserFaultConfig {
-  LaserFaultType type = LaserFaultType::kBreakdown;
+std::string to_string(FaultType type);
+std::optional<FaultType> fault_type(const std::string& name);
+
+struct FaultConfig {
+  FaultType type = FaultType::kBreakdown;
   std::string sensor;  // the scanner's name; empty: every scanner
   // When: from at_s to until_s (unset: to the end), or, with rate_hz > 0, episodes of
   // duration_s starting at random (Poisson, rate_hz) from at_s to until_s.
@@ -42,6 +52,8 @@ struct LaserFaultConfig {
   double delay_s = 0.2;
   double jitter_s = 0.05;
   double clock_offset_s = 0.0;
+  int wheel = -1;            // encoder_stall: the wheel's index in the URDF's order; -1 all
+  double bias_radps = 0.02;  // gyro_bias at full severity
 };
 
 // One fault's episodes, as simulated time intervals (for the record and the tests).
@@ -50,13 +62,13 @@ struct FaultEpisode {
   robot::TimeNs end = 0;  // INT64_MAX: to the end of the run
 };
 
-class LaserFaultInjector {
+class FaultInjector {
  public:
   // Throws std::invalid_argument for impossible parameters (severity outside 0..1, an
   // interval that ends before it starts, a rate without a duration).
   // `max_range_m`: each scanner's declared range, by name (what range_degradation shrinks).
-  LaserFaultInjector(std::vector<LaserFaultConfig> faults, std::uint64_t seed,
-                     robot::TimeNs horizon, std::map<std::string, double> max_range_m);
+  FaultInjector(std::vector<FaultConfig> faults, std::uint64_t seed, robot::TimeNs horizon,
+                std::map<std::string, double> max_range_m);
 
   // A finished slice from the scanner: appended to `deliver` (possibly changed) now, later
   // (latency) or never (breakdown, link loss). Returns that are changed keep their pulse.
@@ -64,14 +76,18 @@ class LaserFaultInjector {
                 std::vector<robot::LaserScan>& deliver);
   // Slices held back by latency whose delivery time has come.
   void release(robot::TimeNs now, std::vector<robot::LaserScan>& deliver);
+  // The wheel joint angles as the encoders report them at t (slip and stalls applied).
+  std::vector<double> encoder_angles(robot::TimeNs t, const std::vector<double>& truth);
+  // The gyro as it reports (bias applied).
+  void apply_to_imu(robot::Imu& sample) const;
 
-  const std::vector<LaserFaultConfig>& faults() const { return faults_; }
+  const std::vector<FaultConfig>& faults() const { return faults_; }
   const std::vector<FaultEpisode>& episodes(std::size_t fault) const { return episodes_[fault]; }
   bool active(std::size_t fault, robot::TimeNs t) const;
   std::uint64_t slices_dropped() const { return dropped_; }
 
  private:
-  std::vector<LaserFaultConfig> faults_;
+  std::vector<FaultConfig> faults_;
   std::map<std::string, double> max_range_m_;
   std::vector<std::vector<FaultEpisode>> episodes_;
   std::vector<RandomStream> random_;
@@ -80,6 +96,7 @@ class LaserFaultInjector {
     robot::LaserScan slice;
   };
   std::deque<Held> held_;
+  std::vector<double> last_truth_, encoder_offset_;
   std::uint64_t dropped_ = 0;
 };
 

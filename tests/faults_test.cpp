@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "sim/laser/scan_pattern.hpp"
-#include "sim/laser_faults.hpp"
+#include "sim/faults.hpp"
 
 namespace crossbench::sim {
 namespace {
@@ -30,7 +30,7 @@ robot::LaserScan line(std::uint64_t sequence) {
 }
 
 // Runs `seconds` of slices through the injector; returns what came out.
-std::vector<robot::LaserScan> run(LaserFaultInjector& faults, double seconds) {
+std::vector<robot::LaserScan> run(FaultInjector& faults, double seconds) {
   std::vector<robot::LaserScan> out;
   const auto slices = static_cast<std::uint64_t>(seconds * 40);
   for (std::uint64_t k = 0; k < slices; ++k) {
@@ -41,12 +41,12 @@ std::vector<robot::LaserScan> run(LaserFaultInjector& faults, double seconds) {
   return out;
 }
 
-LaserFaultInjector injector(LaserFaultConfig f) {
-  return LaserFaultInjector({f}, 1, 1000 * 1'000'000'000LL, {{"utm", 30.0}});
+FaultInjector injector(FaultConfig f) {
+  return FaultInjector({f}, 1, 1000 * 1'000'000'000LL, {{"utm", 30.0}});
 }
 
-TEST(LaserFaults, ABreakdownLeavesNoSliceAfterItsTime) {
-  LaserFaultConfig f;
+TEST(Faults, ABreakdownLeavesNoSliceAfterItsTime) {
+  FaultConfig f;
   f.at_s = 3.0;
   auto faults = injector(f);
   const auto out = run(faults, 10.0);
@@ -54,9 +54,9 @@ TEST(LaserFaults, ABreakdownLeavesNoSliceAfterItsTime) {
   EXPECT_LT(out.back().stamp, 3'000 * kMs);
 }
 
-TEST(LaserFaults, LinkLossDropsTheSeverityFractionOnlyWhileActive) {
-  LaserFaultConfig f;
-  f.type = LaserFaultType::kLinkLoss;
+TEST(Faults, LinkLossDropsTheSeverityFractionOnlyWhileActive) {
+  FaultConfig f;
+  f.type = FaultType::kLinkLoss;
   f.at_s = 10.0;
   f.until_s = 60.0;
   f.severity = 0.4;
@@ -68,20 +68,20 @@ TEST(LaserFaults, LinkLossDropsTheSeverityFractionOnlyWhileActive) {
   EXPECT_NEAR(static_cast<double>(inside) / 2000.0, 0.6, 0.03);  // 2000 lines in 50 s
 }
 
-TEST(LaserFaults, RandomEpisodesComeAtTheirRateAndLastTheirDuration) {
-  LaserFaultConfig f;
-  f.type = LaserFaultType::kLinkLoss;
+TEST(Faults, RandomEpisodesComeAtTheirRateAndLastTheirDuration) {
+  FaultConfig f;
+  f.type = FaultType::kLinkLoss;
   f.rate_hz = 0.1;
   f.duration_s = 0.5;
-  LaserFaultInjector faults({f}, 7, 2000 * 1'000'000'000LL, {});
+  FaultInjector faults({f}, 7, 2000 * 1'000'000'000LL, {});
   const auto& episodes = faults.episodes(0);
   EXPECT_NEAR(static_cast<double>(episodes.size()), 200.0, 3 * std::sqrt(200.0));
   for (const auto& e : episodes) EXPECT_LE(e.end - e.begin, 1'000 * kMs);  // merged pairs at most
 }
 
-TEST(LaserFaults, RangeDegradationShortensTheRangeAndLosesEchoes) {
-  LaserFaultConfig f;
-  f.type = LaserFaultType::kRangeDegradation;
+TEST(Faults, RangeDegradationShortensTheRangeAndLosesEchoes) {
+  FaultConfig f;
+  f.type = FaultType::kRangeDegradation;
   f.severity = 0.5;  // reach 0.6 x 30 m = 18 m, and a quarter of the echoes lost anyway
   auto faults = injector(f);
   const auto out = run(faults, 5.0);
@@ -97,9 +97,9 @@ TEST(LaserFaults, RangeDegradationShortensTheRangeAndLosesEchoes) {
   EXPECT_NEAR(static_cast<double>(kept) / total, 634.0 / 1081.0 * 0.75, 0.01);
 }
 
-TEST(LaserFaults, DustAddsShortReturnsAtItsRate) {
-  LaserFaultConfig f;
-  f.type = LaserFaultType::kSpuriousReturns;
+TEST(Faults, DustAddsShortReturnsAtItsRate) {
+  FaultConfig f;
+  f.type = FaultType::kSpuriousReturns;
   f.severity = 0.5;  // a tenth of the pulses
   auto faults = injector(f);
   const auto out = run(faults, 5.0);
@@ -117,9 +117,9 @@ TEST(LaserFaults, DustAddsShortReturnsAtItsRate) {
   EXPECT_EQ(out_of_band, 0u);
 }
 
-TEST(LaserFaults, LatencyDelaysSlicesInOrderAndShiftsTheirClock) {
-  LaserFaultConfig f;
-  f.type = LaserFaultType::kLatency;
+TEST(Faults, LatencyDelaysSlicesInOrderAndShiftsTheirClock) {
+  FaultConfig f;
+  f.type = FaultType::kLatency;
   f.delay_s = 0.3;
   f.jitter_s = 0.1;
   f.clock_offset_s = 0.05;
@@ -143,7 +143,7 @@ TEST(LaserFaults, LatencyDelaysSlicesInOrderAndShiftsTheirClock) {
   }
 }
 
-TEST(LaserFaults, AStalledMountSweepsOnePlaneAndTurnsOnAfterwards) {
+TEST(Faults, AStalledMountSweepsOnePlaneAndTurnsOnAfterwards) {
   laser::RotatingFanConfig c;
   c.mount_stalls_s = {{1.0, 2.0}};
   const auto pattern = laser::make_rotating_fan(c);
@@ -174,8 +174,8 @@ TEST(LaserFaults, AStalledMountSweepsOnePlaneAndTurnsOnAfterwards) {
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(late[500].direction[i], early[500].direction[i], 1e-5);
 }
 
-TEST(LaserFaults, ImpossibleParametersAreRefused) {
-  LaserFaultConfig f;
+TEST(Faults, ImpossibleParametersAreRefused) {
+  FaultConfig f;
   f.severity = 1.5;
   EXPECT_THROW(injector(f), std::invalid_argument);
   f.severity = 1.0;
