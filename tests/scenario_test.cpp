@@ -96,6 +96,30 @@ TEST(Scenario, ReportsEveryProblemOfAFileWithItsLineAndColumn) {
   for (const auto& p : problems) EXPECT_EQ(p.file, file.string());
 }
 
+TEST(Scenario, FaultProblemsAreReportedWithTheirLines) {
+  const auto file = write_scenario("faults.yaml",
+                                   robot_line() +                                    // 1-2
+                                       "mission:\n  goal: {x: 3, y: 1}\n"            // 3-4
+                                       "sensors:\n  - {preset: rotating_utm30}\n"    // 5-6
+                                       "faults:\n"                                   // 7
+                                       "  - {type: blackout}\n"                      // 8
+                                       "  - {type: link_loss, severity: 2}\n"        // 9
+                                       "  - {type: breakdown, sensor: lidar}\n"      // 10
+                                       "  - {type: latency, at_s: 5, until_s: 4}\n"  // 11
+                                       "  - {type: motor_stall, rate_hz: 1}\n");     // 12
+  const auto problems = problems_of(file);
+  const auto line_of = [&](const std::string& key) {
+    const auto* p = find(problems, key);
+    return p ? p->line : -1;
+  };
+  EXPECT_EQ(line_of("faults[0].type"), 8);
+  EXPECT_EQ(line_of("faults[1].severity"), 9);
+  EXPECT_EQ(line_of("faults[2].sensor"), 10);
+  EXPECT_EQ(line_of("faults[3].until_s"), 11);
+  EXPECT_EQ(line_of("faults[4].rate_hz"), 12);
+  EXPECT_EQ(problems.size(), 5u);
+}
+
 TEST(Scenario, YamlSyntaxErrorNamesTheLine) {
   const auto file = write_scenario("syntax.yaml", "mission:\n  goal: {x: 3, y: 1\nseed: 2\n");
   const auto problems = problems_of(file);

@@ -17,6 +17,8 @@ robot::LaserScan slice(std::uint64_t sequence, double echo_share) {
   s.sequence = sequence;
   s.stamp = static_cast<robot::TimeNs>(sequence) * 25 * kMs;
   s.returns.resize(100);
+  // A turning pattern: each slice's encoder angles differ from the last one's.
+  for (auto& r : s.returns) r.azimuth = 0.01f * static_cast<float>(sequence % 600);
   for (int i = 0; i < 100; ++i)
     s.returns[static_cast<std::size_t>(i)].range = i < 100 * echo_share ? 5.f : 0.f;
   return s;
@@ -49,6 +51,20 @@ TEST(SensorHealth, SilenceIsAFailureWithinSixPeriods) {
   EXPECT_EQ(states[123], State::kFailed);
   ASSERT_EQ(m.events().size(), 1u);
   EXPECT_LE(m.events()[0].stamp, 6200 * kMs);
+}
+
+TEST(SensorHealth, APatternThatStopsMovingIsFrozen) {
+  SensorHealthMonitor m;
+  std::vector<State> states;
+  for (std::uint64_t k = 0; k < 200; ++k) {
+    robot::LaserScan s = slice(k < 100 ? k : 100, 0.5);  // from 2.5 s on the same angles
+    s.sequence = k;
+    m.on_scan(s);
+    if (k % 2 == 1) states.push_back(m.update(static_cast<robot::TimeNs>(k + 1) * 25 * kMs).state);
+  }
+  EXPECT_EQ(states[45], State::kOk);        // 2.3 s
+  EXPECT_EQ(states[60], State::kDegraded);  // 3.05 s: 20 slices with the same angles
+  EXPECT_NE(m.events().back().detail.find("frozen"), std::string::npos);
 }
 
 TEST(SensorHealth, AFallingRateOrEchoShareIsDegradedAndRecoveryWaitsASecond) {

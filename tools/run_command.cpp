@@ -202,11 +202,10 @@ int run_command(const RunOptions& options) {
   if (navigator) {
     summary.planning = navigator->stats();
     summary.health_events = navigator->health_events();
-    if (simulator.faults())
-      summary.faults =
-          fault_records(*simulator.faults(), navigator->health_events(), summary.sim_time_s);
     write_plans(dir, navigator->plans());
   }
+  if (simulator.faults())  // the plain controllers watch nothing: no detections
+    summary.faults = fault_records(*simulator.faults(), summary.health_events, summary.sim_time_s);
   summary.min_clearance_m =
       min_clearance(*world, observer.true_path(), inscribed_radius(scenario.robot),
                     scenario.mapping.occupancy.obstacle_min_height_m);
