@@ -1,5 +1,7 @@
 #include "sim/faults.hpp"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -37,6 +39,8 @@ std::string to_string(FaultType type) {
       return "latency";
     case FaultType::kMotorStall:
       return "motor_stall";
+    case FaultType::kAngleCharacteristic:
+      return "angle_characteristic";
     case FaultType::kWheelSlip:
       return "wheel_slip";
     case FaultType::kEncoderStall:
@@ -47,6 +51,11 @@ std::string to_string(FaultType type) {
   return "unknown";
 }
 
+double characteristic_angle(const std::array<double, 4>& c, double phi) {
+  return c[0] * std::sin(phi) + c[1] * std::cos(phi) + c[2] * std::sin(2 * phi) +
+         c[3] * std::cos(2 * phi);
+}
+
 bool is_scanner_fault(FaultType type) {
   return type != FaultType::kWheelSlip && type != FaultType::kEncoderStall &&
          type != FaultType::kGyroBias;
@@ -55,7 +64,8 @@ bool is_scanner_fault(FaultType type) {
 std::optional<FaultType> fault_type(const std::string& name) {
   for (auto t : {FaultType::kBreakdown, FaultType::kLinkLoss, FaultType::kRangeDegradation,
                  FaultType::kSpuriousReturns, FaultType::kLatency, FaultType::kMotorStall,
-                 FaultType::kWheelSlip, FaultType::kEncoderStall, FaultType::kGyroBias})
+                 FaultType::kAngleCharacteristic, FaultType::kWheelSlip, FaultType::kEncoderStall,
+                 FaultType::kGyroBias})
     if (to_string(t) == name) return t;
   return std::nullopt;
 }
@@ -153,6 +163,21 @@ void FaultInjector::on_slice(const robot::LaserScan& input, robot::TimeNs now,
           }
         }
         break;
+      case FaultType::kAngleCharacteristic: {
+        const Eigen::Vector3d axis =
+            Eigen::Vector3d(f.mount_axis[0], f.mount_axis[1], f.mount_axis[2]).normalized();
+        for (auto& p : slice.returns) {
+          const double phi = 2.0 * M_PI * f.mount_rev_per_s * robot::to_seconds(p.stamp);
+          const double delta = f.severity * characteristic_angle(f.characteristic, phi);
+          const double ce = std::cos(p.elevation);
+          const Eigen::Vector3d d(ce * std::cos(p.azimuth), ce * std::sin(p.azimuth),
+                                  std::sin(p.elevation));
+          const Eigen::Vector3d reported = Eigen::AngleAxisd(delta, axis) * d;
+          p.azimuth = static_cast<float>(std::atan2(reported.y(), reported.x()));
+          p.elevation = static_cast<float>(std::asin(std::clamp(reported.z(), -1.0, 1.0)));
+        }
+        break;
+      }
       case FaultType::kMotorStall:  // the pattern itself stalls
       case FaultType::kWheelSlip:   // not the scanner's
       case FaultType::kEncoderStall:

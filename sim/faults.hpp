@@ -3,6 +3,7 @@
 // schedules: each acts on the slices between the laser model and the autonomy, or on the
 // wheel encoders and the gyro, as a failing device or link would. Nothing here writes into
 // a SensorStatus: the autonomy must find the fault in the data.
+#include <array>
 #include <cstdint>
 #include <deque>
 #include <map>
@@ -24,6 +25,11 @@ enum class FaultType {
   // The scanner's mount stops turning and the fan sweeps one plane. It acts in the scan
   // pattern (RotatingFanConfig::mount_stalls_s), not on the slices.
   kMotorStall,
+  // The mount's angle encoder: the angles that come with each return are the true beam's
+  // turned about the mount axis by severity x (a1 sin phi + b1 cos phi + a2 sin 2phi +
+  // b2 cos 2phi), phi the mount angle. The odd terms differ between the two half turns
+  // that see each direction, so contours come out doubled (the report's fuzzy contours).
+  kAngleCharacteristic,
   // Dead reckoning: the wheel encoders count (1 + severity) times the wheels' turning (a
   // slip burst), or one wheel's encoder (`wheel`, or all) stops counting; the gyro's yaw
   // rate gains a bias of severity x bias_radps.
@@ -31,6 +37,9 @@ enum class FaultType {
   kEncoderStall,
   kGyroBias,
 };
+
+// The characteristic's angle at mount angle phi [rad] (severity 1).
+double characteristic_angle(const std::array<double, 4>& c, double phi);
 
 // Whether a fault acts on the scanners (the navigator's health monitor can see it).
 bool is_scanner_fault(FaultType type);
@@ -54,6 +63,11 @@ struct FaultConfig {
   double clock_offset_s = 0.0;
   int wheel = -1;            // encoder_stall: the wheel's index in the URDF's order; -1 all
   double bias_radps = 0.02;  // gyro_bias at full severity
+  // angle_characteristic: a1, b1, a2, b2 [rad]; and the mount it acts on (filled in from
+  // the scanner's configuration by the scenario reader).
+  std::array<double, 4> characteristic{0.0087, 0.0, 0.0, 0.0};
+  double mount_rev_per_s = 0.5;
+  std::array<double, 3> mount_axis{0.0, 0.0, 1.0};
 };
 
 // One fault's episodes, as simulated time intervals (for the record and the tests).

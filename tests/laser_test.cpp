@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "robot/input_error.hpp"
+#include "sim/faults.hpp"
 #include "sim/laser/embree_scene.hpp"
 #include "sim/laser/laser_model.hpp"
 #include "tests/test_support.hpp"
@@ -398,6 +399,68 @@ TEST(Laser, CsvPatternErrorsNameTheLine) {
     ASSERT_EQ(e.problems().size(), 1u);
     EXPECT_EQ(e.problems()[0].line, 4);
   }
+}
+
+}  // namespace
+}  // namespace crossbench::test
+
+namespace crossbench::test {
+namespace {
+
+TEST(LaserFaultsInTheLoop, AWrongMountCharacteristicDoublesAFlatWallAsItPredicts) {
+  // A wall 2 m ahead, 8 m high; the rotating UTM-30 at its foot sees its upper part twice
+  // per mount turn, with the fan's front half and, over the top, its back half. An encoder
+  // error of a1 sin(phi) has opposite signs on the two passes, so the wall comes out as two
+  // surfaces; at (2, y) a turn of delta moves a point along x by 2 cos(delta) - y sin(delta) - 2.
+  sim::WorldConfig config = world_with(sim::FlatTerrain{-5.0}, 60.0, 1.0);
+  sim::ObjectConfig wall;
+  wall.box_size = Eigen::Vector3d(0.2, 8.0, 16.0);
+  wall.position = Eigen::Vector3d(2.1, 0.0, 0.0);
+  wall.z = 0.0;  // its centre: the wall spans z = -8 .. 8
+  config.objects.push_back(wall);
+  Bench bench(config);
+  LaserConfig c = exact(rotating_utm30());
+  LaserModel laser(c, bench.world.materials(), robot_material(), 1);
+  robot::LaserScan scan;
+  scan.sensor = "utm30";
+  scan.returns = bench.scan(laser, robot::from_seconds(2.0), at(0, 0, 0), at(0, 0, 0));
+  const std::vector<Ray> rays = laser.last_rays();
+
+  sim::FaultConfig f;
+  f.type = sim::FaultType::kAngleCharacteristic;
+  f.characteristic = {0.01, 0.0, 0.0, 0.0};  // 0.57 deg
+  sim::FaultInjector faults({f}, 1, robot::from_seconds(10), {{"utm30", 30.0}});
+  std::vector<robot::LaserScan> out;
+  faults.on_slice(scan, robot::from_seconds(2.0), out);
+  ASSERT_EQ(out.size(), 1u);
+
+  double sum[2] = {0, 0}, predicted[2] = {0, 0};
+  int n[2] = {0, 0};
+  for (std::size_t i = 0; i < scan.returns.size(); ++i) {
+    const auto& r = out[0].returns[i];
+    if (r.range <= 0.f) continue;
+    const Eigen::Vector3d truth = (rays[i].origin + r.range * rays[i].direction).cast<double>();
+    if (std::abs(truth.x() - 2.0) > 1e-3 || truth.y() < 1.5 || truth.y() > 2.5 || truth.z() < 2.5)
+      continue;
+    const double ce = std::cos(r.elevation);
+    const Eigen::Vector3d reported =
+        r.range *
+        Eigen::Vector3d(ce * std::cos(r.azimuth), ce * std::sin(r.azimuth), std::sin(r.elevation));
+    const double phi = std::fmod(M_PI * robot::to_seconds(r.stamp), 2 * M_PI);  // 0.5 rev/s
+    const double delta = 0.01 * std::sin(phi);
+    const int half = std::cos(phi - std::atan2(truth.y(), truth.x())) > 0 ? 0 : 1;
+    sum[half] += reported.x() - 2.0;
+    predicted[half] += 2.0 * std::cos(delta) - truth.y() * std::sin(delta) - 2.0;
+    ++n[half];
+  }
+  ASSERT_GT(n[0], 50);
+  ASSERT_GT(n[1], 50);
+  const double front = sum[0] / n[0], back = sum[1] / n[1];
+  std::printf("wall from the front half %+.1f mm, from the back half %+.1f mm (%d, %d points)\n",
+              1e3 * front, 1e3 * back, n[0], n[1]);
+  EXPECT_NEAR(front, predicted[0] / n[0], 1e-3);
+  EXPECT_NEAR(back, predicted[1] / n[1], 1e-3);
+  EXPECT_GT(std::abs(front - back), 0.02);  // two surfaces, 2 x 2 m x 0.01 x sin(phi) apart
 }
 
 }  // namespace

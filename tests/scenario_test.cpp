@@ -97,16 +97,20 @@ TEST(Scenario, ReportsEveryProblemOfAFileWithItsLineAndColumn) {
 }
 
 TEST(Scenario, FaultProblemsAreReportedWithTheirLines) {
-  const auto file = write_scenario("faults.yaml",
-                                   robot_line() +                                    // 1-2
-                                       "mission:\n  goal: {x: 3, y: 1}\n"            // 3-4
-                                       "sensors:\n  - {preset: rotating_utm30}\n"    // 5-6
-                                       "faults:\n"                                   // 7
-                                       "  - {type: blackout}\n"                      // 8
-                                       "  - {type: link_loss, severity: 2}\n"        // 9
-                                       "  - {type: breakdown, sensor: lidar}\n"      // 10
-                                       "  - {type: latency, at_s: 5, until_s: 4}\n"  // 11
-                                       "  - {type: motor_stall, rate_hz: 1}\n");     // 12
+  const auto file =
+      write_scenario("faults.yaml",
+                     robot_line() +                                    // 1-2
+                         "mission:\n  goal: {x: 3, y: 1}\n"            // 3-4
+                         "sensors:\n  - {preset: rotating_utm30}\n"    // 5-6
+                         "faults:\n"                                   // 7
+                         "  - {type: blackout}\n"                      // 8
+                         "  - {type: link_loss, severity: 2}\n"        // 9
+                         "  - {type: breakdown, sensor: lidar}\n"      // 10
+                         "  - {type: latency, at_s: 5, until_s: 4}\n"  // 11
+                         "  - {type: motor_stall, rate_hz: 1}\n"       // 12
+                         "  - {type: gyro_bias, bias_radps: 0.1}\n"    // 13: fine
+                         "  - {type: wheel_slip, at_s: 3}\n"           // 14: fine
+                         "  - {type: angle_characteristic, characteristic_deg: [1, 2]}\n");  // 15
   const auto problems = problems_of(file);
   const auto line_of = [&](const std::string& key) {
     const auto* p = find(problems, key);
@@ -117,7 +121,8 @@ TEST(Scenario, FaultProblemsAreReportedWithTheirLines) {
   EXPECT_EQ(line_of("faults[2].sensor"), 10);
   EXPECT_EQ(line_of("faults[3].until_s"), 11);
   EXPECT_EQ(line_of("faults[4].rate_hz"), 12);
-  EXPECT_EQ(problems.size(), 5u);
+  EXPECT_EQ(line_of("faults[7].characteristic_deg"), 15);
+  EXPECT_EQ(problems.size(), 6u);
 }
 
 TEST(Scenario, YamlSyntaxErrorNamesTheLine) {

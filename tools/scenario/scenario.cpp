@@ -495,10 +495,12 @@ class ScenarioParser {
   sim::FaultConfig read_fault(MapReader m, const std::vector<sim::laser::LaserConfig>& lasers) {
     sim::FaultConfig f;
     // choice() has reported anything else; the fallback keeps reading the rest.
-    f.type = sim::fault_type(m.choice("type", "breakdown",
-                                      {"breakdown", "link_loss", "range_degradation",
-                                       "spurious_returns", "latency", "motor_stall"}))
-                 .value_or(sim::FaultType::kBreakdown);
+    f.type =
+        sim::fault_type(m.choice("type", "breakdown",
+                                 {"breakdown", "link_loss", "range_degradation", "spurious_returns",
+                                  "latency", "motor_stall", "angle_characteristic", "wheel_slip",
+                                  "encoder_stall", "gyro_bias"}))
+            .value_or(sim::FaultType::kBreakdown);
     f.sensor = m.text("sensor", "");
     if (!f.sensor.empty() && std::none_of(lasers.begin(), lasers.end(),
                                           [&](const auto& l) { return l.name == f.sensor; }))
@@ -516,6 +518,23 @@ class ScenarioParser {
     f.clock_offset_s = m.number("clock_offset_s", f.clock_offset_s, Range::between(-1e3, 1e3));
     f.wheel = m.integer("wheel", f.wheel, Range::between(-1, 64));
     f.bias_radps = m.number("bias_radps", f.bias_radps, Range::between(-10.0, 10.0));
+    if (auto c = m.vector("characteristic_deg", 4, Range::between(-10.0, 10.0)))
+      for (int k = 0; k < 4; ++k)
+        f.characteristic[static_cast<std::size_t>(k)] = (*c)[k] * M_PI / 180.0;
+    if (f.type == sim::FaultType::kAngleCharacteristic) {
+      const sim::laser::RotatingFanConfig* fan = nullptr;
+      for (std::size_t i = 0; i < lasers.size() && !fan; ++i)
+        if (fan_configs_[i] && (f.sensor.empty() || f.sensor == lasers[i].name))
+          fan = &*fan_configs_[i];
+      if (!fan) {
+        m.error("type",
+                "angle_characteristic is modelled for the rotating_utm30 mount only, and "
+                "no such scanner is named");
+      } else {
+        f.mount_rev_per_s = fan->mount_rev_per_s;
+        f.mount_axis = {fan->mount_axis_x, fan->mount_axis_y, fan->mount_axis_z};
+      }
+    }
     if (f.type == sim::FaultType::kMotorStall) {
       if (f.rate_hz > 0.0) m.error("rate_hz", "a motor_stall takes at_s and until_s only");
       bool any_fan = false;
