@@ -158,11 +158,6 @@ void SurfelMap::insert(const Eigen::Vector3d& point, const Eigen::Vector3d& beam
   }
 }
 
-void SurfelMap::clear_cell(int level, const Eigen::Vector3i& cell) {
-  Cell* c = const_cast<Cell*>(find(level, cell));
-  if (c) reset(*c, cell);
-}
-
 bool SurfelMap::surfel(int level, const Eigen::Vector3i& cell, Surfel& out) const {
   const Cell* c = find(level, cell);
   if (!c || c->count < config_.min_surfel_points) return false;

@@ -64,8 +64,6 @@ class SurfelMap {
   // grazing beams that scatter lies along the beam, and left in it tilts the surfel's normal
   // towards the sensor (a 6 cm bias between a noisy and an exact UTM scan of the lab).
   void insert(const Eigen::Vector3d& p, const Eigen::Vector3d& beam, double sigma_m);
-  // Drops a cell's points and statistics (the occupancy update's removal of the dynamic).
-  void clear_cell(int level, const Eigen::Vector3i& cell);
 
   // A whole 3D scan: every return's point is inserted (with its noise) and, at every level,
   // its cell gets a hit; every cell that a beam passes through before its end gets a miss,

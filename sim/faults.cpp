@@ -126,11 +126,9 @@ void FaultInjector::on_slice(const robot::LaserScan& input, robot::TimeNs now,
     const RandomStream r = random_[i].child(fnv1a(slice.sensor)).child(slice.sequence);
     switch (f.type) {
       case FaultType::kBreakdown:
-        ++dropped_;
         return;
       case FaultType::kLinkLoss:
         if (r.uniform(0) < f.severity) {
-          ++dropped_;
           return;
         }
         break;

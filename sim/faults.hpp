@@ -98,7 +98,6 @@ class FaultInjector {
   const std::vector<FaultConfig>& faults() const { return faults_; }
   const std::vector<FaultEpisode>& episodes(std::size_t fault) const { return episodes_[fault]; }
   bool active(std::size_t fault, robot::TimeNs t) const;
-  std::uint64_t slices_dropped() const { return dropped_; }
 
  private:
   std::vector<FaultConfig> faults_;
@@ -111,7 +110,6 @@ class FaultInjector {
   };
   std::deque<Held> held_;
   std::vector<double> last_truth_, encoder_offset_;
-  std::uint64_t dropped_ = 0;
 };
 
 }  // namespace crossbench::sim
