@@ -30,6 +30,7 @@ add_library(crossbench_tools
   suite_command.cpp
   sweep_command.cpp
   trajectory_eval.cpp
+  validate_command.cpp
   scenario/overrides.cpp
   scenario/scenario.cpp
   scenario/yaml_reader.cpp

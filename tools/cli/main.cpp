@@ -14,6 +14,7 @@
 #include "tools/scan_command.hpp"
 #include "tools/suite_command.hpp"
 #include "tools/sweep_command.hpp"
+#include "tools/validate_command.hpp"
 
 namespace {
 
@@ -25,6 +26,7 @@ constexpr const char* kUsage =
     "       crossbench sweep SCENARIO --param PATH=START:STOP:STEP [--seeds N] [-j N] [--out DIR]\n"
     "                            [--set PATH=VALUE]...\n"
     "       crossbench eval ate|rpe --gt A.tum --est B.tum [options]   (crossbench eval --help)\n"
+    "       crossbench validate FILE... [--set PATH=VALUE]...\n"
     "       crossbench version\n"
     "\n"
     "run      runs the closed-loop mission of SCENARIO (a YAML file, see worlds/README.md) and\n"
@@ -37,6 +39,8 @@ constexpr const char* kUsage =
     "         success_rate.csv and success_rate.png (the success rate against the value).\n"
     "scan     one full 3D scan of each of the scenario's scanners from its start pose, written\n"
     "         as DIR/<sensor>.ply (returns) and DIR/<sensor>_truth.ply (true hits).\n"
+    "validate checks each scenario FILE and builds its world without running it; prints every\n"
+    "         problem with file, line, column and key. Exit 0 only when all files are valid.\n"
     "--set    overrides one scenario value: dots for keys, [i] for list items, e.g.\n"
     "         --set mission.time_limit_s=60 --set world.objects[2].pose.x=4\n";
 
@@ -73,6 +77,23 @@ int main(int argc, char** argv) {
   if (command == "eval") {
     const std::vector<std::string> args(argv + 2, argv + argc);
     return crossbench::tools::eval_command(args);
+  }
+  if (command == "validate") {
+    crossbench::tools::ValidateOptions validate;
+    for (int i = 2; i < argc; ++i) {
+      const std::string arg = argv[i];
+      if (arg == "--set") {
+        if (i + 1 >= argc || !std::strchr(argv[i + 1], '='))
+          return usage_error("--set needs PATH=VALUE");
+        validate.overrides.push_back(argv[++i]);
+      } else if (!arg.empty() && arg[0] == '-') {
+        return usage_error("unknown option '" + arg + "'");
+      } else {
+        validate.files.push_back(arg);
+      }
+    }
+    if (validate.files.empty()) return usage_error("validate needs scenario files");
+    return crossbench::tools::validate_command(validate);
   }
   if (command == "sweep") {
     crossbench::tools::SweepOptions sweep;

@@ -1,0 +1,111 @@
+// The authoring commands as a user runs them: validate, preview and new.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tests/test_support.hpp"
+
+namespace crossbench::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kBinary = std::string(CROSSBENCH_BINARY_DIR) + "/bin/crossbench";
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / "authoring" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Result crossbench(const std::vector<std::string>& args) {
+  std::string command = kBinary;
+  for (const auto& a : args) command += " '" + a + "'";
+  command += " 2>&1";
+  Result r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return r;
+  char buffer[4096];
+  std::size_t n;
+  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) r.output.append(buffer, n);
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+void write(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
+
+bool has_line(const std::string& output, const std::string& text) {
+  return output.find(text) != std::string::npos;
+}
+
+TEST(Validate, ReportsEveryProblemOfOneFileWithItsLineInOneRun) {
+  const fs::path dir = scratch("validate");
+  const fs::path bad = dir / "bad.yaml";
+  write(bad,
+        "robot:\n"  // 1
+        "  urdf: " +
+            rover_urdf() +
+            "\n"                                                            // 2
+            "  laser_mount: no_such_link\n"                                 // 3: robot
+            "world:\n"                                                      // 4
+            "  terrain: {resolution_m: -1}\n"                               // 5: world
+            "sensors:\n"                                                    // 6
+            "  - {preset: spiral_9000}\n"                                   // 7: sensors
+            "faults:\n"                                                     // 8
+            "  - {type: breakdown, sensor: utm30, at_s: 2, severity: 3}\n"  // 9: faults
+            "mission:\n"                                                    // 10
+            "  goal: {x: 3, y: 1}\n"                                        // 11
+            "  time_limit_s: never\n"                                       // 12: mission
+            "expect:\n"                                                     // 13
+            "  reason: arrived\n");                                         // 14: expect
+  const fs::path good = dir / "good.yaml";
+  write(good, "robot: {urdf: " + rover_urdf() + "}\nmission: {goal: {x: 3, y: 1}}\n");
+
+  const Result r = crossbench({"validate", good.string(), bad.string()});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_TRUE(has_line(r.output, good.string() + ": valid")) << r.output;
+  const std::string at = bad.string() + ":";
+  for (const std::string where : {"3:", "5:", "7:", "9:", "12:", "14:"})
+    EXPECT_TRUE(has_line(r.output, at + where)) << "no problem on line " << where << "\n"
+                                                << r.output;
+  EXPECT_TRUE(has_line(r.output, "1 of 2 files valid")) << r.output;
+
+  EXPECT_EQ(crossbench({"validate", good.string()}).exit_code, 0);
+  EXPECT_EQ(crossbench({"validate"}).exit_code, 2);
+}
+
+TEST(Validate, ABrokenTerrainFileIsFoundByBuildingTheWorld) {
+  const fs::path dir = scratch("validate_world");
+  write(dir / "not_a.png", "this is text");
+  const fs::path file = dir / "heightmap.yaml";
+  write(file, "robot: {urdf: " + rover_urdf() +
+                  "}\nmission: {goal: {x: 3, y: 1}}\n"
+                  "world: {terrain: {generators: [{type: heightmap, file: not_a.png}]}}\n");
+  const Result r = crossbench({"validate", file.string()});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_TRUE(has_line(r.output, "not_a.png")) << r.output;
+}
+
+TEST(Validate, EveryShippedWorldIsValid) {
+  std::vector<std::string> args{"validate"};
+  for (const auto& entry : fs::directory_iterator(source_dir() + "/worlds"))
+    if (entry.path().extension() == ".yaml") args.push_back(entry.path().string());
+  const Result r = crossbench(args);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
+}  // namespace
+}  // namespace crossbench::test
