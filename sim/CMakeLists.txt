@@ -3,6 +3,10 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
 find_package(PNG REQUIRED)
 find_package(embree 3 REQUIRED)
+# Elevation files: libtiff reads the pixels, libgeotiff registers the GeoTIFF tags and keys
+# (it has no CMake or pkg-config file on Debian).
+pkg_check_modules(TIFF REQUIRED IMPORTED_TARGET libtiff-4)
+find_library(GEOTIFF_LIBRARY geotiff REQUIRED)
 
 add_library(crossbench_sim
   heightfield.cpp
@@ -10,7 +14,9 @@ add_library(crossbench_sim
   laser/embree_scene.cpp
   laser/laser_model.cpp
   laser/scan_pattern.cpp
+  elevation_raster.cpp
   faults.cpp
+  geotiff_file.cpp
   physics_world.cpp
   wheel_terrain_contact.cpp
   png_image.cpp
@@ -25,4 +31,4 @@ target_include_directories(crossbench_sim PUBLIC ${PROJECT_SOURCE_DIR})
 # Bullet stays private: no public header of sim/ includes it.
 target_link_libraries(crossbench_sim
   PUBLIC crossbench_robot Eigen3::Eigen
-  PRIVATE crossbench_warnings PkgConfig::BULLET PNG::PNG embree)
+  PRIVATE crossbench_warnings PkgConfig::BULLET PNG::PNG embree PkgConfig::TIFF ${GEOTIFF_LIBRARY})

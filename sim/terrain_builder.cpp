@@ -5,6 +5,8 @@
 #include <string>
 
 #include "robot/input_error.hpp"
+#include "sim/elevation_raster.hpp"
+#include "sim/geotiff_file.hpp"
 #include "sim/png_image.hpp"
 #include "sim/random_stream.hpp"
 
@@ -41,6 +43,7 @@ class Builder {
                      [&](const StepTerrain& g) { add_step(g); },
                      [&](const RampTerrain& g) { add_ramp(g); },
                      [&](const HeightmapTerrain& g) { add_heightmap(g); },
+                     [&](const GeoTiffTerrain& g) { add_geotiff(g); },
                  },
                  config_.generators[i]);
     }
@@ -215,21 +218,37 @@ class Builder {
       throw InputError(
           InputProblem{g.file.string(), 0, 0, "", "heightmap must be at least 2x2 pixels"});
     }
-    const double cx = (image.width - 1) / 2.0, cy = (image.height - 1) / 2.0;
-    const auto pixel = [&](int c, int r) {
-      c = std::clamp(c, 0, image.width - 1);
-      r = std::clamp(r, 0, image.height - 1);
-      return image.pixels[static_cast<std::size_t>(r) * image.width + c] / image.max_value();
-    };
-    for_each_node([&](const Eigen::Vector2d& p) {
-      // Column grows with x, row grows southwards (top row is north).
-      const double u = cx + p.x() / g.metres_per_pixel, v = cy - p.y() / g.metres_per_pixel;
-      const int c = static_cast<int>(std::floor(u)), r = static_cast<int>(std::floor(v));
-      const double fu = u - c, fv = v - r;
-      const double top = pixel(c, r) + fu * (pixel(c + 1, r) - pixel(c, r));
-      const double bottom = pixel(c, r + 1) + fu * (pixel(c + 1, r + 1) - pixel(c, r + 1));
-      return g.offset_m + g.height_scale_m * (top + fv * (bottom - top));
-    });
+    // Metres from the image centre, top row north.
+    ElevationRaster raster;
+    raster.width = image.width;
+    raster.height = image.height;
+    raster.dx = g.metres_per_pixel;
+    raster.dy = -g.metres_per_pixel;
+    raster.x0 = -0.5 * (image.width - 1) * raster.dx;
+    raster.y0 = -0.5 * (image.height - 1) * raster.dy;
+    raster.heights.resize(image.pixels.size());
+    for (std::size_t i = 0; i < image.pixels.size(); ++i)
+      raster.heights[i] = static_cast<float>(image.pixels[i] / image.max_value());
+    add_raster(raster, g.origin, g.offset_m, g.height_scale_m);
+  }
+
+  void add_geotiff(const GeoTiffTerrain& g) {
+    ElevationRaster raster = read_geotiff(g.file);
+    if (g.no_data_m) {
+      const float fill = static_cast<float>((*g.no_data_m - g.offset_m) / g.height_scale);
+      for (float& h : raster.heights)
+        if (std::isnan(h)) h = fill;
+    } else if (!raster.fill_no_data()) {
+      throw InputError(InputProblem{g.file.string(), 0, 0, "", "every pixel is no-data"});
+    }
+    add_raster(raster, g.origin.value_or(raster.centre()), g.offset_m, g.height_scale);
+  }
+
+  // World point p samples the raster at origin + p.
+  void add_raster(const ElevationRaster& raster, const Eigen::Vector2d& origin, double offset,
+                  double scale) {
+    for_each_node(
+        [&](const Eigen::Vector2d& p) { return offset + scale * raster.sample(origin + p); });
   }
 
   const TerrainConfig& config_;

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -80,17 +81,33 @@ struct RampTerrain {
   Region region;
 };
 
-// Heights from an 8- or 16-bit grayscale PNG centred on the world origin, north up.
-// h = offset + pixel / max_pixel * height_scale.
+// Heights from an 8- or 16-bit grayscale PNG, north up, in metres from the image centre.
+// h = offset + pixel / max_pixel * height_scale. `origin` is the image point (metres east
+// and north of its centre) placed at the world origin: with the terrain's size it crops.
 struct HeightmapTerrain {
   std::filesystem::path file;
   double metres_per_pixel = 0.1;
   double height_scale_m = 1.0;
   double offset_m = 0.0;
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();
 };
 
-using TerrainGenerator = std::variant<FlatTerrain, PlaneTerrain, FractalTerrain, CraterTerrain,
-                                      RockTerrain, StepTerrain, RampTerrain, HeightmapTerrain>;
+// Heights from a GeoTIFF digital elevation model, in the file's own coordinates: `origin`
+// (default the raster's centre) is the file coordinate placed at the world origin, so that the
+// terrain's size crops the model around it; the terrain's resolution resamples it
+// (bilinear). h = offset + value * height_scale. No-data pixels take `no_data_m` when given,
+// else the height of the nearest valid pixel.
+struct GeoTiffTerrain {
+  std::filesystem::path file;
+  std::optional<Eigen::Vector2d> origin;
+  double offset_m = 0.0;
+  double height_scale = 1.0;
+  std::optional<double> no_data_m;
+};
+
+using TerrainGenerator =
+    std::variant<FlatTerrain, PlaneTerrain, FractalTerrain, CraterTerrain, RockTerrain, StepTerrain,
+                 RampTerrain, HeightmapTerrain, GeoTiffTerrain>;
 
 // Random features keep out of these discs (the start pose, a goal that must stay reachable).
 struct ClearZone {

@@ -123,9 +123,9 @@ class ScenarioParser {
       terrain.clear_zones.push_back(zone);
     }
     for (MapReader g : t.maps("generators")) {
-      const std::string type =
-          g.choice("type", "",
-                   {"flat", "plane", "fractal", "craters", "rocks", "step", "ramp", "heightmap"});
+      const std::string type = g.choice(
+          "type", "",
+          {"flat", "plane", "fractal", "craters", "rocks", "step", "ramp", "heightmap", "geotiff"});
       if (!g.has("type")) g.error("type", "every generator needs a type");
       if (type == "flat") {
         terrain.generators.push_back(sim::FlatTerrain{g.number("height_m", 0.0)});
@@ -189,11 +189,33 @@ class ScenarioParser {
         h.metres_per_pixel = g.number("metres_per_pixel", h.metres_per_pixel, Range::positive());
         h.height_scale_m = g.number("height_scale_m", h.height_scale_m);
         h.offset_m = g.number("offset_m", h.offset_m);
+        if (g.has("origin")) h.origin = read_xy(g.map("origin"));
+        terrain.generators.push_back(h);
+      } else if (type == "geotiff") {
+        sim::GeoTiffTerrain h;
+        const std::string file = g.text("file", "");
+        if (file.empty()) g.error("file", "a geotiff terrain needs a GeoTIFF file");
+        h.file = relative(file);
+        if (!file.empty() && !fs::is_regular_file(h.file))
+          g.error("file", "file not found: " + h.file.string());
+        if (g.has("origin")) h.origin = read_xy(g.map("origin"));
+        h.offset_m = g.number("offset_m", h.offset_m);
+        h.height_scale = g.number("height_scale", h.height_scale, Range::positive());
+        h.no_data_m = g.optional_number("no_data_m");
         terrain.generators.push_back(h);
       }
       g.finish();
     }
     t.finish();
+  }
+
+  // `{x: .., y: ..}`, both required.
+  static Eigen::Vector2d read_xy(MapReader m) {
+    if (!m.has("x")) m.error("x", "missing");
+    if (!m.has("y")) m.error("y", "missing");
+    const Eigen::Vector2d p(m.number("x", 0.0), m.number("y", 0.0));
+    m.finish();
+    return p;
   }
 
   // `region: {x_m: [min, max], y_m: [min, max]}`, either interval optional.
