@@ -134,3 +134,24 @@ void write_rgb_png(const std::filesystem::path& file, const RgbImage& image) {
 }
 
 }  // namespace crossbench::sim
+
+namespace crossbench::sim {
+
+RgbImage read_rgb_png(const std::filesystem::path& file) {
+  png_image png;
+  std::memset(&png, 0, sizeof png);
+  png.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&png, file.c_str()))
+    throw InputError(
+        InputProblem{file.string(), 0, 0, "", std::string("cannot read PNG: ") + png.message});
+  png.format = PNG_FORMAT_RGB;
+  RgbImage image(static_cast<int>(png.width), static_cast<int>(png.height));
+  if (!png_image_finish_read(&png, nullptr, image.rgb.data(), 0, nullptr)) {
+    png_image_free(&png);
+    throw InputError(
+        InputProblem{file.string(), 0, 0, "", std::string("corrupt PNG: ") + png.message});
+  }
+  return image;
+}
+
+}  // namespace crossbench::sim

@@ -34,6 +34,8 @@ struct RgbImage {
 
 // Colour images are converted to gray; throws InputError naming the file on failure.
 GrayImage read_gray_png(const std::filesystem::path& file);
+// Any PNG as 8-bit RGB (composited on black if it has alpha).
+RgbImage read_rgb_png(const std::filesystem::path& file);
 void write_gray_png(const std::filesystem::path& file, const GrayImage& image);
 void write_rgb_png(const std::filesystem::path& file, const RgbImage& image);
 

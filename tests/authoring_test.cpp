@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/png_image.hpp"
 #include "tests/test_support.hpp"
 
 namespace crossbench::test {
@@ -105,6 +108,46 @@ TEST(Validate, EveryShippedWorldIsValid) {
     if (entry.path().extension() == ".yaml") args.push_back(entry.path().string());
   const Result r = crossbench(args);
   EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
+TEST(Preview, DrawsTheGoalWhereTheScenarioPutsIt) {
+  const fs::path dir = scratch("preview");
+  const fs::path file = dir / "goal.yaml";
+  // 20 m x 10 m at 10 px/m: pixel (x + 10) * 10, (5 - y) * 10.
+  write(file, "robot: {urdf: " + rover_urdf() +
+                  "}\nworld: {terrain: {size_x_m: 20, size_y_m: 10, generators: [{type: fractal, "
+                  "rms_height_m: 0.05}]}, objects: [{shape: box, size_m: [1, 1, 1], pose: {x: "
+                  "-4, y: -2}}]}\n"
+                  "sensors: [{preset: rotating_utm30}]\n"
+                  "mission: {waypoints: [{x: -6, y: 3}, {x: 7, y: -2.5}]}\n");
+  ASSERT_EQ(
+      crossbench({"preview", file.string(), "--out", (dir / "p.png").string(), "--px-per-m", "10"})
+          .exit_code,
+      0);
+  const sim::RgbImage image = sim::read_rgb_png(dir / "p.png");
+  ASSERT_EQ(image.width, 200);
+  ASSERT_EQ(image.height, 100);
+  const auto pixel = [&](double x, double y) {
+    const int px = static_cast<int>((x + 10) * 10), py = static_cast<int>((5 - y) * 10);
+    const std::uint8_t* p = &image.rgb[(static_cast<std::size_t>(py) * image.width + px) * 3];
+    return std::array<int, 3>{p[0], p[1], p[2]};
+  };
+  const std::array<int, 3> goal{255, 0, 255}, waypoint{255, 150, 0}, start{255, 255, 255};
+  EXPECT_EQ(pixel(7, -2.5), goal);
+  EXPECT_EQ(pixel(-6, 3), waypoint);
+  EXPECT_EQ(pixel(0, 0.3), start) << "the start disc, above its heading line";
+  // Nowhere else is the goal's colour, and the box stands out of the terrain's colours.
+  int goal_pixels = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const std::uint8_t* p = &image.rgb[(static_cast<std::size_t>(y) * image.width + x) * 3];
+      if (p[0] == 255 && p[1] == 0 && p[2] == 255) {
+        ++goal_pixels;
+        EXPECT_LT(std::hypot(x + 0.5 - 170, y + 0.5 - 75), 7.0) << x << "," << y;
+      }
+    }
+  EXPECT_GT(goal_pixels, 100);
+  EXPECT_NE(pixel(-4, -2), pixel(-6, -2)) << "the box is drawn in its material's colour";
 }
 
 }  // namespace

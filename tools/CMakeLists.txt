@@ -21,12 +21,15 @@ add_library(crossbench_tools
   map_pictures.cpp
   map_truth.cpp
   optimal_path.cpp
+  picture_drawing.cpp
   point_cloud_file.cpp
+  preview_command.cpp
   progress.cpp
   provenance.cpp
   run_command.cpp
   run_record.cpp
   scan_command.cpp
+  start_scan.cpp
   suite_command.cpp
   sweep_command.cpp
   trajectory_eval.cpp

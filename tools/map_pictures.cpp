@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "sim/png_image.hpp"
+#include "tools/picture_drawing.hpp"
 
 namespace crossbench::tools {
 
@@ -14,10 +15,6 @@ namespace {
 
 using mapping::CellIndex;
 using sim::RgbImage;
-
-struct Rgb {
-  double r, g, b;
-};
 
 // The crop: cells [x0, x0 + width) x [y0, y0 + height), image row 0 at the top (max y).
 struct Crop {
@@ -53,25 +50,6 @@ Crop seen_area(const mapping::HeightGrid& heights, const mapping::OccupancyGrid&
   return crop;
 }
 
-// A terrain palette from low (blue-green) through green and ochre to high (white).
-Rgb palette(double u) {
-  static const Rgb stops[] = {{0.15, 0.35, 0.55},
-                              {0.25, 0.6, 0.35},
-                              {0.75, 0.75, 0.35},
-                              {0.6, 0.4, 0.25},
-                              {0.95, 0.95, 0.95}};
-  u = std::clamp(u, 0.0, 1.0) * 4.0;
-  const int k = std::min(3, static_cast<int>(u));
-  const double f = u - k;
-  return {stops[k].r + f * (stops[k + 1].r - stops[k].r),
-          stops[k].g + f * (stops[k + 1].g - stops[k].g),
-          stops[k].b + f * (stops[k + 1].b - stops[k].b)};
-}
-
-std::uint8_t byte(double v) {
-  return static_cast<std::uint8_t>(std::clamp(v, 0.0, 1.0) * 255.0 + 0.5);
-}
-
 // Robust height range of the known cells: 1st to 99th percentile.
 std::pair<double, double> height_range(const mapping::HeightGrid& g, const Crop& crop) {
   std::vector<float> h;
@@ -88,7 +66,7 @@ std::pair<double, double> height_range(const mapping::HeightGrid& g, const Crop&
 }
 
 // Lambert shading from the north-west, 45 deg up, on the cell's height gradient.
-double hill_shade(const mapping::HeightGrid& g, CellIndex c) {
+double cell_shade(const mapping::HeightGrid& g, CellIndex c) {
   const auto h = [&](int dx, int dy) {
     const CellIndex q{c.x + dx, c.y + dy};
     return g.state_at(q) != mapping::HeightState::kUnknown ? double(g.height[g.window.index(q)])
@@ -96,9 +74,7 @@ double hill_shade(const mapping::HeightGrid& g, CellIndex c) {
   };
   const double res = g.window.resolution();
   const double gx = (h(1, 0) - h(-1, 0)) / (2 * res), gy = (h(0, 1) - h(0, -1)) / (2 * res);
-  const Eigen::Vector3d n = Eigen::Vector3d(-gx, -gy, 1.0).normalized();
-  const Eigen::Vector3d light = Eigen::Vector3d(-1.0, 1.0, std::sqrt(2.0)).normalized();
-  return 0.35 + 0.65 * std::max(0.0, n.dot(light));
+  return tools::hill_shade(gx, gy);
 }
 
 void draw_path(RgbImage& image, const Crop& crop, double res,
@@ -171,8 +147,8 @@ RgbImage axonometric(const mapping::HeightGrid& g, const Crop& crop, double lo, 
       const int u = static_cast<int>((p.dot(right) - u0) * scale + 0.025 * width);
       const int v = static_cast<int>(height - ((p.dot(up) - v0) * scale + 0.025 * height));
       const float d = static_cast<float>(p.dot(forward));
-      Rgb colour = palette((z - lo) / (hi - lo));
-      double shade = hill_shade(g, c);
+      Rgb colour = terrain_palette((z - lo) / (hi - lo));
+      double shade = cell_shade(g, c);
       if (g.state_at(c) == mapping::HeightState::kOccluded) shade *= 0.55;
       for (int dy = 0; dy < splat; ++dy) {
         for (int dx = -splat / 2; dx <= splat / 2; ++dx) {
@@ -181,7 +157,8 @@ RgbImage axonometric(const mapping::HeightGrid& g, const Crop& crop, double lo, 
           float& dd = depth[static_cast<std::size_t>(y) * width + x];
           if (d >= dd) continue;
           dd = d;
-          image.set(x, y, byte(colour.r * shade), byte(colour.g * shade), byte(colour.b * shade));
+          image.set(x, y, to_byte(colour.r * shade), to_byte(colour.g * shade),
+                    to_byte(colour.b * shade));
         }
       }
     }
@@ -227,10 +204,12 @@ std::vector<std::string> write_map_pictures(const std::filesystem::path& dir,
       if (hs == mapping::HeightState::kUnknown) {
         elev.set(px, py, 40, 40, 48);
       } else {
-        const Rgb colour = palette((heights.height[heights.window.index(c)] - lo) / (hi - lo));
-        double shade = hill_shade(heights, c);
+        const Rgb colour =
+            terrain_palette((heights.height[heights.window.index(c)] - lo) / (hi - lo));
+        double shade = cell_shade(heights, c);
         if (hs == mapping::HeightState::kOccluded) shade *= 0.55;  // estimated, not seen
-        elev.set(px, py, byte(colour.r * shade), byte(colour.g * shade), byte(colour.b * shade));
+        elev.set(px, py, to_byte(colour.r * shade), to_byte(colour.g * shade),
+                 to_byte(colour.b * shade));
       }
       switch (crossability.summary(c)) {
         case mapping::CrossingSummary::kAllHeadings:

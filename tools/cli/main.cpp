@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tools/eval_command.hpp"
+#include "tools/preview_command.hpp"
 #include "tools/provenance.hpp"
 #include "tools/run_command.hpp"
 #include "tools/scan_command.hpp"
@@ -27,6 +28,7 @@ constexpr const char* kUsage =
     "                            [--set PATH=VALUE]...\n"
     "       crossbench eval ate|rpe --gt A.tum --est B.tum [options]   (crossbench eval --help)\n"
     "       crossbench validate FILE... [--set PATH=VALUE]...\n"
+    "       crossbench preview SCENARIO --out PNG [--px-per-m N] [--set PATH=VALUE]...\n"
     "       crossbench version\n"
     "\n"
     "run      runs the closed-loop mission of SCENARIO (a YAML file, see worlds/README.md) and\n"
@@ -41,6 +43,8 @@ constexpr const char* kUsage =
     "         as DIR/<sensor>.ply (returns) and DIR/<sensor>_truth.ply (true hits).\n"
     "validate checks each scenario FILE and builds its world without running it; prints every\n"
     "         problem with file, line, column and key. Exit 0 only when all files are valid.\n"
+    "preview  a top-down picture of SCENARIO's world: terrain hill-shaded by height, objects in\n"
+    "         their materials' colours, one scan from the start (cyan), start, waypoints, goal.\n"
     "--set    overrides one scenario value: dots for keys, [i] for list items, e.g.\n"
     "         --set mission.time_limit_s=60 --set world.objects[2].pose.x=4\n";
 
@@ -94,6 +98,36 @@ int main(int argc, char** argv) {
     }
     if (validate.files.empty()) return usage_error("validate needs scenario files");
     return crossbench::tools::validate_command(validate);
+  }
+  if (command == "preview") {
+    crossbench::tools::PreviewOptions preview;
+    for (int i = 2; i < argc; ++i) {
+      const std::string arg = argv[i];
+      const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
+      if (arg == "--out") {
+        if (!v) return usage_error("--out needs a PNG file");
+        preview.out = argv[++i];
+      } else if (arg == "--px-per-m") {
+        char* end = nullptr;
+        const double n = v ? std::strtod(v, &end) : 0.0;
+        if (!v || *end != '\0' || !(n >= 0.1 && n <= 1000))
+          return usage_error("--px-per-m needs a number from 0.1 to 1000");
+        preview.px_per_m = n;
+        ++i;
+      } else if (arg == "--set") {
+        if (!v || !std::strchr(v, '=')) return usage_error("--set needs PATH=VALUE");
+        preview.overrides.push_back(argv[++i]);
+      } else if (!arg.empty() && arg[0] == '-') {
+        return usage_error("unknown option '" + arg + "'");
+      } else if (preview.scenario.empty()) {
+        preview.scenario = arg;
+      } else {
+        return usage_error("more than one scenario given ('" + arg + "')");
+      }
+    }
+    if (preview.scenario.empty()) return usage_error("preview needs a scenario file");
+    if (preview.out.empty()) return usage_error("preview needs --out PNG");
+    return crossbench::tools::preview_command(preview);
   }
   if (command == "sweep") {
     crossbench::tools::SweepOptions sweep;
