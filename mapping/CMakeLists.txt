@@ -14,6 +14,7 @@ add_library(crossbench_mapping
   occupancy_table.cpp
   pcl_registration.cpp
   pose_graph.cpp
+  point_map.cpp
   pose_buffer.cpp
   scan_projection.cpp
   self_filter.cpp

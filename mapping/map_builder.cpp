@@ -26,7 +26,9 @@ MapBuilder::MapBuilder(const MappingConfig& config, const robot::RobotModel& rob
       local_elevation_(config.elevation, start_xy),
       composite_elevation_(config.elevation, start_xy),
       local_crossability_(local_elevation_.grid().window, config.limits),
-      composite_crossability_(composite_elevation_.grid().window, config.limits) {}
+      composite_crossability_(composite_elevation_.grid().window, config.limits) {
+  if (config.point_map_voxel_m > 0.0) point_map_.emplace(config.point_map_voxel_m);
+}
 
 void MapBuilder::on_odometry(const robot::Odometry& odometry) {
   StampedPose pose;
@@ -43,6 +45,7 @@ void MapBuilder::on_laser_scan(const robot::LaserScan& scan) {
   projection_.project(scan, poses_, beams_);
   local_occupancy_.insert(beams_);
   local_elevation_.insert(beams_);
+  if (point_map_) point_map_->insert(beams_);
   const robot::TimeNs period = static_cast<robot::TimeNs>(config_.projection_period_s * 1e9);
   if (!projected_once_) {
     last_projection_ = scan.stamp;

@@ -7,11 +7,13 @@
 // crossability is evaluated when it is read.
 #include <Eigen/Geometry>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "mapping/crossability.hpp"
 #include "mapping/elevation_map.hpp"
 #include "mapping/occupancy_map.hpp"
+#include "mapping/point_map.hpp"
 #include "mapping/pose_buffer.hpp"
 #include "mapping/scan_projection.hpp"
 #include "robot/messages.hpp"
@@ -29,6 +31,7 @@ struct MappingConfig {
   // height errors. 0.58 is 30 deg, about the steepest ground worth mapping finely.
   double noise_surface_slope = 0.58;
   double projection_period_s = 0.1;
+  double point_map_voxel_m = 0.1;  // 0: no point-cloud map
 };
 
 // Wheel-contact plane height in the base frame: the lowest wheel bottom.
@@ -52,6 +55,8 @@ class MapBuilder {
   const CrossabilityMap& local_crossability() const { return local_crossability_; }
   // Evaluated when read: the composite is large and read rarely (planning, pictures).
   const CrossabilityMap& composite_crossability();
+  // Every return so far, merged per voxel; nullptr when the config keeps none.
+  const PointMap* point_map() const { return point_map_ ? &*point_map_ : nullptr; }
   const ProjectionStats& projection_stats() const { return projection_.stats(); }
   const MappingConfig& config() const { return config_; }
 
@@ -65,6 +70,7 @@ class MapBuilder {
   CompositeElevationMap composite_elevation_;
   CrossabilityMap local_crossability_;
   CrossabilityMap composite_crossability_;
+  std::optional<PointMap> point_map_;
   std::vector<Beam> beams_;
   robot::TimeNs last_projection_ = 0;
   bool projected_once_ = false;

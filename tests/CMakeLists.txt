@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(PkgConfig REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 function(crossbench_test name label)
@@ -21,6 +22,10 @@ add_dependencies(cli_test crossbench)
 crossbench_test(authoring_test closed_loop authoring_test.cpp)
 add_dependencies(authoring_test crossbench)
 crossbench_test(mesh_file_test unit mesh_file_test.cpp)
+# PCL's own readers check the exported point-cloud map (pkg-config, as in mapping/).
+pkg_check_modules(PCL_IO REQUIRED IMPORTED_TARGET pcl_io>=1.13)
+crossbench_test(exports_test unit exports_test.cpp)
+target_link_libraries(exports_test PRIVATE PkgConfig::PCL_IO)
 crossbench_test(verdicts_test unit verdicts_test.cpp)
 crossbench_test(imu_test unit imu_test.cpp)
 crossbench_test(worlds_test closed_loop worlds_test.cpp)

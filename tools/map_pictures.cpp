@@ -6,6 +6,8 @@
 #include <fstream>
 #include <limits>
 
+#include "sim/elevation_raster.hpp"
+#include "sim/geotiff_file.hpp"
 #include "sim/png_image.hpp"
 #include "tools/picture_drawing.hpp"
 
@@ -168,9 +170,20 @@ RgbImage axonometric(const mapping::HeightGrid& g, const Crop& crop, double lo, 
 
 }  // namespace
 
-std::vector<std::string> write_map_pictures(const std::filesystem::path& dir,
-                                            mapping::MapBuilder& maps,
-                                            const std::vector<Eigen::Vector2d>& path) {
+navigation::CostMap composite_cost_map(mapping::MapBuilder& maps,
+                                       const navigation::PlanningGridConfig& grid,
+                                       const navigation::CostMapConfig& cost) {
+  // As the navigator plans: pooled to the planning grid, crossability there, the cost map.
+  const mapping::HeightGrid planning =
+      navigation::planning_grid(maps.composite_elevation().grid(), grid);
+  mapping::CrossabilityMap crossability(planning.window, maps.config().limits);
+  crossability.update_all(planning);
+  return navigation::build_cost_map(planning, crossability, cost);
+}
+
+MapPictures write_map_pictures(const std::filesystem::path& dir, mapping::MapBuilder& maps,
+                               const std::vector<Eigen::Vector2d>& path,
+                               const navigation::CostMap& cost_map) {
   const mapping::HeightGrid& heights = maps.composite_elevation().grid();
   const mapping::OccupancyGrid& occupancy = maps.composite_occupancy().grid();
   const mapping::CrossabilityMap& crossability = maps.composite_crossability();
@@ -178,6 +191,16 @@ std::vector<std::string> write_map_pictures(const std::filesystem::path& dir,
   const Crop crop = seen_area(heights, occupancy);
   if (crop.width <= 0 || crop.height <= 0) return {};
   const double res = heights.window.resolution();
+  RgbImage cost(crop.width, crop.height);
+  sim::ElevationRaster raster;
+  raster.width = crop.width;
+  raster.height = crop.height;
+  raster.dx = res;
+  raster.dy = -res;
+  raster.x0 = (crop.x0 + 0.5) * res;
+  raster.y0 = (crop.y0 + crop.height - 0.5) * res;
+  raster.heights.assign(static_cast<std::size_t>(crop.width) * crop.height,
+                        std::numeric_limits<float>::quiet_NaN());
 
   RgbImage occ(crop.width, crop.height);
   RgbImage elev(crop.width, crop.height);
@@ -201,6 +224,21 @@ std::vector<std::string> write_map_pictures(const std::filesystem::path& dir,
           break;
       }
       const mapping::HeightState hs = heights.state_at(c);
+      if (hs != mapping::HeightState::kUnknown)
+        raster.heights[static_cast<std::size_t>(py) * crop.width + px] =
+            heights.height[heights.window.index(c)];
+      const Eigen::Vector2d centre = heights.window.centre_of(c);
+      const float k = cost_map.cost(cost_map.window().cell_of(centre.x(), centre.y()));
+      if (std::isinf(k)) {
+        cost.set(px, py, 110, 20, 35);
+      } else {
+        // Green (free) through yellow to red (the drivability cost's top, 1, and beyond).
+        const double u = std::clamp(k / 1.5, 0.0, 1.0);
+        Rgb c2 = u < 0.5 ? Rgb{0.25 + 1.3 * u, 0.7, 0.3}
+                         : Rgb{0.9, 0.7 - 1.1 * (u - 0.5), 0.3 - 0.4 * (u - 0.5)};
+        if (hs == mapping::HeightState::kUnknown) c2 = {0.37 + 0.1 * u, 0.43, 0.55};
+        cost.set(px, py, to_byte(c2.r), to_byte(c2.g), to_byte(c2.b));
+      }
       if (hs == mapping::HeightState::kUnknown) {
         elev.set(px, py, 40, 40, 48);
       } else {
@@ -234,9 +272,16 @@ std::vector<std::string> write_map_pictures(const std::filesystem::path& dir,
   sim::write_rgb_png(dir / "elevation.png", elev);
   sim::write_rgb_png(dir / "crossability.png", cross);
   sim::write_rgb_png(dir / "elevation_3d.png", axonometric(heights, crop, lo, hi));
+  draw_path(cost, crop, res, path);
+  sim::write_rgb_png(dir / "cost.png", cost);
   write_map_server(dir, occupancy, config.occupancy, crop);
-  return {"occupancy.png",    "elevation.png", "crossability.png",
-          "elevation_3d.png", "occupancy.pgm", "occupancy.yaml"};
+  sim::write_geotiff(dir / "elevation.tif", raster);
+  MapPictures pictures;
+  pictures.files = {"occupancy.png",    "elevation.png", "crossability.png", "cost.png",
+                    "elevation_3d.png", "occupancy.pgm", "occupancy.yaml",   "elevation.tif"};
+  pictures.min = Eigen::Vector2d(crop.x0, crop.y0) * res;
+  pictures.max = Eigen::Vector2d(crop.x0 + crop.width, crop.y0 + crop.height) * res;
+  return pictures;
 }
 
 }  // namespace crossbench::tools

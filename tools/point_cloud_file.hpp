@@ -1,9 +1,13 @@
 #pragma once
-// Point clouds as binary PLY, which CloudCompare, MeshLab, Open3D and PCL all read.
+// Point clouds as binary PLY, which CloudCompare, MeshLab, Open3D and PCL all read, and the
+// point-cloud map also as binary PCD (PCL's own format, v0.7).
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
+
+#include "mapping/point_map.hpp"
 
 namespace crossbench::tools {
 
@@ -16,5 +20,9 @@ struct CloudPoint {
 
 void write_ply(const std::filesystem::path& file, const std::vector<CloudPoint>& points,
                const std::string& comment);
+
+// The global map: fields x, y, z (float, map frame) and count (uint32, returns merged).
+void write_map_ply(const std::filesystem::path& file, const std::vector<mapping::MapPoint>& points);
+void write_map_pcd(const std::filesystem::path& file, const std::vector<mapping::MapPoint>& points);
 
 }  // namespace crossbench::tools

@@ -14,8 +14,10 @@
 #include "tools/map_truth.hpp"
 #include "tools/mapped_autonomy.hpp"
 #include "tools/optimal_path.hpp"
+#include "tools/point_cloud_file.hpp"
 #include "tools/progress.hpp"
 #include "tools/run_record.hpp"
+#include "tools/run_report.hpp"
 #include "tools/scenario/scenario.hpp"
 
 namespace crossbench::tools {
@@ -43,15 +45,18 @@ class ProgressObserver : public sim::SimulatorObserver {
     if (progress_ != nullptr) progress_->update(sample.stamp);
     path_.push_back(sample.T_odom_base.translation().head<2>());
     true_path_.push_back(sample.T_world_base.translation().head<2>());
+    samples_.push_back(sample);
   }
   // Where the robot believed it went, in the frame of its maps.
   const std::vector<Eigen::Vector2d>& path() const { return path_; }
   // Where it really went, in the world frame.
   const std::vector<Eigen::Vector2d>& true_path() const { return true_path_; }
+  const std::vector<sim::TrajectorySample>& samples() const { return samples_; }
 
  private:
   std::vector<Eigen::Vector2d> path_;
   std::vector<Eigen::Vector2d> true_path_;
+  std::vector<sim::TrajectorySample> samples_;
   TrajectoryRecorder& recorder_;
   Progress* progress_;
 };
@@ -220,14 +225,36 @@ int run_command(const RunOptions& options) {
   summary.expect = check_expectations(scenario.expect, summary.result, outcome,
                                       summary.optimal_path_m, summary.faults);
   write_summary(dir, summary);  // first without the maps: an error below still leaves a record
+  ReportInputs report;
+  std::optional<navigation::CostMap> cost_map;
   if (maps) {
     maps->update_composites();
     summary.map_metrics = map_metrics(*maps, *world, observer.path());
-    summary.map_files = write_map_pictures(dir, *maps, observer.path());
+    navigation::CostMapConfig cost = scenario.navigator.cost;
+    cost.inflation_radius_m = inflation_radius(scenario.robot);
+    cost_map.emplace(composite_cost_map(*maps, scenario.navigator.grid, cost));
+    report.pictures = write_map_pictures(dir, *maps, observer.path(), *cost_map);
+    summary.map_files = report.pictures.files;
+    summary.map_extent_min = report.pictures.min;
+    summary.map_extent_max = report.pictures.max;
+    if (const mapping::PointMap* points = maps->point_map()) {
+      report.cloud = points->points();
+      write_map_pcd(dir / "map.pcd", report.cloud);
+      write_map_ply(dir / "map.ply", report.cloud);
+      summary.map_files.insert(summary.map_files.end(), {"map.pcd", "map.ply"});
+      summary.map_points = report.cloud.size();
+    }
     summary.map_returns = maps->projection_stats().returns;
     summary.map_self_hits = maps->projection_stats().self_hits;
     write_summary(dir, summary);
   }
+  report.samples = observer.samples();
+  if (navigator) report.plans = navigator->plans();
+  report.waypoints = scenario.simulation.mission.waypoints;
+  report.terrain = &world->terrain();
+  report.cost = cost_map ? &*cost_map : nullptr;
+  report.partial = outcome.reason == sim::EndReason::kInterrupted;
+  write_report(dir, report);
 
   std::printf("%s: %s (%s) after %.1f s simulated in %.2f s wall (%.0fx real time)\n",
               scenario.name.c_str(), summary.result.c_str(), summary.reason.c_str(),

@@ -162,6 +162,10 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
         {"coverage_near_path", mm.coverage_near_path},
         {"coverage_radius_m", mm.coverage_radius_m},
         {"files", s.map_files},
+        {"extent_m",
+         {{"x", {s.map_extent_min.x(), s.map_extent_max.x()}},
+          {"y", {s.map_extent_min.y(), s.map_extent_max.y()}}}},
+        {"points", s.map_points},
     };
   }
   {

@@ -33,6 +33,9 @@ struct RunSummary {
   // The maps, when the robot has a scanner.
   std::optional<MapMetrics> map_metrics;
   std::vector<std::string> map_files;
+  Eigen::Vector2d map_extent_min = Eigen::Vector2d::Zero(),
+                  map_extent_max = Eigen::Vector2d::Zero();
+  std::size_t map_points = 0;  // voxels of map.pcd / map.ply
   std::uint64_t map_returns = 0;
   std::uint64_t map_self_hits = 0;
   std::vector<ExpectationCheck> expect;  // the scenario's expect block, checked

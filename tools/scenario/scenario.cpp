@@ -496,6 +496,8 @@ class ScenarioParser {
     step_up_ = m.optional_number("step_up_m", Range::between(0.0, 5.0));
     step_down_ = m.optional_number("step_down_m", Range::between(0.0, 5.0));
     step_window_ = m.optional_number("step_window_m", Range::between(0.01, 2.0));
+    c.point_map_voxel_m =
+        m.number("point_map_voxel_m", c.point_map_voxel_m, Range::between(0.0, 10.0));
     m.finish();
   }
 

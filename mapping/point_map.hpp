@@ -1,0 +1,36 @@
+#pragma once
+// The global point-cloud map: every return, in the map frame, merged per voxel into the mean
+// of the returns that fell in it. What a run exports (PCD, PLY) and its report shows in 3D.
+#include <Eigen/Core>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "mapping/scan_projection.hpp"
+
+namespace crossbench::mapping {
+
+struct MapPoint {
+  Eigen::Vector3f position;  // mean of the voxel's returns, map frame
+  std::uint32_t count = 0;   // returns merged
+};
+
+class PointMap {
+ public:
+  explicit PointMap(double voxel_m) : inverse_voxel_(1.0 / voxel_m) {}
+  void insert(const std::vector<Beam>& beams);
+  std::size_t size() const { return voxels_.size(); }
+  // Sorted by voxel (x fastest within y within z... by key), so the output never depends on
+  // hashing.
+  std::vector<MapPoint> points() const;
+
+ private:
+  struct Sum {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    std::uint32_t count = 0;
+  };
+  double inverse_voxel_;
+  std::unordered_map<std::uint64_t, Sum> voxels_;
+};
+
+}  // namespace crossbench::mapping
