@@ -49,3 +49,12 @@ add_test(NAME MissionSuite
          COMMAND crossbench suite ${CROSSBENCH_WORLDS} -j 2 --out ${PROJECT_BINARY_DIR}/test_tmp/suite
                  --junit ${PROJECT_BINARY_DIR}/test_tmp/suite/junit.xml)
 set_tests_properties(MissionSuite PROPERTIES LABELS closed_loop)
+
+# The run report in a real browser: Debian's Chromium driven by playwright-core (npm, installed
+# by tools/install-deps into tests/browser/node_modules). Screenshots in test_tmp/browser.
+find_program(NODE_EXECUTABLE node REQUIRED)
+add_test(NAME ReportInBrowser
+         COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_test.js
+                 $<TARGET_FILE:crossbench> ${PROJECT_SOURCE_DIR}/worlds/narrow.yaml
+                 ${PROJECT_BINARY_DIR}/test_tmp/browser)
+set_tests_properties(ReportInBrowser PROPERTIES LABELS closed_loop TIMEOUT 300)

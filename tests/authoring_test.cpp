@@ -1,4 +1,5 @@
-// The authoring commands as a user runs them: validate, preview and new.
+// The authoring commands as a user runs them (validate, preview, new) and the suite's index
+// of run reports.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -148,6 +149,25 @@ TEST(Preview, DrawsTheGoalWhereTheScenarioPutsIt) {
     }
   EXPECT_GT(goal_pixels, 100);
   EXPECT_NE(pixel(-4, -2), pixel(-6, -2)) << "the box is drawn in its material's colour";
+}
+
+TEST(Suite, IndexLinksEveryRunsReport) {
+  const fs::path dir = scratch("suite");
+  const Result r =
+      crossbench({"suite", source_dir() + "/worlds/flat.yaml", source_dir() + "/worlds/narrow.yaml",
+                  "-j", "2", "--out", dir.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(dir / "index.html");
+  std::stringstream index;
+  index << in.rdbuf();
+  for (const std::string name : {"flat", "narrow"}) {
+    EXPECT_NE(index.str().find("href=\"" + name + "/report.html\""), std::string::npos)
+        << index.str();
+    EXPECT_TRUE(fs::exists(dir / name / "report.html")) << name;
+    EXPECT_TRUE(fs::exists(dir / name / "report_data.js")) << name;
+  }
+  EXPECT_NE(index.str().find("narrow/elevation.png"), std::string::npos)
+      << "a thumbnail of the run that mapped";
 }
 
 }  // namespace

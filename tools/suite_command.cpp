@@ -109,6 +109,36 @@ void write_junit(const fs::path& file, const std::vector<Row>& rows) {
   out << "</testsuite></testsuites>\n";
 }
 
+// DIR/index.html: one row per scenario, linking its report, with the elevation map as a
+// thumbnail where the run made one.
+void write_index(const fs::path& dir, const std::vector<Row>& rows) {
+  std::ofstream out(dir / "index.html");
+  int missed = 0;
+  for (const auto& r : rows) missed += !r.passed;
+  out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>crossbench "
+         "suite</title>\n<style>body{font:14px/1.4 system-ui,sans-serif;margin:24px;color:#1d2330;"
+         "background:#f4f3ef}table{border-collapse:collapse;background:#fff}td,th{padding:6px "
+         "12px;border-bottom:1px solid #ddd;text-align:left;vertical-align:middle}th{color:#5b6375;"
+         "font-weight:500}.met{color:#2f8f4e;font-weight:600}.missed{color:#c0392b;font-weight:600}"
+         "img{height:56px;border-radius:3px}</style></head><body>\n<h1>crossbench suite</h1>\n<p>"
+      << rows.size() << " scenarios, " << missed
+      << " missed their expectations.</p>\n<table>\n<tr><th>scenario</th><th>map</th><th>result"
+         "</th><th>reason</th><th>sim [s]</th><th>wall [s]</th><th>expectations</th></tr>\n";
+  char times[64];
+  for (const auto& r : rows) {
+    const std::string name = xml(r.name);
+    const bool report = fs::exists(dir / r.name / "report.html");
+    out << "<tr><td>" << (report ? "<a href=\"" + name + "/report.html\">" + name + "</a>" : name)
+        << "</td><td>";
+    if (fs::exists(dir / r.name / "elevation.png"))
+      out << "<img src=\"" << name << "/elevation.png\" alt=\"elevation map of " << name << "\">";
+    std::snprintf(times, sizeof times, "</td><td>%.1f</td><td>%.2f</td>", r.sim_s, r.wall_s);
+    out << "</td><td>" << xml(r.result) << "</td><td>" << xml(r.reason) << times << "<td class=\""
+        << (r.passed ? "met\">met" : "missed\">MISSED: " + xml(r.why)) << "</td></tr>\n";
+  }
+  out << "</table>\n</body></html>\n";
+}
+
 }  // namespace
 
 int suite_command(const SuiteOptions& options) {
@@ -149,6 +179,8 @@ int suite_command(const SuiteOptions& options) {
   }
   std::printf("\n%zu scenarios, %d missed their expectations\n", rows.size(), missed);
   if (options.junit) write_junit(*options.junit, rows);
+  write_index(options.out, rows);
+  std::printf("reports: %s\n", fs::absolute(options.out / "index.html").lexically_normal().c_str());
   return missed == 0 ? 0 : 1;
 }
 

@@ -1,8 +1,9 @@
 #pragma once
 // `crossbench suite`: runs scenarios, each in its own `crossbench run` process (several at a
 // time), prints a table, writes each run under DIR and a JUnit XML report, and fails if any
-// scenario misses its `expect:` block. A run is its own process so that runs in parallel
-// share nothing and each is exactly what `crossbench run` would give.
+// scenario misses its `expect:` block; DIR/index.html links every run's report.html. A run is its
+// own process so that runs in parallel share nothing and each is exactly what `crossbench run`
+// would give.
 #include <filesystem>
 #include <optional>
 #include <string>

@@ -303,6 +303,8 @@
       view.appendChild(renderer.domElement);
       var scene = new THREE.Scene();
       var vertexColors = THREE.VertexColors !== undefined ? THREE.VertexColors : true;
+      var layers = { paths: new THREE.Group() };
+      scene.add(layers.paths);
 
       // Terrain: the world's true heights, coloured by height.
       var G = R.terrain, nx = G.nx, ny = G.ny;
@@ -329,7 +331,8 @@
       geometry.setAttribute("color", new THREE.BufferAttribute(col, 3));
       geometry.setIndex(index);
       geometry.computeVertexNormals();
-      scene.add(new THREE.Mesh(geometry, new THREE.MeshLambertMaterial({ vertexColors: vertexColors, side: THREE.DoubleSide })));
+      layers.terrain = new THREE.Mesh(geometry, new THREE.MeshLambertMaterial({ vertexColors: vertexColors, side: THREE.DoubleSide }));
+      scene.add(layers.terrain);
       scene.add(new THREE.AmbientLight(0xffffff, 0.45));
       var sun = new THREE.DirectionalLight(0xffffff, 0.75);
       sun.position.set(-1, 1, 1.4);
@@ -346,7 +349,8 @@
         var cloud = new THREE.BufferGeometry();
         cloud.setAttribute("position", new THREE.BufferAttribute(cp, 3));
         cloud.setAttribute("color", new THREE.BufferAttribute(cc, 3));
-        scene.add(new THREE.Points(cloud, new THREE.PointsMaterial({ size: 0.12, vertexColors: vertexColors })));
+        layers.cloud = new THREE.Points(cloud, new THREE.PointsMaterial({ size: 0.12, vertexColors: vertexColors }));
+        scene.add(layers.cloud);
       }
       function line(points, colour, lift) {
         if (!points || points.length < 2) return;
@@ -356,7 +360,7 @@
         });
         var g = new THREE.BufferGeometry();
         g.setAttribute("position", new THREE.BufferAttribute(p, 3));
-        scene.add(new THREE.Line(g, new THREE.LineBasicMaterial({ color: colour })));
+        layers.paths.add(new THREE.Line(g, new THREE.LineBasicMaterial({ color: colour })));
       }
       function groundAt(x, y) {
         var i = Math.round((x - G.x0) / G.step), j = Math.round((y - G.y0) / G.step);
@@ -404,6 +408,8 @@
           return [(v.x + 1) / 2 * view.clientWidth, (1 - v.y) / 2 * view.clientHeight];
         },
         terrainHeight: groundAt,
+        // Layers "terrain", "cloud" and "paths" on or off.
+        setVisible: function (name, on) { if (layers[name]) { layers[name].visible = on; render(); } },
         render: render
       };
     }
