@@ -170,5 +170,39 @@ TEST(Suite, IndexLinksEveryRunsReport) {
       << "a thumbnail of the run that mapped";
 }
 
+TEST(New, EveryTemplateIsAValidCommentedScenario) {
+  const fs::path dir = scratch("new");
+  std::vector<std::string> validate{"validate"};
+  for (const std::string name : {"flat", "planetary", "lab", "rubble"}) {
+    const fs::path file = dir / (name + ".yaml");
+    ASSERT_EQ(crossbench({"new", "--template", name, "--out", file.string()}).exit_code, 0);
+    std::ifstream in(file);
+    std::string first;
+    std::getline(in, first);
+    EXPECT_EQ(first.rfind("# ", 0), 0u) << name << " starts with a comment";
+    validate.push_back(file.string());
+  }
+  const Result r = crossbench(validate);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  // It does not overwrite without --force, and names the templates when asked for another.
+  EXPECT_EQ(
+      crossbench({"new", "--template", "flat", "--out", (dir / "flat.yaml").string()}).exit_code,
+      2);
+  const Result unknown = crossbench({"new", "--template", "moon"});
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_TRUE(has_line(unknown.output, "planetary")) << unknown.output;
+}
+
+TEST(New, TheFlatTemplateRunsToItsGoal) {
+  const fs::path dir = scratch("new_run");
+  ASSERT_EQ(
+      crossbench({"new", "--template", "flat", "--out", (dir / "flat.yaml").string()}).exit_code,
+      0);
+  const Result r =
+      crossbench({"run", (dir / "flat.yaml").string(), "--out", (dir / "run").string(), "--quiet"});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(has_line(r.output, "expectations: met")) << r.output;
+}
+
 }  // namespace
 }  // namespace crossbench::test

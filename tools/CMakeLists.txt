@@ -12,14 +12,29 @@ set(CROSSBENCH_BUILD_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_build_type_u
 string(STRIP "${CROSSBENCH_BUILD_FLAGS}" CROSSBENCH_BUILD_FLAGS)
 configure_file(build_info.hpp.in ${PROJECT_BINARY_DIR}/generated/tools/build_info.hpp @ONLY)
 
-# The report page's template, carried by the binary (tools/report/embed.cmake).
+# Files the binary carries (tools/embed_files.cmake): the report page and the scenario
+# templates of `crossbench new`.
+set(CROSSBENCH_EMBEDDED
+  kReportHtml=report/report.html kReportJs=report/report.js
+  kTemplateFlat=templates/flat.yaml kTemplatePlanetary=templates/planetary.yaml
+  kTemplateLab=templates/lab.yaml kTemplateRubble=templates/rubble.yaml)
+set(_embed_entries "")
+set(_embed_files "")
+foreach(entry IN LISTS CROSSBENCH_EMBEDDED)
+  string(FIND "${entry}" "=" _eq)
+  math(EXPR _start "${_eq} + 1")
+  string(SUBSTRING "${entry}" 0 ${_eq} _name)
+  string(SUBSTRING "${entry}" ${_start} -1 _file)
+  list(APPEND _embed_entries "${_name}=${CMAKE_CURRENT_SOURCE_DIR}/${_file}")
+  list(APPEND _embed_files ${_file})
+endforeach()
+string(REPLACE ";" "\\;" _embed_arg "${_embed_entries}")
 add_custom_command(
-  OUTPUT ${PROJECT_BINARY_DIR}/generated/report_assets.hpp
-  COMMAND ${CMAKE_COMMAND} -DOUT=${PROJECT_BINARY_DIR}/generated/report_assets.hpp
-          -DHTML=${CMAKE_CURRENT_SOURCE_DIR}/report/report.html
-          -DJS=${CMAKE_CURRENT_SOURCE_DIR}/report/report.js -P ${CMAKE_CURRENT_SOURCE_DIR}/report/embed.cmake
-  DEPENDS report/report.html report/report.js report/embed.cmake
-  COMMENT "Embedding the report page")
+  OUTPUT ${PROJECT_BINARY_DIR}/generated/embedded_files.hpp
+  COMMAND ${CMAKE_COMMAND} -DOUT=${PROJECT_BINARY_DIR}/generated/embedded_files.hpp
+          "-DENTRIES=${_embed_arg}" -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_files.cmake
+  DEPENDS ${_embed_files} embed_files.cmake
+  COMMENT "Embedding the report page and the scenario templates")
 # three.js for the report's 3D view: Debian's libjs-three, copied beside each report.
 set(CROSSBENCH_THREE_JS_DIR /usr/share/javascript/three CACHE PATH "three.min.js and examples/js/ of libjs-three")
 
@@ -31,6 +46,7 @@ add_library(crossbench_tools
   go_to_goal.cpp
   map_pictures.cpp
   map_truth.cpp
+  new_command.cpp
   optimal_path.cpp
   picture_drawing.cpp
   point_cloud_file.cpp
@@ -49,8 +65,10 @@ add_library(crossbench_tools
   scenario/overrides.cpp
   scenario/scenario.cpp
   scenario/yaml_reader.cpp
-  ${PROJECT_BINARY_DIR}/generated/report_assets.hpp
+  ${PROJECT_BINARY_DIR}/generated/embedded_files.hpp
 )
+set_source_files_properties(new_command.cpp PROPERTIES
+  COMPILE_DEFINITIONS "CROSSBENCH_ROVER_URDF=\"${PROJECT_SOURCE_DIR}/robot/models/field_rover.urdf\"")
 set_source_files_properties(run_report.cpp PROPERTIES
   COMPILE_DEFINITIONS "CROSSBENCH_THREE_JS_DIR=\"${CROSSBENCH_THREE_JS_DIR}\"")
 target_include_directories(crossbench_tools PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${PROJECT_BINARY_DIR}/generated)

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "report_assets.hpp"
+#include "embedded_files.hpp"
 #include "tools/run_record.hpp"
 
 namespace crossbench::tools {

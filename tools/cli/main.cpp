@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tools/eval_command.hpp"
+#include "tools/new_command.hpp"
 #include "tools/preview_command.hpp"
 #include "tools/provenance.hpp"
 #include "tools/run_command.hpp"
@@ -29,6 +30,7 @@ constexpr const char* kUsage =
     "       crossbench eval ate|rpe --gt A.tum --est B.tum [options]   (crossbench eval --help)\n"
     "       crossbench validate FILE... [--set PATH=VALUE]...\n"
     "       crossbench preview SCENARIO --out PNG [--px-per-m N] [--set PATH=VALUE]...\n"
+    "       crossbench new --template flat|planetary|lab|rubble [--out FILE] [--force] | --list\n"
     "       crossbench version\n"
     "\n"
     "run      runs the closed-loop mission of SCENARIO (a YAML file, see worlds/README.md) and\n"
@@ -45,6 +47,7 @@ constexpr const char* kUsage =
     "         problem with file, line, column and key. Exit 0 only when all files are valid.\n"
     "preview  a top-down picture of SCENARIO's world: terrain hill-shaded by height, objects in\n"
     "         their materials' colours, one scan from the start (cyan), start, waypoints, goal.\n"
+    "new      writes a commented starting scenario (default ./<template>.yaml) to edit.\n"
     "--set    overrides one scenario value: dots for keys, [i] for list items, e.g.\n"
     "         --set mission.time_limit_s=60 --set world.objects[2].pose.x=4\n";
 
@@ -98,6 +101,28 @@ int main(int argc, char** argv) {
     }
     if (validate.files.empty()) return usage_error("validate needs scenario files");
     return crossbench::tools::validate_command(validate);
+  }
+  if (command == "new") {
+    crossbench::tools::NewOptions create;
+    for (int i = 2; i < argc; ++i) {
+      const std::string arg = argv[i];
+      if (arg == "--template" || arg == "--out") {
+        if (i + 1 >= argc) return usage_error(arg + " needs a value");
+        if (arg == "--template")
+          create.template_name = argv[++i];
+        else
+          create.out = argv[++i];
+      } else if (arg == "--force") {
+        create.force = true;
+      } else if (arg == "--list") {
+        create.list = true;
+      } else {
+        return usage_error("unknown argument '" + arg + "'");
+      }
+    }
+    if (!create.list && create.template_name.empty())
+      return usage_error("new needs --template NAME (or --list)");
+    return crossbench::tools::new_command(create);
   }
   if (command == "preview") {
     crossbench::tools::PreviewOptions preview;
