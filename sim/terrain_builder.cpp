@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "robot/input_error.hpp"
+#include "robot/mesh_file.hpp"
 #include "sim/elevation_raster.hpp"
 #include "sim/geotiff_file.hpp"
 #include "sim/png_image.hpp"
@@ -44,6 +46,7 @@ class Builder {
                      [&](const RampTerrain& g) { add_ramp(g); },
                      [&](const HeightmapTerrain& g) { add_heightmap(g); },
                      [&](const GeoTiffTerrain& g) { add_geotiff(g); },
+                     [&](const MeshTerrain& g) { add_mesh(g); },
                  },
                  config_.generators[i]);
     }
@@ -242,6 +245,58 @@ class Builder {
       throw InputError(InputProblem{g.file.string(), 0, 0, "", "every pixel is no-data"});
     }
     add_raster(raster, g.origin.value_or(raster.centre()), g.offset_m, g.height_scale);
+  }
+
+  // The mesh rasterized onto the nodes with a depth test (highest surface wins).
+  void add_mesh(const MeshTerrain& g) {
+    const robot::TriangleMesh mesh =
+        robot::load_mesh_file(g.file, Eigen::Vector3d(g.scale[0], g.scale[1], g.scale[2]));
+    const Eigen::Vector3d offset(g.offset[0], g.offset[1], g.offset[2]);
+    ElevationRaster top;  // on the nodes: column ix, row iy from the south
+    top.width = field_.nx();
+    top.height = field_.ny();
+    top.x0 = field_.origin().x();
+    top.y0 = field_.origin().y();
+    top.dx = top.dy = field_.resolution();
+    top.heights.assign(static_cast<std::size_t>(top.width) * top.height,
+                       std::numeric_limits<float>::quiet_NaN());
+    const double res = field_.resolution();
+    for (const Eigen::Vector3i& t : mesh.triangles) {
+      Eigen::Vector3d v[3];
+      for (int k = 0; k < 3; ++k) v[k] = mesh.vertices[t[k]].cast<double>() + offset;
+      const double area =
+          (v[1] - v[0]).x() * (v[2] - v[0]).y() - (v[1] - v[0]).y() * (v[2] - v[0]).x();
+      if (std::abs(area) < 1e-12) continue;  // vertical: its top edge is its neighbours'
+      const auto node_range = [&](int axis, double origin, int n, int& lo, int& hi) {
+        const double a = std::min({v[0][axis], v[1][axis], v[2][axis]});
+        const double b = std::max({v[0][axis], v[1][axis], v[2][axis]});
+        lo = std::max(0, static_cast<int>(std::ceil((a - origin) / res - 1e-9)));
+        hi = std::min(n - 1, static_cast<int>(std::floor((b - origin) / res + 1e-9)));
+      };
+      int ix0, ix1, iy0, iy1;
+      node_range(0, top.x0, top.width, ix0, ix1);
+      node_range(1, top.y0, top.height, iy0, iy1);
+      for (int iy = iy0; iy <= iy1; ++iy) {
+        for (int ix = ix0; ix <= ix1; ++ix) {
+          const Eigen::Vector2d p = field_.node(ix, iy);
+          const auto edge = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+            return ((b - a).x() * (p.y() - a.y()) - (b - a).y() * (p.x() - a.x())) / area;
+          };
+          const double b0 = edge(v[1], v[2]), b1 = edge(v[2], v[0]), b2 = edge(v[0], v[1]);
+          if (b0 < -1e-9 || b1 < -1e-9 || b2 < -1e-9) continue;
+          const float z = static_cast<float>(b0 * v[0].z() + b1 * v[1].z() + b2 * v[2].z());
+          float& h = top.heights[static_cast<std::size_t>(iy) * top.width + ix];
+          if (std::isnan(h) || z > h) h = z;
+        }
+      }
+    }
+    if (!top.fill_no_data()) {
+      throw InputError(
+          InputProblem{g.file.string(), 0, 0, "", "the mesh covers no node of the terrain grid"});
+    }
+    for (int iy = 0; iy < field_.ny(); ++iy)
+      for (int ix = 0; ix < field_.nx(); ++ix)
+        field_.at(ix, iy) += top.heights[static_cast<std::size_t>(iy) * top.width + ix];
   }
 
   // World point p samples the raster at origin + p.

@@ -105,9 +105,18 @@ struct GeoTiffTerrain {
   std::optional<double> no_data_m;
 };
 
+// Heights from a triangle mesh (STL, OBJ, ...; Z up): the highest surface over each node,
+// after scaling and shifting the mesh by `offset`. Nodes the mesh does not cover take the
+// height of the nearest covered node.
+struct MeshTerrain {
+  std::filesystem::path file;
+  double scale[3] = {1.0, 1.0, 1.0};
+  double offset[3] = {0.0, 0.0, 0.0};  // [m], applied after scaling
+};
+
 using TerrainGenerator =
     std::variant<FlatTerrain, PlaneTerrain, FractalTerrain, CraterTerrain, RockTerrain, StepTerrain,
-                 RampTerrain, HeightmapTerrain, GeoTiffTerrain>;
+                 RampTerrain, HeightmapTerrain, GeoTiffTerrain, MeshTerrain>;
 
 // Random features keep out of these discs (the start pose, a goal that must stay reachable).
 struct ClearZone {

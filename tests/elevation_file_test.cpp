@@ -186,5 +186,30 @@ TEST(GeoTiff, ATextFileIsAnErrorNamingIt) {
   }
 }
 
+TEST(MeshTerrain, TheHighestSurfaceOfAnObjMeshBecomesTheTerrain) {
+  const fs::path dir = scratch("mesh");
+  // A 4 m square tilted as z = 0.1 x, and above its east half a 0.5 m high roof (1 m square
+  // at x in [0.5, 1.5], y in [-0.5, 0.5]); shifted 1 m up by the scenario's offset.
+  std::ofstream(dir / "ground.obj") << "v -2 -2 -0.2\nv 2 -2 0.2\nv 2 2 0.2\nv -2 2 -0.2\n"
+                                       "v 0.5 -0.5 0.5\nv 1.5 -0.5 0.5\nv 1.5 0.5 0.5\n"
+                                       "v 0.5 0.5 0.5\nf 1 2 3\nf 1 3 4\nf 5 6 7\nf 5 7 8\n";
+  sim::TerrainConfig t;
+  t.size_x_m = 6.0;  // wider than the mesh: the edge continues
+  t.size_y_m = 6.0;
+  t.resolution_m = 0.25;
+  sim::MeshTerrain m;
+  m.file = dir / "ground.obj";
+  m.offset[2] = 1.0;
+  t.generators.push_back(m);
+  const sim::Heightfield field = sim::build_heightfield(t, 1);
+  EXPECT_NEAR(field.height(-1.0, 0.0), 1.0 - 0.1, 1e-5);
+  EXPECT_NEAR(field.height(0.0, 1.5), 1.0, 1e-5);
+  EXPECT_NEAR(field.height(1.0, 0.0), 1.5, 1e-5) << "the roof over the ground";
+  EXPECT_NEAR(field.height(-3.0, 0.0), 1.0 - 0.2, 1e-5) << "beyond the mesh: its edge";
+  m.file = dir / "missing.obj";
+  t.generators = {m};
+  EXPECT_THROW(sim::build_heightfield(t, 1), robot::InputError);
+}
+
 }  // namespace
 }  // namespace crossbench::test

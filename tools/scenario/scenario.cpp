@@ -203,6 +203,18 @@ class ScenarioParser {
         h.height_scale = g.number("height_scale", h.height_scale, Range::positive());
         h.no_data_m = g.optional_number("no_data_m");
         terrain.generators.push_back(h);
+      } else if (type == "mesh") {
+        sim::MeshTerrain m;
+        const std::string file = g.text("file", "");
+        if (file.empty()) g.error("file", "a mesh terrain needs a mesh file (STL, OBJ, ...)");
+        m.file = relative(file);
+        if (!file.empty() && !fs::is_regular_file(m.file))
+          g.error("file", "file not found: " + m.file.string());
+        if (auto scale = g.vector("scale", 3, Range::positive()))
+          for (int k = 0; k < 3; ++k) m.scale[k] = (*scale)[k];
+        if (auto offset = g.vector("offset_m", 3))
+          for (int k = 0; k < 3; ++k) m.offset[k] = (*offset)[k];
+        terrain.generators.push_back(m);
       }
       g.finish();
     }
