@@ -1,5 +1,5 @@
 # The autonomy's maps: sees robot/ messages and Eigen only; PCL (the registration baselines)
-# stays inside pcl_registration.cpp, Ceres inside pose_graph.cpp.
+# stays inside pcl_registration.cpp, Ceres inside pose_graph.cpp and mount_calibration.cpp.
 # Through pkg-config: Debian's PCLConfig.cmake drags in VTK, whose targets want MPI.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PCL_REGISTRATION REQUIRED IMPORTED_TARGET pcl_registration>=1.13)
@@ -12,6 +12,7 @@ add_library(crossbench_mapping
   map_builder.cpp
   occupancy_map.cpp
   occupancy_table.cpp
+  mount_calibration.cpp
   pcl_registration.cpp
   pose_graph.cpp
   point_map.cpp

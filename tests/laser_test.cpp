@@ -1,11 +1,13 @@
 // The laser model against geometry that can be computed by hand.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 
+#include "mapping/mount_calibration.hpp"
 #include "robot/input_error.hpp"
 #include "sim/faults.hpp"
 #include "sim/laser/embree_scene.hpp"
@@ -461,6 +463,122 @@ TEST(LaserFaultsInTheLoop, AWrongMountCharacteristicDoublesAFlatWallAsItPredicts
   EXPECT_NEAR(front, predicted[0] / n[0], 1e-3);
   EXPECT_NEAR(back, predicted[1] / n[1], 1e-3);
   EXPECT_GT(std::abs(front - back), 0.02);  // two surfaces, 2 x 2 m x 0.01 x sin(phi) apart
+}
+
+// A narrow, high corridor around the rotating UTM-30, scanned for two mount turns with a
+// wrong characteristic; the calibration sees only the returns. The fan's back half looks
+// over the top at 45 deg and more: the corridor's walls above the scanner are what both
+// passes see (a floor or a ceiling is no help: turning about the vertical keeps it in place).
+struct CalibrationCorridor {
+  explicit CalibrationCorridor(bool noise) : bench(corridor()) {
+    LaserConfig c = rotating_utm30();
+    if (!noise) c = exact(c);
+    LaserModel laser(c, bench.world.materials(), robot_material(), 1);
+    robot::LaserScan scan;
+    scan.sensor = "utm30";
+    scan.returns = bench.scan(laser, robot::from_seconds(4.0), at(0, 0, 1), at(0, 0, 1));
+    rays = laser.last_rays();
+    sim::FaultConfig f;
+    f.type = sim::FaultType::kAngleCharacteristic;
+    f.characteristic = truth;
+    sim::FaultInjector faults({f}, 1, robot::from_seconds(10), {{"utm30", 30.0}});
+    std::vector<robot::LaserScan> out;
+    faults.on_slice(scan, 0, out);
+    returns = out.at(0).returns;
+  }
+  static sim::WorldConfig corridor() {
+    sim::WorldConfig config = world_with(sim::FlatTerrain{}, 20.0, 0.5);
+    const auto wall = [&](double x, double y, double sx, double sy) {
+      sim::ObjectConfig w;
+      w.box_size = Eigen::Vector3d(sx, sy, 5.0);
+      w.position = Eigen::Vector3d(x, y, 0.0);
+      config.objects.push_back(w);
+    };
+    wall(0, 0.9, 12.0, 0.2);  // faces at y = +-0.8
+    wall(0, -0.9, 12.0, 0.2);
+    wall(6.1, 0, 0.2, 2.0);
+    wall(-6.1, 0, 0.2, 2.0);
+    return config;
+  }
+  // The north wall's face (y = 0.8), 1 to 3 m along, as the front and the back pass place
+  // it with the characteristic `c` taken out of the reported angles: mean offsets and their
+  // standard errors.
+  void wall_passes(const mapping::MountCharacteristic& c, double mean[2], double error[2]) const {
+    double sum[2] = {0, 0}, sum2[2] = {0, 0};
+    int n[2] = {0, 0};
+    for (std::size_t i = 0; i < returns.size(); ++i) {
+      const auto& r = returns[i];
+      if (r.range <= 0.f) continue;
+      const Eigen::Vector3d truth_point =
+          (rays[i].origin + r.range * rays[i].direction).cast<double>();
+      if (std::abs(truth_point.y() - 0.8) > 1e-3 || std::abs(truth_point.x()) < 1.0 ||
+          std::abs(truth_point.x()) > 3.0)
+        continue;
+      const Eigen::Vector3d p =
+          Eigen::Vector3d(0, 0, 1) + r.range * mapping::corrected_direction(r, {}, c);
+      const double phi = M_PI * robot::to_seconds(r.stamp);
+      const int half = std::cos(phi - std::atan2(truth_point.y(), truth_point.x())) > 0 ? 0 : 1;
+      // A turn by delta moves (x, 0.8) across the wall by x sin(delta): opposite signs on
+      // the two sides, so fold them.
+      const double off = (p.y() - 0.8) * (truth_point.x() > 0 ? 1.0 : -1.0);
+      sum[half] += off;
+      sum2[half] += off * off;
+      ++n[half];
+    }
+    for (int h = 0; h < 2; ++h) {
+      mean[h] = sum[h] / std::max(1, n[h]);
+      error[h] = std::sqrt(std::max(0.0, sum2[h] / std::max(1, n[h]) - mean[h] * mean[h]) /
+                           std::max(1, n[h]));
+    }
+  }
+  // Odd harmonics 0.57 and -0.34 deg, which double contours, and an even one, which cannot.
+  mapping::MountCharacteristic truth{0.01, -0.006, 0.004, 0.0};
+  Bench bench;
+  std::vector<Ray> rays;
+  std::vector<robot::LaserReturn> returns;
+};
+
+TEST(MountCalibration, FindsTheOddHarmonicsAndTheWallComesOutAsOneSurface) {
+  const CalibrationCorridor room(false);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto result = mapping::calibrate_mount(room.returns, {});
+  std::printf("calibration %.2f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  const auto& c = result.characteristic;
+  std::printf(
+      "a1 %.5f b1 %.5f rad (truth %.5f %.5f), %zu matches, rms %.1f -> %.1f mm, %d rounds\n", c[0],
+      c[1], room.truth[0], room.truth[1], result.matches, 1e3 * result.rms_before_m,
+      1e3 * result.rms_after_m, result.iterations);
+  EXPECT_NEAR(c[0], room.truth[0], 2e-4);
+  EXPECT_NEAR(c[1], room.truth[1], 2e-4);
+  double before[2], after[2], error[2];
+  room.wall_passes({0, 0, 0, 0}, before, error);
+  room.wall_passes(c, after, error);
+  std::printf("wall passes apart: %.1f mm before, %.2f mm after\n",
+              1e3 * std::abs(before[0] - before[1]), 1e3 * std::abs(after[0] - after[1]));
+  EXPECT_GT(std::abs(before[0] - before[1]), 0.01);  // two surfaces
+  EXPECT_LT(std::abs(after[0] - after[1]), 0.001);   // one
+}
+
+TEST(MountCalibration, WithTheUtmsNoiseTheWallComesOutAsOneWithinTheNoise) {
+  const CalibrationCorridor room(true);
+  const auto result = mapping::calibrate_mount(room.returns, {});
+  const auto& c = result.characteristic;
+  const double sigma = std::sqrt(result.covariance.trace() / 2.0);
+  std::printf(
+      "a1 %.5f b1 %.5f rad (truth %.5f %.5f, sigma %.5f), %zu matches, rms %.1f -> %.1f mm\n", c[0],
+      c[1], room.truth[0], room.truth[1], sigma, result.matches, 1e3 * result.rms_before_m,
+      1e3 * result.rms_after_m);
+  EXPECT_NEAR(c[0], room.truth[0], 1e-3);
+  EXPECT_NEAR(c[1], room.truth[1], 1e-3);
+  double before[2], after[2], error[2];
+  room.wall_passes({0, 0, 0, 0}, before, error);
+  room.wall_passes(c, after, error);
+  const double bound = 3.0 * std::hypot(error[0], error[1]);  // the means' own noise
+  std::printf("wall passes apart: %.1f mm before, %.1f mm after (noise bound %.1f mm)\n",
+              1e3 * std::abs(before[0] - before[1]), 1e3 * std::abs(after[0] - after[1]),
+              1e3 * bound);
+  EXPECT_GT(std::abs(before[0] - before[1]), bound);
+  EXPECT_LT(std::abs(after[0] - after[1]), bound);
 }
 
 }  // namespace
