@@ -15,7 +15,11 @@ namespace {
 constexpr double kNeighbourRadius = 0.12;  // [m]: beyond the largest doubling worth fixing
 constexpr int kMinNeighbours = 8;
 constexpr int kMaxNeighbours = 16;
-constexpr double kMinRange = 0.5;  // [m]: nearer returns are the robot or carry no angle
+// The plane's normal from a wider patch: from a few noisy returns it would tilt, and a turn
+// moves points mostly along the surface, so a tilted normal turns that into a bias.
+constexpr double kNormalRadius = 0.3;  // [m]
+constexpr int kNormalPoints = 64;
+constexpr double kMinRange = 1.2;  // [m]: nearer returns are mostly the robot itself
 constexpr int kRounds = 8;
 constexpr std::size_t kMaxQueries = 12000;
 
@@ -64,7 +68,7 @@ struct Point {
 
 std::int64_t cell_key(const Eigen::Vector3d& p) {
   const auto i = [](double v) {
-    return static_cast<std::int64_t>(std::floor(v / kNeighbourRadius)) + (1 << 20);
+    return static_cast<std::int64_t>(std::floor(v / kNormalRadius)) + (1 << 20);
   };
   return (i(p.z()) << 42) | (i(p.y()) << 21) | i(p.x());
 }
@@ -99,35 +103,40 @@ std::vector<Match> match(const std::vector<Point>& points, const std::vector<std
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
-          const auto it = cells.find(cell_key(a + kNeighbourRadius * Eigen::Vector3d(dx, dy, dz)));
+          const auto it = cells.find(cell_key(a + kNormalRadius * Eigen::Vector3d(dx, dy, dz)));
           if (it == cells.end()) continue;
           for (std::size_t j : it->second) {
             if (!other_pass(points[q].phi, points[j].phi)) continue;
             const double d2 = (corrected[j] - a).squaredNorm();
-            if (d2 < kNeighbourRadius * kNeighbourRadius) near.push_back({d2, j});
+            if (d2 < kNormalRadius * kNormalRadius) near.push_back({d2, j});
           }
         }
-    if (static_cast<int>(near.size()) < kMinNeighbours) continue;
-    const std::size_t k = std::min<std::size_t>(near.size(), kMaxNeighbours);
-    std::partial_sort(near.begin(), near.begin() + k, near.end());
+    const std::size_t n = std::min<std::size_t>(near.size(), kNormalPoints);
+    std::partial_sort(near.begin(), near.begin() + n, near.end());
+    std::size_t k = 0;  // the nearest, within kNeighbourRadius, for the mean
+    while (k < std::min<std::size_t>(n, kMaxNeighbours) &&
+           near[k].first < kNeighbourRadius * kNeighbourRadius)
+      ++k;
+    if (static_cast<int>(k) < kMinNeighbours || n < 2 * static_cast<std::size_t>(kMinNeighbours))
+      continue;
     Match m;
     m.a = q;
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     m.b_raw.setZero();
     const double phi0 = points[near[0].second].phi;
     double dphi = 0.0;
     for (std::size_t j = 0; j < k; ++j) {
       const std::size_t i = near[j].second;
-      mean += corrected[i];
       m.b_raw += points[i].raw;
       dphi += std::remainder(points[i].phi - phi0, 2.0 * M_PI);
     }
-    mean /= static_cast<double>(k);
     m.b_raw /= static_cast<double>(k);
     m.phi_b = phi0 + dphi / static_cast<double>(k);
+    Eigen::Vector3d patch_mean = Eigen::Vector3d::Zero();
+    for (std::size_t j = 0; j < n; ++j) patch_mean += corrected[near[j].second];
+    patch_mean /= static_cast<double>(n);
     Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-    for (std::size_t j = 0; j < k; ++j) {
-      const Eigen::Vector3d d = corrected[near[j].second] - mean;
+    for (std::size_t j = 0; j < n; ++j) {
+      const Eigen::Vector3d d = corrected[near[j].second] - patch_mean;
       scatter += d * d.transpose();
     }
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);

@@ -57,8 +57,11 @@ void ScanProjection::project(const robot::LaserScan& scan, const PoseBuffer& pos
         continue;
       }
       const double ce = std::cos(r.elevation);
-      const Eigen::Vector3d u_sensor(ce * std::cos(r.azimuth), ce * std::sin(r.azimuth),
-                                     std::sin(r.elevation));
+      const Eigen::Vector3d u_sensor =
+          mount->correction
+              ? corrected_direction(r, mount->correction->mount, mount->correction->characteristic)
+              : Eigen::Vector3d(ce * std::cos(r.azimuth), ce * std::sin(r.azimuth),
+                                std::sin(r.elevation));
       const Eigen::Vector3d p_sensor = u_sensor * double(r.range);
       const Eigen::Vector3d p_base = T_base_sensor * p_sensor;
       if (self_filter_.is_robot(p_base, self_margin)) {

@@ -3,9 +3,11 @@
 // of its own time (from the pose buffer), the robot's own body is filtered out, and no-returns
 // are dropped (a range of 0 says nothing about where the beam went).
 #include <Eigen/Geometry>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "mapping/mount_calibration.hpp"
 #include "mapping/pose_buffer.hpp"
 #include "mapping/self_filter.hpp"
 #include "robot/messages.hpp"
@@ -18,6 +20,12 @@ struct SensorMount {
   Eigen::Isometry3d T_base_sensor = Eigen::Isometry3d::Identity();
   double range_sigma_m = 0.025;    // one standard deviation of a range
   double angle_sigma_rad = 0.001;  // beam direction uncertainty (divergence, encoder)
+  // A rotating mount's encoder characteristic, taken out of every return's angles.
+  struct Correction {
+    MountGeometry mount;
+    MountCharacteristic characteristic;
+  };
+  std::optional<Correction> correction;
 };
 
 struct Beam {

@@ -5,7 +5,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <yaml-cpp/yaml.h>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -333,6 +335,55 @@ TEST(Cli, ALinkLossSweepReachesTheGoalUpToAnIntermediateSeverityButNotAtFull) {
   EXPECT_GT(fs::file_size(dir / "success_rate.png"), 1000u);
   // The full-severity run stopped for its scanner, it did not time out or crash.
   EXPECT_EQ(summary(dir / "v2_s1")["reason"], "stopped_safely");
+}
+
+// RMS distance to the true wall faces (y = +-1.5) of the point-cloud map's wall voxels.
+double wall_rms(const fs::path& pcd) {
+  const std::string text = read(pcd);
+  const std::string marker = "DATA binary\n";
+  const std::size_t at = text.find(marker);
+  if (at == std::string::npos) return -1.0;
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t i = at + marker.size(); i + 16 <= text.size(); i += 16) {
+    float p[3];
+    std::memcpy(p, text.data() + i, sizeof p);
+    if (std::abs(p[1]) < 1.2 || std::abs(p[1]) > 1.8 || p[2] < 0.3 || std::abs(p[0]) > 9) continue;
+    const double e = std::abs(p[1]) - 1.5;
+    sum += e * e;
+    ++n;
+  }
+  return n > 1000 ? std::sqrt(sum / n) : -1.0;
+}
+
+TEST(Cli, TheMountCalibrationMergesTheDoubledWalls) {
+  // The scenario's characteristic is 0.57 sin phi - 0.34 cos phi + 0.23 sin 2phi deg.
+  const std::string world = source_dir() + "/worlds/fault_mount_characteristic.yaml";
+  const fs::path dir = run_dir("mount_calibration");
+  fs::create_directories(dir);
+  const fs::path calibration = dir / "utm30_calibration.yaml";
+  ASSERT_EQ(run({"calibrate", world, "--out", calibration.string()}), 0);
+  const YAML::Node c = YAML::LoadFile(calibration.string());
+  const double a1 = c["characteristic_deg"][0].as<double>(),
+               b1 = c["characteristic_deg"][1].as<double>();
+  const double sa1 = c["sigma_deg"][0].as<double>(), sb1 = c["sigma_deg"][1].as<double>();
+  std::printf("a1 %.4f +- %.4f deg (0.57), b1 %.4f +- %.4f deg (-0.34)\n", a1, sa1, b1, sb1);
+  EXPECT_NEAR(a1, 0.57, 4 * sa1);
+  EXPECT_NEAR(b1, -0.34, 4 * sb1);
+  EXPECT_LT(sa1, 0.05);
+  EXPECT_LT(sb1, 0.05);
+
+  const fs::path raw = run_dir("mount_raw"), corrected = run_dir("mount_corrected");
+  ASSERT_EQ(run({"run", world, "--out", raw.string()}), 0);
+  ASSERT_EQ(run({"run", world, "--out", corrected.string(), "--set",
+                 "sensors[0].calibration=" + calibration.string()}),
+            0);
+  const double before = wall_rms(raw / "map.pcd"), after = wall_rms(corrected / "map.pcd");
+  std::printf("walls in the point-cloud map: %.1f mm rms, %.1f mm calibrated\n", 1e3 * before,
+              1e3 * after);
+  ASSERT_GT(before, 0.0);
+  ASSERT_GT(after, 0.0);
+  EXPECT_LT(after, 0.9 * before);
 }
 
 }  // namespace

@@ -146,6 +146,46 @@ TEST(Scenario, MissingGoalUrdfAndLaserLinkAreReported) {
   EXPECT_EQ(laser->line, 3);
 }
 
+TEST(Scenario, AMountCalibrationIsReadAndItsProblemsNamed) {
+  const fs::path dir = fs::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / "scenarios";
+  fs::create_directories(dir);
+  std::ofstream(dir / "good_calibration.yaml")
+      << "sensor: utm30\ncharacteristic_deg: [0.5, -0.25, 0, 0]\n";
+  std::ofstream(dir / "short_calibration.yaml") << "sensor: other\ncharacteristic_deg: [0.5]\n";
+  const auto good = tools::load_scenario(write_scenario(
+      "calibrated.yaml", robot_line() +
+                             "sensors: [{preset: rotating_utm30, name: utm30, calibration: "
+                             "good_calibration.yaml}]\nmission: {goal: {x: 1, y: 0}}\n"));
+  ASSERT_EQ(good.sensor_geometry.size(), 1u);
+  ASSERT_TRUE(good.sensor_geometry[0].calibration);
+  EXPECT_NEAR((*good.sensor_geometry[0].calibration)[1], -0.25 * M_PI / 180.0, 1e-12);
+  EXPECT_TRUE(good.sensor_geometry[0].rotating_mount);
+
+  const auto problems = problems_of(write_scenario(
+      "miscalibrated.yaml",
+      robot_line() +    // 1-2
+          "sensors:\n"  // 3
+          "  - {preset: rotating_utm30, name: utm30, calibration: short_calibration.yaml}\n"
+          "  - {preset: helpmate_spiral, name: spiral, calibration: short_calibration.yaml}\n"
+          "  - {preset: rotating_utm30, name: third, calibration: nowhere.yaml}\n"  // 6
+          "mission: {goal: {x: 1, y: 0}}\n"));
+  const auto in_file = [&](const std::string& key) {
+    for (const auto& p : problems)
+      if (p.key == key && p.file.find("short_calibration.yaml") != std::string::npos) return &p;
+    return static_cast<const robot::InputProblem*>(nullptr);
+  };
+  ASSERT_NE(in_file("sensor"), nullptr) << "names another sensor";
+  EXPECT_EQ(in_file("sensor")->line, 1);
+  ASSERT_NE(in_file("characteristic_deg"), nullptr);
+  EXPECT_EQ(in_file("characteristic_deg")->line, 2);
+  const auto* spiral = find(problems, "sensors[1].calibration");
+  ASSERT_NE(spiral, nullptr) << "the spiral has no rotating mount";
+  EXPECT_EQ(spiral->line, 5);
+  const auto* missing = find(problems, "sensors[2].calibration");
+  ASSERT_NE(missing, nullptr);
+  EXPECT_EQ(missing->line, 6);
+}
+
 TEST(Scenario, BrokenUrdfIsReportedWithTheScenario) {
   const fs::path dir = fs::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / "scenarios";
   fs::create_directories(dir);

@@ -40,6 +40,7 @@ set(CROSSBENCH_THREE_JS_DIR /usr/share/javascript/three CACHE PATH "three.min.js
 
 # Everything the CLI does, as a library so that tests drive the same code.
 add_library(crossbench_tools
+  calibrate_command.cpp
   eval_command.cpp
   expectations.cpp
   fault_report.cpp

@@ -64,11 +64,14 @@ class ProgressObserver : public sim::SimulatorObserver {
 // What the autonomy knows of its scanners: where each sits on the robot and its range noise.
 std::vector<mapping::SensorMount> sensor_mounts(const Scenario& scenario) {
   std::vector<mapping::SensorMount> mounts;
-  for (const auto& laser : scenario.simulation.lasers) {
+  for (std::size_t i = 0; i < scenario.simulation.lasers.size(); ++i) {
+    const auto& laser = scenario.simulation.lasers[i];
+    const SensorGeometry& geometry = scenario.sensor_geometry[i];
     mapping::SensorMount m;
     m.name = laser.name;
     m.T_base_sensor = scenario.robot.T_base_link(laser.mount_link).value() * laser.T_mount_sensor;
     m.range_sigma_m = laser.sigma_near_m;
+    if (geometry.calibration) m.correction = {geometry.mount, *geometry.calibration};
     mounts.push_back(m);
   }
   return mounts;

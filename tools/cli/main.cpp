@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "tools/calibrate_command.hpp"
 #include "tools/eval_command.hpp"
 #include "tools/new_command.hpp"
 #include "tools/preview_command.hpp"
@@ -31,6 +32,8 @@ constexpr const char* kUsage =
     "       crossbench validate FILE... [--set PATH=VALUE]...\n"
     "       crossbench preview SCENARIO --out PNG [--px-per-m N] [--set PATH=VALUE]...\n"
     "       crossbench new --template flat|planetary|lab|rubble [--out FILE] [--force] | --list\n"
+    "       crossbench calibrate SCENARIO --out FILE [--sensor NAME] [--turns N] [--set "
+    "PATH=VALUE]...\n"
     "       crossbench version\n"
     "\n"
     "run      runs the closed-loop mission of SCENARIO (a YAML file, see worlds/README.md) and\n"
@@ -48,6 +51,8 @@ constexpr const char* kUsage =
     "preview  a top-down picture of SCENARIO's world: terrain hill-shaded by height, objects in\n"
     "         their materials' colours, one scan from the start (cyan), start, waypoints, goal.\n"
     "new      writes a commented starting scenario (default ./<template>.yaml) to edit.\n"
+    "calibrate estimates a rotating scanner's mount characteristic from its returns while the\n"
+    "         rover stands at the start; writes YAML for the sensor's `calibration: FILE`.\n"
     "--set    overrides one scenario value: dots for keys, [i] for list items, e.g.\n"
     "         --set mission.time_limit_s=60 --set world.objects[2].pose.x=4\n";
 
@@ -101,6 +106,41 @@ int main(int argc, char** argv) {
     }
     if (validate.files.empty()) return usage_error("validate needs scenario files");
     return crossbench::tools::validate_command(validate);
+  }
+  if (command == "calibrate") {
+    crossbench::tools::CalibrateOptions calibrate;
+    for (int i = 2; i < argc; ++i) {
+      const std::string arg = argv[i];
+      const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
+      if (arg == "--out" || arg == "--sensor" || arg == "--turns" || arg == "--set") {
+        if (!v) return usage_error(arg + " needs a value");
+        ++i;
+        if (arg == "--out") {
+          calibrate.out = v;
+        } else if (arg == "--sensor") {
+          calibrate.sensor = v;
+        } else if (arg == "--turns") {
+          char* end = nullptr;
+          calibrate.turns = std::strtod(v, &end);
+          if (*end != '\0' || !(calibrate.turns >= 1.0 && calibrate.turns <= 100.0))
+            return usage_error("--turns needs a number from 1 to 100");
+        } else {
+          if (!std::strchr(v, '=')) return usage_error("--set needs PATH=VALUE");
+          calibrate.overrides.push_back(v);
+        }
+      } else if (arg == "--quiet") {
+        // nothing to quieten: calibrate prints one line
+      } else if (!arg.empty() && arg[0] == '-') {
+        return usage_error("unknown option '" + arg + "'");
+      } else if (calibrate.scenario.empty()) {
+        calibrate.scenario = arg;
+      } else {
+        return usage_error("more than one scenario given ('" + arg + "')");
+      }
+    }
+    if (calibrate.scenario.empty()) return usage_error("calibrate needs a scenario file");
+    if (calibrate.out.empty()) return usage_error("calibrate needs --out FILE");
+    return crossbench::tools::calibrate_command(calibrate);
   }
   if (command == "new") {
     crossbench::tools::NewOptions create;

@@ -50,6 +50,17 @@ class ScenarioParser {
     for (std::size_t i = 0; i < faults.size(); ++i)
       s.simulation.faults.push_back(read_fault(faults[i], s.simulation.lasers));
     apply_motor_stalls(s.simulation.faults, s.simulation.lasers);
+    for (std::size_t i = 0; i < s.simulation.lasers.size(); ++i) {
+      SensorGeometry g;
+      g.name = s.simulation.lasers[i].name;
+      if (const auto& fan = fan_configs_[i]) {
+        g.rotating_mount = true;
+        g.mount.axis = Eigen::Vector3d(fan->mount_axis_x, fan->mount_axis_y, fan->mount_axis_z);
+        g.mount.rev_per_s = fan->mount_rev_per_s;
+      }
+      g.calibration = calibrations_[i];
+      s.sensor_geometry.push_back(g);
+    }
     if (s.autonomy == "navigator" && s.simulation.lasers.empty()) {
       d_.error(autonomy_node_, "autonomy", "the navigator needs a scanner: add one under sensors");
     }
@@ -466,8 +477,47 @@ class ScenarioParser {
     mount_nodes_.push_back(
         {"sensors[" + std::to_string(index) + "].mount_link", m.at("mount_link"), c.mount_link});
     fan_configs_.push_back(fan);
+    calibrations_.push_back(std::nullopt);
+    const std::string calibration = m.text("calibration", "");
+    if (!calibration.empty()) {
+      if (!fan)
+        m.error("calibration", "a mount calibration is for the rotating_utm30 preset only");
+      else
+        calibrations_.back() = read_calibration(m, relative(calibration), c.name);
+    }
     m.finish();
     return c;
+  }
+
+  // A file that `crossbench calibrate` wrote: its characteristic_deg, for the sensor it names.
+  std::optional<mapping::MountCharacteristic> read_calibration(MapReader& m, const fs::path& file,
+                                                               const std::string& sensor) {
+    if (!fs::is_regular_file(file)) {
+      m.error("calibration", "file not found: " + file.string());
+      return std::nullopt;
+    }
+    const auto problem = [&](const YAML::Node& at, const std::string& key,
+                             const std::string& message) {
+      const YAML::Mark mark = at.Mark();
+      d_.add(InputProblem{file.string(), mark.line + 1, mark.column + 1, key, message});
+    };
+    try {
+      const YAML::Node root = YAML::LoadFile(file.string());
+      const YAML::Node name = root["sensor"], values = root["characteristic_deg"];
+      if (name && name.as<std::string>() != sensor)
+        problem(name, "sensor",
+                "calibrates '" + name.as<std::string>() + "', not '" + sensor + "'");
+      if (!values || !values.IsSequence() || values.size() != 4) {
+        problem(values ? values : root, "characteristic_deg", "expected a list of 4 numbers [deg]");
+        return std::nullopt;
+      }
+      mapping::MountCharacteristic c;
+      for (std::size_t k = 0; k < 4; ++k) c[k] = values[k].as<double>() * M_PI / 180.0;
+      return c;
+    } catch (const YAML::Exception& e) {
+      d_.add(InputProblem{file.string(), e.mark.line + 1, e.mark.column + 1, "", e.msg});
+    }
+    return std::nullopt;
   }
 
   // The maps of the autonomy. The robot's limits default from its geometry once the URDF is
@@ -720,6 +770,7 @@ class ScenarioParser {
   std::vector<std::pair<std::string, std::string>> material_errors_;
   YAML::Node laser_node_, imu_node_;
   std::vector<std::optional<sim::laser::RotatingFanConfig>> fan_configs_;  // per sensor
+  std::vector<std::optional<mapping::MountCharacteristic>> calibrations_;  // per sensor
   std::vector<std::tuple<std::string, YAML::Node, std::string>> mount_nodes_;
 };
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "mapping/map_builder.hpp"
+#include "mapping/mount_calibration.hpp"
 #include "navigation/navigator.hpp"
 #include "robot/robot_model.hpp"
 #include "sim/simulator.hpp"
@@ -31,6 +32,15 @@ struct Expectations {
   std::optional<double> max_detection_latency_s;
 };
 
+// What the autonomy may know of a scanner besides its pose: the rotating mount's geometry
+// (from the device's configuration) and a calibration of its encoder (`calibration: FILE`).
+struct SensorGeometry {
+  std::string name;
+  bool rotating_mount = false;
+  mapping::MountGeometry mount;
+  std::optional<mapping::MountCharacteristic> calibration;
+};
+
 struct Scenario {
   std::filesystem::path file;
   std::string name;
@@ -41,6 +51,7 @@ struct Scenario {
   robot::RobotModel robot;
   std::string laser_mount;
   sim::SimulatorConfig simulation;
+  std::vector<SensorGeometry> sensor_geometry;  // one per simulation.lasers entry
   GoToGoalConfig controller;
   // Which autonomy drives: "go_to_goal" (straight at the goal, on odometry) or "navigator"
   // (maps, cost-optimal plans, path following; needs a scanner).
