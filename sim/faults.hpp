@@ -68,6 +68,9 @@ struct FaultConfig {
   std::array<double, 4> characteristic{0.0087, 0.0, 0.0, 0.0};
   double mount_rev_per_s = 0.5;
   std::array<double, 3> mount_axis{0.0, 0.0, 1.0};
+  // motor_stall: which motor stands, "rotation" (the spiral's head, the rotating fan's
+  // mount) or "nod" (the spiral's).
+  std::string motor = "rotation";
 };
 
 // One fault's episodes, as simulated time intervals (for the record and the tests).

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sim/laser/scan_pattern.hpp"
 #include "sim/faults.hpp"
+#include "sim/laser/scan_pattern.hpp"
 
 namespace crossbench::sim {
 namespace {
@@ -172,6 +172,54 @@ TEST(Faults, AStalledMountSweepsOnePlaneAndTurnsOnAfterwards) {
   unstalled->pulses(robot::from_seconds(2.0), robot::from_seconds(2.025), early);
   ASSERT_EQ(late.size(), early.size());
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(late[500].direction[i], early[500].direction[i], 1e-5);
+}
+
+TEST(Faults, TheSpiralsStalledRotationSweepsOnePlaneAndItsStalledNodOneCone) {
+  laser::SpiralConfig c;
+  c.rotation_stalls_s = {{0.2, 0.6}};
+  const auto rotation_stalled = laser::make_spiral(c);
+  std::vector<laser::Pulse> pulses;
+  rotation_stalled->pulses(robot::from_seconds(0.25), robot::from_seconds(0.55), pulses);
+  // One vertical plane: every direction's azimuth the same (or opposite, over the top: no).
+  double az_spread = 0.0, el_lo = 1.0, el_hi = -1.0;
+  for (const auto& p : pulses) {
+    az_spread =
+        std::max(az_spread, std::abs(std::remainder(p.azimuth - pulses[0].azimuth, 2 * M_PI)));
+    el_lo = std::min(el_lo, static_cast<double>(p.elevation));
+    el_hi = std::max(el_hi, static_cast<double>(p.elevation));
+  }
+  EXPECT_LT(az_spread, 1e-6);
+  // The nod goes on: down from 0.25 s to its deepest at 0.4 s and up again, 45 deg x 0.15 /
+  // 0.4 = 0.29 rad of the plane.
+  EXPECT_GT(el_hi - el_lo, 0.25) << "the nod goes on: a line down the plane";
+
+  laser::SpiralConfig n;
+  n.nod_stalls_s = {{0.2, 0.6}};
+  const auto nod_stalled = laser::make_spiral(n);
+  pulses.clear();
+  nod_stalled->pulses(robot::from_seconds(0.25), robot::from_seconds(0.55), pulses);
+  el_lo = 1.0;
+  el_hi = -1.0;
+  double az_lo = 10, az_hi = -10;
+  for (const auto& p : pulses) {
+    el_lo = std::min(el_lo, static_cast<double>(p.elevation));
+    el_hi = std::max(el_hi, static_cast<double>(p.elevation));
+    az_lo = std::min(az_lo, static_cast<double>(p.azimuth));
+    az_hi = std::max(az_hi, static_cast<double>(p.azimuth));
+  }
+  EXPECT_LT(el_hi - el_lo, 1e-6) << "one elevation: a cone";
+  EXPECT_GT(az_hi - az_lo, 6.0) << "the head still turns";
+  // Unstalled, the same interval nods through the same 0.29 rad.
+  const auto free = laser::make_spiral(laser::SpiralConfig{});
+  pulses.clear();
+  free->pulses(robot::from_seconds(0.25), robot::from_seconds(0.55), pulses);
+  el_lo = 1.0;
+  el_hi = -1.0;
+  for (const auto& p : pulses) {
+    el_lo = std::min(el_lo, static_cast<double>(p.elevation));
+    el_hi = std::max(el_hi, static_cast<double>(p.elevation));
+  }
+  EXPECT_GT(el_hi - el_lo, 0.25);
 }
 
 TEST(Faults, ImpossibleParametersAreRefused) {

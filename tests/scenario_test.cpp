@@ -110,7 +110,8 @@ TEST(Scenario, FaultProblemsAreReportedWithTheirLines) {
                          "  - {type: motor_stall, rate_hz: 1}\n"       // 12
                          "  - {type: gyro_bias, bias_radps: 0.1}\n"    // 13: fine
                          "  - {type: wheel_slip, at_s: 3}\n"           // 14: fine
-                         "  - {type: angle_characteristic, characteristic_deg: [1, 2]}\n");  // 15
+                         "  - {type: angle_characteristic, characteristic_deg: [1, 2]}\n"  // 15
+                         "  - {type: motor_stall, motor: nod}\n");  // 16: the fan has no nod
   const auto problems = problems_of(file);
   const auto line_of = [&](const std::string& key) {
     const auto* p = find(problems, key);
@@ -122,7 +123,8 @@ TEST(Scenario, FaultProblemsAreReportedWithTheirLines) {
   EXPECT_EQ(line_of("faults[3].until_s"), 11);
   EXPECT_EQ(line_of("faults[4].rate_hz"), 12);
   EXPECT_EQ(line_of("faults[7].characteristic_deg"), 15);
-  EXPECT_EQ(problems.size(), 6u);
+  EXPECT_EQ(line_of("faults[8].type"), 16);
+  EXPECT_EQ(problems.size(), 7u);
 }
 
 TEST(Scenario, YamlSyntaxErrorNamesTheLine) {

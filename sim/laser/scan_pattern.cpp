@@ -53,8 +53,10 @@ class Spiral : public ScanPattern {
     // once: no trigonometry per pulse in the hot loop.
     const double per_nod = c.pulse_rate_hz * 60.0 / c.rpm * c.revolutions_per_nod;
     const double ns_per_pulse = 1e9 / c.pulse_rate_hz;
+    // A stalling motor breaks the repetition.
     if (std::abs(per_nod - std::round(per_nod)) < 1e-9 && per_nod <= 1e7 &&
-        ns_per_pulse == std::floor(ns_per_pulse)) {
+        ns_per_pulse == std::floor(ns_per_pulse) && c.rotation_stalls_s.empty() &&
+        c.nod_stalls_s.empty()) {
       table_.reserve(static_cast<std::size_t>(std::llround(per_nod)));
       for (std::uint64_t k = 0; k < static_cast<std::uint64_t>(std::llround(per_nod)); ++k)
         table_.push_back(compute(k));
@@ -91,11 +93,19 @@ class Spiral : public ScanPattern {
     const double rev_per_s = c_.rpm / 60.0;
     const double nod_s = c_.revolutions_per_nod / rev_per_s;
     const double s = static_cast<double>(k) / c_.pulse_rate_hz;
-    // The azimuth from the pulse count (exact spacing), the nod as a triangle wave.
-    const double azimuth = kTwoPi * rev_per_s * s;
-    const double phase = std::fmod(s, nod_s) / nod_s;
+    // The azimuth from the pulse count (exact spacing), the nod as a triangle wave; each on
+    // its motor's clock, which stands while the motor stalls.
+    const double azimuth = kTwoPi * rev_per_s * motor_seconds(s, c_.rotation_stalls_s);
+    const double phase = std::fmod(motor_seconds(s, c_.nod_stalls_s), nod_s) / nod_s;
     const double elevation = -c_.nod_depth * (phase < 0.5 ? 2.0 * phase : 2.0 * (1.0 - phase));
     return make_pulse(k, emission_time(k, c_.pulse_rate_hz), wrap_angle(azimuth), elevation, 0);
+  }
+
+  static double motor_seconds(double s, const std::vector<std::pair<double, double>>& stalls) {
+    const double now = s;
+    for (const auto& [b, e] : stalls)
+      if (now > b) s -= std::min(now, e) - b;
+    return s;
   }
 
   SpiralConfig c_;

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "robot/time.hpp"
@@ -38,6 +39,9 @@ struct SpiralConfig {
   double nod_depth = 0.785398163397448;  // [rad], 45 deg
   int revolutions_per_nod = 10;
   int slices_per_revolution = 10;
+  // Intervals [s] in which a motor stands (the motor_stall fault): the head's rotation (the
+  // nod goes on: the scanner sweeps one vertical plane) or the nod (a cone of one elevation).
+  std::vector<std::pair<double, double>> rotation_stalls_s, nod_stalls_s;
 };
 
 // The mapping paper's Hokuyo UTM-30LX-EW on a continuously turning mount: a 270 deg fan of

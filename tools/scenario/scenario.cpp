@@ -398,6 +398,7 @@ class ScenarioParser {
         "preset", "helpmate_spiral", {"helpmate_spiral", "rotating_utm30", "multi_beam16", "csv"});
     laser::LaserConfig c;
     std::optional<laser::RotatingFanConfig> fan;
+    std::optional<laser::SpiralConfig> spiral;
     if (preset == "helpmate_spiral") {
       laser::SpiralConfig p;
       p.pulse_rate_hz = m.number("pulse_rate_hz", p.pulse_rate_hz, Range::between(100.0, 1e7));
@@ -408,6 +409,7 @@ class ScenarioParser {
       p.slices_per_revolution =
           m.integer("slices_per_revolution", p.slices_per_revolution, Range::between(1, 1000));
       c = laser::helpmate_spiral(p);
+      spiral = p;
     } else if (preset == "rotating_utm30") {
       laser::RotatingFanConfig p;
       p.lines_per_second =
@@ -477,6 +479,7 @@ class ScenarioParser {
     mount_nodes_.push_back(
         {"sensors[" + std::to_string(index) + "].mount_link", m.at("mount_link"), c.mount_link});
     fan_configs_.push_back(fan);
+    spiral_configs_.push_back(spiral);
     calibrations_.push_back(std::nullopt);
     const std::string calibration = m.text("calibration", "");
     if (!calibration.empty()) {
@@ -568,13 +571,25 @@ class ScenarioParser {
   void apply_motor_stalls(const std::vector<sim::FaultConfig>& faults,
                           std::vector<sim::laser::LaserConfig>& lasers) {
     for (std::size_t i = 0; i < lasers.size(); ++i) {
-      if (!fan_configs_[i]) continue;
-      sim::laser::RotatingFanConfig p = *fan_configs_[i];
-      for (const auto& f : faults)
-        if (f.type == sim::FaultType::kMotorStall &&
-            (f.sensor.empty() || f.sensor == lasers[i].name))
-          p.mount_stalls_s.emplace_back(f.at_s, f.until_s.value_or(1e12));
-      if (!p.mount_stalls_s.empty()) lasers[i].pattern = sim::laser::make_rotating_fan(p);
+      const auto stalls = [&](const std::string& motor) {
+        std::vector<std::pair<double, double>> out;
+        for (const auto& f : faults)
+          if (f.type == sim::FaultType::kMotorStall && f.motor == motor &&
+              (f.sensor.empty() || f.sensor == lasers[i].name))
+            out.emplace_back(f.at_s, f.until_s.value_or(1e12));
+        return out;
+      };
+      if (fan_configs_[i]) {
+        sim::laser::RotatingFanConfig p = *fan_configs_[i];
+        p.mount_stalls_s = stalls("rotation");
+        if (!p.mount_stalls_s.empty()) lasers[i].pattern = sim::laser::make_rotating_fan(p);
+      } else if (spiral_configs_[i]) {
+        sim::laser::SpiralConfig p = *spiral_configs_[i];
+        p.rotation_stalls_s = stalls("rotation");
+        p.nod_stalls_s = stalls("nod");
+        if (!p.rotation_stalls_s.empty() || !p.nod_stalls_s.empty())
+          lasers[i].pattern = sim::laser::make_spiral(p);
+      }
     }
   }
 
@@ -623,13 +638,16 @@ class ScenarioParser {
     }
     if (f.type == sim::FaultType::kMotorStall) {
       if (f.rate_hz > 0.0) m.error("rate_hz", "a motor_stall takes at_s and until_s only");
-      bool any_fan = false;
-      for (std::size_t i = 0; i < lasers.size(); ++i)
-        any_fan |= fan_configs_[i].has_value() && (f.sensor.empty() || f.sensor == lasers[i].name);
-      if (!any_fan)
+      f.motor = m.choice("motor", "rotation", {"rotation", "nod"});
+      bool any = false;
+      for (std::size_t i = 0; i < lasers.size(); ++i) {
+        if (!f.sensor.empty() && f.sensor != lasers[i].name) continue;
+        any |= spiral_configs_[i].has_value() || (fan_configs_[i] && f.motor == "rotation");
+      }
+      if (!any)
         m.error("type",
-                "motor_stall is modelled for the rotating_utm30 mount only, and no such "
-                "scanner is named");
+                "motor_stall is modelled for the helpmate_spiral (rotation or nod) and the "
+                "rotating_utm30 mount (rotation), and no such scanner is named");
     }
     m.finish();
     return f;
@@ -770,6 +788,7 @@ class ScenarioParser {
   std::vector<std::pair<std::string, std::string>> material_errors_;
   YAML::Node laser_node_, imu_node_;
   std::vector<std::optional<sim::laser::RotatingFanConfig>> fan_configs_;  // per sensor
+  std::vector<std::optional<sim::laser::SpiralConfig>> spiral_configs_;    // per sensor
   std::vector<std::optional<mapping::MountCharacteristic>> calibrations_;  // per sensor
   std::vector<std::tuple<std::string, YAML::Node, std::string>> mount_nodes_;
 };
