@@ -255,6 +255,7 @@ int run_command(const RunOptions& options) {
   if (navigator) report.plans = navigator->plans();
   report.waypoints = scenario.simulation.mission.waypoints;
   report.terrain = &world->terrain();
+  report.world = &*world;
   report.cost = cost_map ? &*cost_map : nullptr;
   report.partial = outcome.reason == sim::EndReason::kInterrupted;
   write_report(dir, report);

@@ -76,6 +76,42 @@ json cloud(const std::vector<mapping::MapPoint>& points) {
   return xyz;
 }
 
+// The objects' triangles (static ones, moving ones where they start) with their material
+// index, at most 200,000: vertices x y z flat, then faces as vertex indices.
+json objects(const sim::World& world) {
+  json vertices = json::array(), faces = json::array(), materials = json::array();
+  constexpr std::size_t kMaxTriangles = 200'000;
+  std::size_t triangles = 0;
+  const auto add = [&](const robot::TriangleMesh& mesh, const Eigen::Isometry3d& T,
+                       const auto& keep, const auto& material_of) {
+    for (std::size_t t = 0; t < mesh.triangles.size() && triangles < kMaxTriangles; ++t) {
+      if (!keep(t)) continue;
+      const std::size_t base = vertices.size() / 3;
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d v = T * mesh.vertices[mesh.triangles[t][k]].cast<double>();
+        vertices.push_back(cm(v.x()));
+        vertices.push_back(cm(v.y()));
+        vertices.push_back(cm(v.z()));
+        faces.push_back(base + k);
+      }
+      materials.push_back(material_of(t));
+      ++triangles;
+    }
+  };
+  const auto& object = world.triangle_object();
+  const auto& material = world.triangle_material();
+  add(
+      world.static_mesh(), Eigen::Isometry3d::Identity(),
+      [&](std::size_t t) { return object[t] >= 0; }, [&](std::size_t t) { return material[t]; });
+  for (const auto& m : world.moving_objects())
+    add(
+        m.mesh, m.T_world_object(0, world.terrain()), [](std::size_t) { return true; },
+        [&](std::size_t) { return m.material; });
+  json names = json::array();
+  for (const auto& m : world.materials()) names.push_back(m.name);
+  return {{"vertices", vertices}, {"faces", faces}, {"materials", materials}, {"names", names}};
+}
+
 bool copy_if_there(const fs::path& from, const fs::path& to) {
   std::error_code ec;
   if (!fs::is_regular_file(from, ec)) return false;
@@ -119,6 +155,7 @@ std::vector<std::string> write_report(const fs::path& dir, const ReportInputs& i
                     {"images", images}};
   }
   if (in.terrain) data["terrain"] = terrain(*in.terrain);
+  if (in.world) data["objects"] = objects(*in.world);
   data["cloud"] = cloud(in.cloud);
 
   // `</` never occurs in JSON numbers; in strings nlohmann escapes nothing, so a scenario

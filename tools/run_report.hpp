@@ -12,6 +12,7 @@
 #include "navigation/navigator.hpp"
 #include "sim/heightfield.hpp"
 #include "sim/simulator.hpp"
+#include "sim/world.hpp"
 #include "tools/map_pictures.hpp"
 
 namespace crossbench::tools {
@@ -21,6 +22,7 @@ struct ReportInputs {
   std::vector<navigation::PlanRecord> plans;
   std::vector<Eigen::Vector2d> waypoints;
   const sim::Heightfield* terrain = nullptr;  // the world's true terrain
+  const sim::World* world = nullptr;          // its objects, drawn in the 3D view
   std::vector<mapping::MapPoint> cloud;
   const navigation::CostMap* cost = nullptr;  // for the cost under the robot
   MapPictures pictures;

@@ -92,7 +92,7 @@ function check(ok, what) {
       return { inside, differs, hash, samples };
     });
     // The terrain alone: the point cloud and the paths would cover it.
-    await page.evaluate(() => { window.crossbenchView.setVisible("cloud", false); window.crossbenchView.setVisible("paths", false); });
+    await page.evaluate(() => ["cloud", "paths", "objects"].forEach((l) => window.crossbenchView.setVisible(l, false)));
     const terrain = await sample();
     check(terrain.inside >= 20, `terrain points project into the view (${terrain.inside} of 81)`);
     check(terrain.differs >= 0.9 * terrain.inside,
@@ -101,7 +101,7 @@ function check(ok, what) {
     await page.evaluate(() => { window.crossbenchView.setVisible("terrain", false); });
     const none = await sample();
     check(none.differs === 0, `with the terrain hidden those points show the background (${none.differs} differ)`);
-    await page.evaluate(() => ["terrain", "cloud", "paths"].forEach((l) => window.crossbenchView.setVisible(l, true)));
+    await page.evaluate(() => ["terrain", "objects", "cloud", "paths"].forEach((l) => window.crossbenchView.setVisible(l, true)));
 
     const before = await sample();
     await page.screenshot({ path: path.join(out, "report_3d.png") });

@@ -352,6 +352,24 @@
         layers.cloud = new THREE.Points(cloud, new THREE.PointsMaterial({ size: 0.12, vertexColors: vertexColors }));
         scene.add(layers.cloud);
       }
+      // The objects, flat-shaded in a colour per material.
+      if (R.objects && R.objects.faces.length) {
+        var O = R.objects, palette = [0x9e9994, 0xd95a33, 0x4d73cc, 0xbfa64d, 0x804d99, 0x4da699, 0xcc8099, 0x738c4d];
+        var og = new THREE.BufferGeometry();
+        var ov = new Float32Array(O.vertices), oc = new Float32Array(O.vertices.length);
+        for (k = 0; k < O.materials.length; ++k) {
+          var colour = new THREE.Color(palette[O.materials[k] % palette.length]);
+          for (var v = 0; v < 3; ++v) {
+            var at = 3 * (3 * k + v);
+            oc[at] = colour.r; oc[at + 1] = colour.g; oc[at + 2] = colour.b;
+          }
+        }
+        og.setAttribute("position", new THREE.BufferAttribute(ov, 3));
+        og.setAttribute("color", new THREE.BufferAttribute(oc, 3));
+        og.computeVertexNormals();
+        layers.objects = new THREE.Mesh(og, new THREE.MeshLambertMaterial({ vertexColors: vertexColors, side: THREE.DoubleSide }));
+        scene.add(layers.objects);
+      }
       function line(points, colour, lift) {
         if (!points || points.length < 2) return;
         var p = new Float32Array(points.length * 3);
@@ -408,7 +426,7 @@
           return [(v.x + 1) / 2 * view.clientWidth, (1 - v.y) / 2 * view.clientHeight];
         },
         terrainHeight: groundAt,
-        // Layers "terrain", "cloud" and "paths" on or off.
+        // Layers "terrain", "objects", "cloud" and "paths" on or off.
         setVisible: function (name, on) { if (layers[name]) { layers[name].visible = on; render(); } },
         render: render
       };
