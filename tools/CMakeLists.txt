@@ -58,6 +58,7 @@ add_library(crossbench_tools
   run_record.cpp
   run_report.cpp
   scan_command.cpp
+  scenario_world.cpp
   start_scan.cpp
   suite_command.cpp
   sweep_command.cpp

@@ -6,10 +6,10 @@
 #include <stdexcept>
 
 #include "mapping/mount_calibration.hpp"
-#include "robot/input_error.hpp"
 #include "sim/simulator.hpp"
 #include "sim/world.hpp"
 #include "tools/scenario/scenario.hpp"
+#include "tools/scenario_world.hpp"
 
 namespace crossbench::tools {
 namespace {
@@ -39,16 +39,10 @@ class StandStill : public robot::Autonomy {
 }  // namespace
 
 int calibrate_command(const CalibrateOptions& options) {
-  Scenario scenario;
-  std::optional<sim::World> world;
-  try {
-    scenario = load_scenario(options.scenario, options.overrides);
-    world.emplace(sim::World::build(scenario.world, scenario.seed));
-  } catch (const robot::InputError& e) {
-    std::fprintf(stderr, "crossbench: invalid input:\n");
-    for (const auto& p : e.problems()) std::fprintf(stderr, "  %s\n", p.to_string().c_str());
-    return 2;
-  }
+  std::optional<ScenarioWorld> loaded = load_scenario_world(options.scenario, options.overrides);
+  if (!loaded) return 2;
+  const Scenario& scenario = loaded->scenario;
+  const std::optional<sim::World>& world = loaded->world;
   const SensorGeometry* chosen = nullptr;
   for (const auto& g : scenario.sensor_geometry)
     if (g.rotating_mount && (!options.sensor || *options.sensor == g.name) && !chosen) chosen = &g;

@@ -5,11 +5,11 @@
 #include <cstdio>
 #include <limits>
 
-#include "robot/input_error.hpp"
 #include "sim/png_image.hpp"
 #include "sim/world.hpp"
 #include "tools/picture_drawing.hpp"
 #include "tools/scenario/scenario.hpp"
+#include "tools/scenario_world.hpp"
 #include "tools/start_scan.hpp"
 
 namespace crossbench::tools {
@@ -127,16 +127,10 @@ void draw_ground_and_objects(const sim::World& world, const PixelFrame& frame,
 }  // namespace
 
 int preview_command(const PreviewOptions& options) {
-  Scenario scenario;
-  std::optional<sim::World> world;
-  try {
-    scenario = load_scenario(options.scenario, options.overrides);
-    world.emplace(sim::World::build(scenario.world, scenario.seed));
-  } catch (const robot::InputError& e) {
-    std::fprintf(stderr, "crossbench: invalid input:\n");
-    for (const auto& p : e.problems()) std::fprintf(stderr, "  %s\n", p.to_string().c_str());
-    return 2;
-  }
+  std::optional<ScenarioWorld> loaded = load_scenario_world(options.scenario, options.overrides);
+  if (!loaded) return 2;
+  const Scenario& scenario = loaded->scenario;
+  const std::optional<sim::World>& world = loaded->world;
   const sim::Heightfield& terrain = world->terrain();
   const Eigen::Vector2d extent = terrain.max_corner() - terrain.origin();
   const double px_per_m =

@@ -2,10 +2,10 @@
 
 #include <cstdio>
 
-#include "robot/input_error.hpp"
 #include "sim/world.hpp"
 #include "tools/point_cloud_file.hpp"
 #include "tools/scenario/scenario.hpp"
+#include "tools/scenario_world.hpp"
 #include "tools/start_scan.hpp"
 
 namespace crossbench::tools {
@@ -13,16 +13,10 @@ namespace crossbench::tools {
 namespace fs = std::filesystem;
 
 int scan_command(const ScanOptions& options) {
-  Scenario scenario;
-  std::optional<sim::World> world;
-  try {
-    scenario = load_scenario(options.scenario, options.overrides);
-    world.emplace(sim::World::build(scenario.world, scenario.seed));
-  } catch (const robot::InputError& e) {
-    std::fprintf(stderr, "crossbench: invalid input:\n");
-    for (const auto& p : e.problems()) std::fprintf(stderr, "  %s\n", p.to_string().c_str());
-    return 2;
-  }
+  std::optional<ScenarioWorld> loaded = load_scenario_world(options.scenario, options.overrides);
+  if (!loaded) return 2;
+  const Scenario& scenario = loaded->scenario;
+  const std::optional<sim::World>& world = loaded->world;
   if (scenario.simulation.lasers.empty()) {
     std::fprintf(stderr, "crossbench: %s has no sensors to scan with\n", options.scenario.c_str());
     return 2;
