@@ -17,6 +17,7 @@ add_library(crossbench_mapping
   pose_graph.cpp
   point_map.cpp
   pose_buffer.cpp
+  scan_deskew.cpp
   scan_projection.cpp
   self_filter.cpp
   surfel_map.cpp

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "mapping/mount_calibration.hpp"
+#include "mapping/scan_deskew.hpp"
 #include "robot/input_error.hpp"
 #include "sim/faults.hpp"
 #include "sim/laser/embree_scene.hpp"
@@ -542,7 +543,8 @@ TEST(MountCalibration, FindsTheOddHarmonicsAndTheWallComesOutAsOneSurface) {
   const CalibrationCorridor room(false);
   const auto t0 = std::chrono::steady_clock::now();
   const auto result = mapping::calibrate_mount(room.returns, {});
-  std::printf("calibration %.2f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  std::printf("calibration %.2f s\n",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   const auto& c = result.characteristic;
   std::printf(
       "a1 %.5f b1 %.5f rad (truth %.5f %.5f), %zu matches, rms %.1f -> %.1f mm, %d rounds\n", c[0],
@@ -579,6 +581,57 @@ TEST(MountCalibration, WithTheUtmsNoiseTheWallComesOutAsOneWithinTheNoise) {
               1e3 * bound);
   EXPECT_GT(std::abs(before[0] - before[1]), bound);
   EXPECT_LT(std::abs(after[0] - after[1]), bound);
+}
+
+TEST(ScanDeskew, AScanTakenWhileDrivingAtAWallReadsAsTakenFromOnePose) {
+  // The rotating UTM-30 closes a 3D scan in 1 s while the rover drives at 1 m/s towards a
+  // wall whose face is at x = 6; the fan's front half sweeps the wall in the scan's first
+  // tenths of a second. Placed from the scan's last pose, the raw returns put the wall up to
+  // the distance driven since too far; deskewed with the poses of their own times (the
+  // odometry's, here exact) they lie on one plane 5 m ahead.
+  sim::WorldConfig config = world_with(sim::FlatTerrain{}, 40.0, 0.5);
+  sim::ObjectConfig wall;
+  wall.box_size = Eigen::Vector3d(0.2, 12.0, 4.0);
+  wall.position = Eigen::Vector3d(6.1, 0.0, 0.0);
+  config.objects.push_back(wall);
+  Bench bench(config);
+  LaserModel laser(exact(rotating_utm30()), bench.world.materials(), robot_material(), 1);
+  const robot::TimeNs end = robot::from_seconds(1.0);
+  const auto returns = bench.scan(laser, end, at(0, 0, 1), at(1, 0, 1));
+  const std::vector<Ray> rays = laser.last_rays();
+  mapping::PoseBuffer poses;
+  for (int k = 0; k <= 100; ++k) {
+    mapping::StampedPose p;
+    p.stamp = robot::from_seconds(0.01 * k);
+    p.T_map_base = at(0.01 * k, 0, 1);
+    poses.add(p);
+  }
+  const auto deskewed =
+      mapping::deskew_scan(returns, poses, Eigen::Isometry3d::Identity(), end, 0.0);
+  ASSERT_TRUE(deskewed);
+  // Beams keep the returns' order, those with an echo only.
+  double worst = 0.0, raw_worst = 0.0;
+  int on_wall = 0;
+  std::size_t b = 0;
+  for (std::size_t i = 0; i < returns.size(); ++i) {
+    const auto& r = returns[i];
+    if (!(r.range > 0.f)) continue;
+    const auto& beam = deskewed->beams[b++];
+    const Eigen::Vector3d truth = (rays[i].origin + r.range * rays[i].direction).cast<double>();
+    if (std::abs(truth.x() - 6.0) > 1e-3 || std::abs(truth.y()) > 5.0) continue;
+    ++on_wall;
+    worst = std::max(worst, std::abs(beam.point.x() - 5.0));
+    const double ce = std::cos(r.elevation);
+    const double raw_x = r.range * ce * std::cos(r.azimuth);  // as if from the last pose
+    raw_worst = std::max(raw_worst, std::abs(raw_x - 5.0));
+    EXPECT_NEAR(beam.origin.x(), robot::to_seconds(r.stamp) - 1.0, 0.002);
+  }
+  ASSERT_EQ(b, deskewed->beams.size());
+  std::printf("%d wall returns: raw up to %.3f m off the plane, deskewed within %.2f mm\n", on_wall,
+              raw_worst, 1e3 * worst);
+  ASSERT_GT(on_wall, 1000);
+  EXPECT_GT(raw_worst, 0.8);
+  EXPECT_LT(worst, 0.002);  // a chunk of 32 returns spans under a millisecond: under 1 mm
 }
 
 }  // namespace
