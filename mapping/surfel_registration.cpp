@@ -48,6 +48,33 @@ Eigen::Matrix3d plane_covariance(const Eigen::Matrix3d& covariance, double size,
   return es.eigenvectors() * shape.asDiagonal() * es.eigenvectors().transpose();
 }
 
+// A cell that one scan line crosses is a strip, thin in two directions: its own smallest
+// eigenvector is any direction across it. Its normal is then taken from the coarser cell
+// around it, which several lines cross, if that one is flat. (Lab pairs 0.3 m / 5 deg apart:
+// noise-free 0.15-1.0 mm instead of 1.9-2.2; with the UTM's noise 57-128 mm instead of
+// 243-592, which is still far from what the noise allows; see the mapping README.)
+constexpr double kStripSpread = 0.1;     // second spread under this many cells: a strip
+constexpr double kParentFlatness = 0.1;  // the coarser cell's smallest over second eigenvalue
+
+Eigen::Matrix3d strip_aware_covariance(const SurfelMap& map, const Surfel& s, double floor) {
+  const double size = map.cell_size(s.level);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(s.covariance);
+  const Eigen::Vector3d ev = es.eigenvalues();
+  if (ev(1) >= kStripSpread * kStripSpread * size * size || s.level + 1 >= map.config().levels)
+    return plane_covariance(s.covariance, size, floor * size);
+  Surfel parent;
+  if (!map.surfel(s.level + 1, map.cell_of(s.level + 1, s.mean), parent))
+    return plane_covariance(s.covariance, size, floor * size);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pe(parent.covariance);
+  if (!(std::max(pe.eigenvalues()(0), 0.0) < kParentFlatness * pe.eigenvalues()(1)))
+    return plane_covariance(s.covariance, size, floor * size);
+  const Eigen::Vector3d n = pe.eigenvectors().col(0);
+  const double thickness = std::max(n.dot(s.covariance * n), floor * size * floor * size);
+  const double in_plane = kInPlaneCells * kInPlaneCells * size * size;
+  return thickness * n * n.transpose() +
+         in_plane * (Eigen::Matrix3d::Identity() - n * n.transpose());
+}
+
 // One scene-to-model pairing of the current assignment: its weight and the Gaussian it is
 // measured with, both held fixed through the M-step.
 struct Pairing {
@@ -71,10 +98,7 @@ class ModelSurfels {
     if (inserted) {
       Surfel& s = it->second.surfel;
       it->second.valid = model_.surfel(level, cell, s);
-      if (it->second.valid) {
-        const double size = model_.cell_size(level);
-        s.covariance = plane_covariance(s.covariance, size, floor_ * size);
-      }
+      if (it->second.valid) s.covariance = strip_aware_covariance(model_, s, floor_);
     }
     return it->second.valid ? &it->second.surfel : nullptr;
   }
@@ -94,9 +118,8 @@ class ModelSurfels {
 std::vector<Surfel> stage_surfels(const SurfelMap& scene, int stage, double floor) {
   std::vector<Surfel> out;
   for (int l = stage; l < scene.config().levels; ++l) {
-    const double size = scene.cell_size(l);
     for (Surfel s : scene.surfels(l, l != stage)) {
-      s.covariance = plane_covariance(s.covariance, size, floor * size);
+      s.covariance = strip_aware_covariance(scene, s, floor);
       out.push_back(s);
     }
   }
