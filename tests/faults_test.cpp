@@ -174,52 +174,46 @@ TEST(Faults, AStalledMountSweepsOnePlaneAndTurnsOnAfterwards) {
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(late[500].direction[i], early[500].direction[i], 1e-5);
 }
 
+// How far a spiral's pulses from 0.25 to 0.55 s spread: the largest azimuth off the first
+// pulse's, the azimuth range and the elevation range [rad].
+struct PulseSpread {
+  double azimuth_off_first = 0.0, azimuth_range = 0.0, elevation_range = 0.0;
+};
+PulseSpread spread_of(const laser::SpiralConfig& config) {
+  std::vector<laser::Pulse> pulses;
+  laser::make_spiral(config)->pulses(robot::from_seconds(0.25), robot::from_seconds(0.55), pulses);
+  double az_lo = 10, az_hi = -10, el_lo = 10, el_hi = -10;
+  PulseSpread s;
+  for (const auto& p : pulses) {
+    s.azimuth_off_first = std::max(
+        s.azimuth_off_first, std::abs(std::remainder(p.azimuth - pulses[0].azimuth, 2 * M_PI)));
+    az_lo = std::min(az_lo, static_cast<double>(p.azimuth));
+    az_hi = std::max(az_hi, static_cast<double>(p.azimuth));
+    el_lo = std::min(el_lo, static_cast<double>(p.elevation));
+    el_hi = std::max(el_hi, static_cast<double>(p.elevation));
+  }
+  s.azimuth_range = az_hi - az_lo;
+  s.elevation_range = el_hi - el_lo;
+  return s;
+}
+
 TEST(Faults, TheSpiralsStalledRotationSweepsOnePlaneAndItsStalledNodOneCone) {
   laser::SpiralConfig c;
   c.rotation_stalls_s = {{0.2, 0.6}};
-  const auto rotation_stalled = laser::make_spiral(c);
-  std::vector<laser::Pulse> pulses;
-  rotation_stalled->pulses(robot::from_seconds(0.25), robot::from_seconds(0.55), pulses);
+  const PulseSpread rotation_stalled = spread_of(c);
   // One vertical plane: every direction's azimuth the same (or opposite, over the top: no).
-  double az_spread = 0.0, el_lo = 1.0, el_hi = -1.0;
-  for (const auto& p : pulses) {
-    az_spread =
-        std::max(az_spread, std::abs(std::remainder(p.azimuth - pulses[0].azimuth, 2 * M_PI)));
-    el_lo = std::min(el_lo, static_cast<double>(p.elevation));
-    el_hi = std::max(el_hi, static_cast<double>(p.elevation));
-  }
-  EXPECT_LT(az_spread, 1e-6);
+  EXPECT_LT(rotation_stalled.azimuth_off_first, 1e-6);
   // The nod goes on: down from 0.25 s to its deepest at 0.4 s and up again, 45 deg x 0.15 /
   // 0.4 = 0.29 rad of the plane.
-  EXPECT_GT(el_hi - el_lo, 0.25) << "the nod goes on: a line down the plane";
+  EXPECT_GT(rotation_stalled.elevation_range, 0.25) << "the nod goes on: a line down the plane";
 
   laser::SpiralConfig n;
   n.nod_stalls_s = {{0.2, 0.6}};
-  const auto nod_stalled = laser::make_spiral(n);
-  pulses.clear();
-  nod_stalled->pulses(robot::from_seconds(0.25), robot::from_seconds(0.55), pulses);
-  el_lo = 1.0;
-  el_hi = -1.0;
-  double az_lo = 10, az_hi = -10;
-  for (const auto& p : pulses) {
-    el_lo = std::min(el_lo, static_cast<double>(p.elevation));
-    el_hi = std::max(el_hi, static_cast<double>(p.elevation));
-    az_lo = std::min(az_lo, static_cast<double>(p.azimuth));
-    az_hi = std::max(az_hi, static_cast<double>(p.azimuth));
-  }
-  EXPECT_LT(el_hi - el_lo, 1e-6) << "one elevation: a cone";
-  EXPECT_GT(az_hi - az_lo, 6.0) << "the head still turns";
+  const PulseSpread nod_stalled = spread_of(n);
+  EXPECT_LT(nod_stalled.elevation_range, 1e-6) << "one elevation: a cone";
+  EXPECT_GT(nod_stalled.azimuth_range, 6.0) << "the head still turns";
   // Unstalled, the same interval nods through the same 0.29 rad.
-  const auto free = laser::make_spiral(laser::SpiralConfig{});
-  pulses.clear();
-  free->pulses(robot::from_seconds(0.25), robot::from_seconds(0.55), pulses);
-  el_lo = 1.0;
-  el_hi = -1.0;
-  for (const auto& p : pulses) {
-    el_lo = std::min(el_lo, static_cast<double>(p.elevation));
-    el_hi = std::max(el_hi, static_cast<double>(p.elevation));
-  }
-  EXPECT_GT(el_hi - el_lo, 0.25);
+  EXPECT_GT(spread_of(laser::SpiralConfig{}).elevation_range, 0.25);
 }
 
 TEST(Faults, ImpossibleParametersAreRefused) {
