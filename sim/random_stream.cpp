@@ -1,6 +1,7 @@
 #include "sim/random_stream.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
 
 namespace crossbench::sim {
@@ -25,6 +26,34 @@ constexpr std::uint64_t hash_name(std::string_view name) {
   return h;
 }
 
+// The 128 layers of equal area that cover the standard normal density (unnormalized,
+// exp(-x^2/2)): layer i spans |x| < w[i] * 2^31, and k[i] bounds the part of it wholly
+// under the curve. Marsaglia and Tsang's construction, in double precision.
+struct Ziggurat {
+  static constexpr double kR = 3.442619855899;  // where the base layer's tail begins
+  static constexpr double kArea = 9.91256303526217e-3;
+  std::uint32_t k[128];
+  double w[128], f[128];
+  Ziggurat() {
+    constexpr double m = 2147483648.0;  // 2^31
+    double d = kR, t = kR;
+    const double q = kArea / std::exp(-0.5 * d * d);
+    k[0] = static_cast<std::uint32_t>(d / q * m);
+    k[1] = 0;
+    w[0] = q / m;
+    w[127] = d / m;
+    f[0] = 1.0;
+    f[127] = std::exp(-0.5 * d * d);
+    for (int i = 126; i >= 1; --i) {
+      d = std::sqrt(-2.0 * std::log(kArea / d + std::exp(-0.5 * d * d)));
+      k[i + 1] = static_cast<std::uint32_t>(d / t * m);
+      t = d;
+      f[i] = std::exp(-0.5 * d * d);
+      w[i] = d / m;
+    }
+  }
+};
+
 }  // namespace
 
 RandomStream::RandomStream(std::uint64_t seed, std::string_view name)
@@ -43,13 +72,37 @@ double RandomStream::gaussian(std::uint64_t index) const {
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
 }
 
-void RandomStream::gaussian_pair(std::uint64_t pair, double out[2]) const {
-  const double u1 = 1.0 - uniform(2 * pair);
-  const double u2 = uniform(2 * pair + 1);
-  const double r = std::sqrt(-2.0 * std::log(u1));
-  const double a = 2.0 * std::numbers::pi * u2;
-  out[0] = r * std::cos(a);
-  out[1] = r * std::sin(a);
+double RandomStream::gaussian_ziggurat(std::uint64_t index) const {
+  static const Ziggurat table;
+  // Low 32 bits: the signed value; bits 32-38: the layer.
+  std::uint64_t b = bits(index);
+  for (std::uint64_t attempt = 1;; ++attempt) {
+    const auto value = static_cast<std::int32_t>(static_cast<std::uint32_t>(b));
+    const int layer = static_cast<int>((b >> 32) & 127u);
+    const double x = value * table.w[layer];
+    // Inside the rectangle that lies wholly under the curve: accept at once.
+    if (static_cast<std::uint32_t>(std::abs(static_cast<std::int64_t>(value))) < table.k[layer])
+      return x;
+    // The rare cases draw further numbers from the same index's own sub-sequence, so the
+    // result stays a pure function of (seed, stream, index).
+    const std::uint64_t more = mix(b ^ mix(attempt));
+    if (layer == 0) {
+      // The tail beyond r, by Marsaglia's exponential method: its own loop, so that the
+      // tail keeps its whole probability.
+      for (std::uint64_t draw = more;; draw = mix(draw ^ 0x2545F4914F6CDD1Dull)) {
+        const std::uint64_t extra = mix(draw);
+        const double tx =
+            -std::log(1.0 - static_cast<double>(draw >> 11) * 0x1.0p-53) / Ziggurat::kR;
+        const double ty = -std::log(1.0 - static_cast<double>(extra >> 11) * 0x1.0p-53);
+        if (ty + ty >= tx * tx) return value > 0 ? Ziggurat::kR + tx : -Ziggurat::kR - tx;
+      }
+    }
+    const double u1 = static_cast<double>(more >> 11) * 0x1.0p-53;
+    if (table.f[layer] + u1 * (table.f[layer - 1] - table.f[layer]) < std::exp(-0.5 * x * x)) {
+      return x;  // in the wedge between the rectangle and the curve
+    }
+    b = mix(more ^ 0x5DEECE66Dull);
+  }
 }
 
 RandomStream RandomStream::child(std::uint64_t key) const {

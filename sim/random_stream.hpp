@@ -16,9 +16,11 @@ class RandomStream {
     return lo + (hi - lo) * uniform(index);
   }
   double gaussian(std::uint64_t index) const;  // standard normal
-  // Two standard normals from one Box-Muller draw (its cosine and sine halves): half the
-  // cost per number where numbers are used in pairs. A different stream from gaussian().
-  void gaussian_pair(std::uint64_t pair, double out[2]) const;
+  // A standard normal by the ziggurat method (Marsaglia and Tsang 2000, 128 layers, with
+  // the layer and the value from separate bits as Doornik 2005 advises): one hash, a table
+  // lookup and a compare in 98.8 % of draws, where Box-Muller needs a log, a square root and
+  // a sine. For hot loops (a laser's range noise). A different stream from gaussian().
+  double gaussian_ziggurat(std::uint64_t index) const;
   // A sub-stream, e.g. one per object or per lattice point.
   RandomStream child(std::uint64_t key) const;
 

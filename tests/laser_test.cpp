@@ -218,6 +218,34 @@ TEST(Laser, RotatingUtmClosesAScanOfAbout43000ReturnsEveryHalfTurn) {
   EXPECT_EQ(pattern->slice_period(), robot::from_seconds(0.025));
 }
 
+TEST(Laser, TheTabulatedUtmPatternIsTheComputedOneTurnAfterTurn) {
+  // A stall far in the future switches the table off: every beam is computed instead.
+  RotatingFanConfig computed_config;
+  computed_config.mount_stalls_s = {{1000.0, 1001.0}};
+  auto tabulated = make_rotating_fan(RotatingFanConfig{});
+  auto computed = make_rotating_fan(computed_config);
+  // Two and a half turns, cut into windows that split lines (as physics steps do).
+  std::vector<Pulse> a, b;
+  for (robot::TimeNs t = 0; t < robot::from_seconds(5.0); t += 6'250'000)
+    tabulated->pulses(t, t + 6'250'000, a);
+  computed->pulses(0, robot::from_seconds(5.0), b);
+  ASSERT_EQ(a.size(), 200u * 1081u);
+  ASSERT_EQ(a.size(), b.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].index, b[i].index);
+    ASSERT_EQ(a[i].time, b[i].time);
+    ASSERT_EQ(a[i].beam, b[i].beam);
+    for (int k = 0; k < 3; ++k)
+      worst = std::max(worst, std::abs(static_cast<double>(a[i].direction[k] - b[i].direction[k])));
+    // The azimuth wraps at +-pi: compare it as an angle.
+    worst = std::max(worst,
+                     std::abs(std::remainder(a[i].azimuth - b[i].azimuth, 2 * std::numbers::pi)));
+    worst = std::max(worst, std::abs(static_cast<double>(a[i].elevation - b[i].elevation)));
+  }
+  EXPECT_LT(worst, 1e-6);  // float rounding; a wrong row or beam would be off by 0.25 deg
+}
+
 TEST(Laser, DrivingTowardsAWallSkewsTheSweepAsThePerPulsePosesPredict) {
   sim::WorldConfig config = world_with(sim::FlatTerrain{-5.0}, 60.0, 1.0);
   config.materials[0].reflectivity = 0.9;

@@ -228,9 +228,10 @@ class LabScans : public ::testing::Test {
     laser.scan(0, config.pattern->scan_period(), T_world_sensor, T_world_sensor, *scene_, 1,
                returns);
     std::vector<Return> points;
+    const std::vector<sim::laser::Ray> rays = laser.last_rays();
     for (std::size_t i = 0; i < returns.size(); ++i) {
       if (returns[i].range <= 0.f) continue;
-      const auto& ray = laser.last_rays()[i];
+      const auto& ray = rays[i];
       const double sigma = !noise                                    ? 0.0
                            : returns[i].range < config.sigma_break_m ? config.sigma_near_m
                                                                      : config.sigma_far_m;

@@ -35,9 +35,11 @@ std::vector<StartScan> scan_from_start(const Scenario& scenario, const sim::Worl
       returns.clear();
       laser.scan(t0, std::min(t0 + step, period), T_world_sensor, T_world_sensor, scene, 1,
                  returns);
+      const std::vector<sim::laser::Ray> rays = laser.last_rays();
+      const std::vector<sim::laser::Hit> hits = laser.last_hits();
       for (std::size_t i = 0; i < returns.size(); ++i) {
-        const auto& ray = laser.last_rays()[i];
-        const auto& hit = laser.last_hits()[i];
+        const auto& ray = rays[i];
+        const auto& hit = hits[i];
         const double time_s = robot::to_seconds(returns[i].stamp);
         if (returns[i].range > 0.f) {
           scan.measured.push_back(

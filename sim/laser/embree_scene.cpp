@@ -3,6 +3,7 @@
 #include <embree3/rtcore.h>
 
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <numbers>
 #include <stdexcept>
@@ -186,73 +187,70 @@ void EmbreeScene::update(robot::TimeNs t, const Eigen::Isometry3d& T_world_base,
   rtcCommitScene(s.top);
 }
 
-void EmbreeScene::trace(const std::vector<Ray>& rays, std::vector<Hit>& hits, std::size_t begin,
-                        std::size_t end) const {
-  const Impl& s = *impl_;
+// TracedRay is traced as an RTCRayHit: the same size, alignment and offsets.
+static_assert(sizeof(TracedRay) == sizeof(RTCRayHit) && alignof(TracedRay) == alignof(RTCRayHit));
+static_assert(RTC_MAX_INSTANCE_LEVEL_COUNT == 1);
+static_assert(offsetof(TracedRay, org_x) == offsetof(RTCRayHit, ray.org_x));
+static_assert(offsetof(TracedRay, t_near) == offsetof(RTCRayHit, ray.tnear));
+static_assert(offsetof(TracedRay, dir_x) == offsetof(RTCRayHit, ray.dir_x));
+static_assert(offsetof(TracedRay, time) == offsetof(RTCRayHit, ray.time));
+static_assert(offsetof(TracedRay, t_far) == offsetof(RTCRayHit, ray.tfar));
+static_assert(offsetof(TracedRay, mask) == offsetof(RTCRayHit, ray.mask));
+static_assert(offsetof(TracedRay, id) == offsetof(RTCRayHit, ray.id));
+static_assert(offsetof(TracedRay, flags) == offsetof(RTCRayHit, ray.flags));
+static_assert(offsetof(TracedRay, ng_x) == offsetof(RTCRayHit, hit.Ng_x));
+static_assert(offsetof(TracedRay, u) == offsetof(RTCRayHit, hit.u));
+static_assert(offsetof(TracedRay, prim_id) == offsetof(RTCRayHit, hit.primID));
+static_assert(offsetof(TracedRay, geom_id) == offsetof(RTCRayHit, hit.geomID));
+static_assert(offsetof(TracedRay, inst_id) == offsetof(RTCRayHit, hit.instID));
+static_assert(RTC_INVALID_GEOMETRY_ID == 0xFFFFFFFFu);
+
+void EmbreeScene::trace(std::vector<TracedRay>& rays, std::size_t begin, std::size_t end) const {
+  if (begin >= end) return;
   // Rays go to Embree as one stream in emission order with the COHERENT flag: neighbouring
   // pulses of a scanner cross the same BVH nodes, and rtcIntersect1M on such streams traced
   // 3.6x faster than single rays here, while 8/16-wide packets gained only 1.2-1.4x.
-  constexpr std::size_t kChunk = 256;
-  RTCRayHit batch[kChunk];
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  const std::size_t terrain_triangles = s.world->terrain_triangle_count();
-  const int terrain_material = terrain_triangles > 0 ? s.world->triangle_material()[0] : 0;
-  for (std::size_t first = begin; first < end; first += kChunk) {
-    const std::size_t n = std::min(kChunk, end - first);
-    for (std::size_t i = 0; i < n; ++i) {
-      const Ray& r = rays[first + i];
-      RTCRayHit& q = batch[i];
-      q.ray.org_x = r.origin.x();
-      q.ray.org_y = r.origin.y();
-      q.ray.org_z = r.origin.z();
-      q.ray.dir_x = r.direction.x();
-      q.ray.dir_y = r.direction.y();
-      q.ray.dir_z = r.direction.z();
-      q.ray.tnear = r.t_near;
-      q.ray.tfar = r.t_far;
-      q.ray.time = 0.f;
-      q.ray.mask = 0xFFFFFFFFu;  // Debian's Embree checks masks: 0 would hit nothing
-      q.ray.id = static_cast<unsigned>(i);
-      q.ray.flags = 0;
-      q.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-      q.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    }
-    rtcIntersect1M(s.top, &context, batch, static_cast<unsigned>(n), sizeof(RTCRayHit));
-    for (std::size_t i = 0; i < n; ++i) {
-      const RTCRayHit& q = batch[i];
-      Hit& h = hits[first + i];
-      h = Hit{};
-      if (q.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
-      const unsigned inst = q.hit.instID[0];
-      const Impl::Instance& info = s.instances[inst];
-      // Embree gives the normal in the instanced scene's frame: turn it into the world's
-      // (the static scene is instanced with the identity).
-      Eigen::Vector3f n(q.hit.Ng_x, q.hit.Ng_y, q.hit.Ng_z);
-      if (inst != s.static_instance) n = info.rotation * n;
-      n.normalize();
-      const Eigen::Vector3f d = rays[first + i].direction;
-      if (n.dot(d) > 0.f) n = -n;
-      h.range = q.ray.tfar;
-      h.normal = n;
-      if (inst == s.static_instance) {
-        // Terrain triangles come first and share one material: no lookup in tables of
-        // millions of entries (a cache miss a pulse) for the ground.
-        if (q.hit.primID < terrain_triangles) {
-          h.material = terrain_material;
-          h.object = -1;
-        } else {
-          h.material = s.world->triangle_material()[q.hit.primID];
-          h.object = s.world->triangle_object()[q.hit.primID];
-        }
-      } else {
-        h.material = info.material;
-        h.object = info.object >= 0 ? s.world->moving_objects()[info.object].object : -1;
-        h.robot = info.robot_body >= 0;
-      }
-    }
+  rtcIntersect1M(impl_->top, &context, reinterpret_cast<RTCRayHit*>(rays.data() + begin),
+                 static_cast<unsigned>(end - begin), sizeof(RTCRayHit));
+}
+
+Surface EmbreeScene::surface(const TracedRay& ray) const {
+  const Impl& s = *impl_;
+  const unsigned inst = ray.inst_id;
+  // Embree gives the normal in the instanced scene's frame: turn it into the world's
+  // (the static scene is instanced with the identity).
+  Eigen::Vector3f n(ray.ng_x, ray.ng_y, ray.ng_z);
+  if (inst != s.static_instance) n = s.instances[inst].rotation * n;
+  n.normalize();
+  if (n.x() * ray.dir_x + n.y() * ray.dir_y + n.z() * ray.dir_z > 0.f) n = -n;
+  if (inst != s.static_instance) return {n, s.instances[inst].material};
+  // Terrain triangles come first and share one material: no lookup in tables of millions
+  // of entries (a cache miss a pulse) for the ground.
+  if (ray.prim_id < s.world->terrain_triangle_count())
+    return {n, s.world->terrain_triangle_count() > 0 ? s.world->triangle_material()[0] : 0};
+  return {n, s.world->triangle_material()[ray.prim_id]};
+}
+
+Hit EmbreeScene::hit(const TracedRay& ray) const {
+  Hit h;
+  if (!ray.hit()) return h;
+  const Impl& s = *impl_;
+  const Surface surface = this->surface(ray);
+  h.range = ray.t_far;
+  h.normal = surface.normal;
+  h.material = surface.material;
+  if (ray.inst_id == s.static_instance) {
+    if (ray.prim_id >= s.world->terrain_triangle_count())
+      h.object = s.world->triangle_object()[ray.prim_id];
+  } else {
+    const Impl::Instance& info = s.instances[ray.inst_id];
+    h.object = info.object >= 0 ? s.world->moving_objects()[info.object].object : -1;
+    h.robot = info.robot_body >= 0;
   }
+  return h;
 }
 
 }  // namespace crossbench::sim::laser

@@ -29,6 +29,36 @@ struct Hit {
   bool robot = false;
 };
 
+// One ray and, once traced, its hit, in the memory layout of Embree's RTCRayHit (the .cpp
+// checks every offset), so that a model writes its rays once and Embree traces them in
+// place: no copies in and out per ray.
+struct alignas(16) TracedRay {
+  float org_x = 0.f, org_y = 0.f, org_z = 0.f, t_near = 0.f;
+  float dir_x = 1.f, dir_y = 0.f, dir_z = 0.f, time = 0.f;
+  float t_far = 1e30f;          // the range of the hit once traced
+  unsigned mask = 0xFFFFFFFFu;  // Debian's Embree checks masks: 0 would hit nothing
+  unsigned id = 0, flags = 0;
+  float ng_x = 0.f, ng_y = 0.f, ng_z = 0.f, u = 0.f, v = 0.f;
+  unsigned prim_id = 0;
+  unsigned geom_id = 0xFFFFFFFFu;  // stays so when nothing is hit
+  unsigned inst_id = 0xFFFFFFFFu;
+
+  void set(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float near, float far) {
+    org_x = origin.x(), org_y = origin.y(), org_z = origin.z(), t_near = near;
+    dir_x = direction.x(), dir_y = direction.y(), dir_z = direction.z();
+    t_far = far;
+    geom_id = inst_id = 0xFFFFFFFFu;
+  }
+  bool hit() const { return geom_id != 0xFFFFFFFFu; }
+  Ray ray() const { return {{org_x, org_y, org_z}, {dir_x, dir_y, dir_z}, t_near, t_far}; }
+};
+
+// What a traced ray met: its unit normal in the world frame, facing the ray, and material.
+struct Surface {
+  Eigen::Vector3f normal;
+  int material;
+};
+
 class EmbreeScene {
  public:
   EmbreeScene(const World& world, const robot::RobotModel& robot);
@@ -40,9 +70,11 @@ class EmbreeScene {
   // top-level scene (microseconds), never the static one.
   void update(robot::TimeNs t, const Eigen::Isometry3d& T_world_base,
               const std::vector<double>& wheel_angles);
-  // Traces rays given in emission order; hits[i] answers rays[i]. Thread-safe.
-  void trace(const std::vector<Ray>& rays, std::vector<Hit>& hits, std::size_t begin,
-             std::size_t end) const;
+  // Traces rays [begin, end) in place, given in emission order. Thread-safe.
+  void trace(std::vector<TracedRay>& rays, std::size_t begin, std::size_t end) const;
+  // The surface that a traced ray hit (ray.hit() must hold), and the whole hit record.
+  Surface surface(const TracedRay& ray) const;
+  Hit hit(const TracedRay& ray) const;
   int robot_material() const;
 
  private:

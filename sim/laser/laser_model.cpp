@@ -50,9 +50,27 @@ LaserModel::LaserModel(LaserConfig config, std::vector<Material> materials, Mate
       mixing_(seed, "laser." + config_.name + ".mixing") {
   materials_.push_back(robot_material);
   for (const auto& m : materials_) {
-    cos_critical_.push_back(std::cos(m.critical_incidence));
-    cos_specular_.push_back(std::cos(m.specular_cone));
+    const double critical = std::cos(m.critical_incidence);
+    cos_min_incidence_.push_back(m.specular ? std::max(critical, std::cos(m.specular_cone))
+                                            : critical);
   }
+}
+
+std::vector<Ray> LaserModel::last_rays() const {
+  std::vector<Ray> rays;
+  rays.reserve(rays_.size());
+  for (const TracedRay& r : rays_) {
+    rays.push_back(r.ray());
+    rays.back().t_far = static_cast<float>(config_.max_range_m);
+  }
+  return rays;
+}
+
+std::vector<Hit> LaserModel::last_hits() const {
+  std::vector<Hit> hits;
+  hits.reserve(rays_.size());
+  for (const TracedRay& r : rays_) hits.push_back(last_scene_ ? last_scene_->hit(r) : Hit{});
+  return hits;
 }
 
 void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3d& T_world_sensor0,
@@ -62,7 +80,6 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
   config_.pattern->pulses(t0, t1, pulses_);
   const std::size_t n = pulses_.size();
   rays_.resize(n);
-  hits_.resize(n);
   if (n == 0) return;
 
   // Each pulse leaves from the pose of its own moment: the motion during a sweep skews it
@@ -74,74 +91,78 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
   const Eigen::Matrix3f R1 = T_world_sensor1.linear().cast<float>();
   const Eigen::Vector3f o0 = T_world_sensor0.translation().cast<float>();
   const Eigen::Vector3f o1 = T_world_sensor1.translation().cast<float>();
-  const double span = static_cast<double>(t1 - t0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Pulse& p = pulses_[i];
-    const float a = span > 0 ? static_cast<float>(static_cast<double>(p.time - t0) / span) : 0.f;
-    const Eigen::Vector3f d(p.direction[0], p.direction[1], p.direction[2]);
-    rays_[i].origin = (1.f - a) * o0 + a * o1;
-    rays_[i].direction = (1.f - a) * (R0 * d) + a * (R1 * d);
-    rays_[i].t_near = static_cast<float>(config_.min_range_m);
-    rays_[i].t_far = static_cast<float>(config_.max_range_m);
+  const double per_ns = t1 > t0 ? 1.0 / static_cast<double>(t1 - t0) : 0.0;
+  const float near = static_cast<float>(config_.min_range_m);
+  const float far = static_cast<float>(config_.max_range_m);
+  if (R0 == R1 && o0 == o1) {
+    // A sensor at rest (a standing robot, the scan command): one pose for all pulses.
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3f d(pulses_[i].direction[0], pulses_[i].direction[1],
+                              pulses_[i].direction[2]);
+      rays_[i].set(o0, R0 * d, near, far);
+    }
+  } else {
+    for (std::size_t i = 0; i < n; ++i) {
+      const Pulse& p = pulses_[i];
+      const float a = static_cast<float>(static_cast<double>(p.time - t0) * per_ns);
+      const Eigen::Vector3f d(p.direction[0], p.direction[1], p.direction[2]);
+      rays_[i].set((1.f - a) * o0 + a * o1, (1.f - a) * (R0 * d) + a * (R1 * d), near, far);
+    }
   }
 
   // Rays are independent and their noise is keyed by pulse number, so splitting the work
   // over threads changes nothing in the result.
   const int workers = std::clamp(threads, 1, 64);
   if (workers == 1 || n < 4096) {
-    scene.trace(rays_, hits_, 0, n);
+    scene.trace(rays_, 0, n);
   } else {
     std::vector<std::thread> pool;
     for (int w = 0; w < workers; ++w) {
       const std::size_t begin = n * w / workers, end = n * (w + 1) / workers;
-      pool.emplace_back([&, begin, end] { scene.trace(rays_, hits_, begin, end); });
+      pool.emplace_back([&, begin, end] { scene.trace(rays_, begin, end); });
     }
     for (auto& t : pool) t.join();
   }
+  last_scene_ = &scene;
 
   const std::size_t first = out.size();
-  out.resize(first + n);
+  out.reserve(first + n);
   const double ref = config_.reference_reflectivity;
   const double max_range_sq = config_.max_range_m * config_.max_range_m;
-  // Pulses come in order, so each Box-Muller draw serves two consecutive pulses.
-  std::uint64_t cached_pair = ~std::uint64_t{0};
-  double pair_noise[2] = {0.0, 0.0};
+  const double inverse_resolution = config_.resolution_m > 0.0 ? 1.0 / config_.resolution_m : 0.0;
+  const bool quantize = config_.quantize && config_.resolution_m > 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const Pulse& p = pulses_[i];
-    const Hit& h = hits_[i];
-    robot::LaserReturn& r = out[first + i];
-    r.stamp = p.time;
-    r.azimuth = p.azimuth;
-    r.elevation = p.elevation;
-    r.beam = p.beam;
-    r.range = 0.f;
-    r.intensity = 0.f;
-    if (h.range <= 0.f) continue;
-    const std::size_t mi = static_cast<std::size_t>(h.material);
-    const Material& m = materials_[mi];
-    const double cos_incidence =
-        std::clamp(static_cast<double>(-h.normal.dot(rays_[i].direction)), 0.0, 1.0);
+    const TracedRay& ray = rays_[i];
+    robot::LaserReturn& r =
+        out.emplace_back(robot::LaserReturn{p.time, p.azimuth, p.elevation, 0.f, 0.f, p.beam});
+    if (!ray.hit()) continue;
+    const Surface surface = scene.surface(ray);
+    const std::size_t mi = static_cast<std::size_t>(surface.material);
+    const double cos_incidence = std::clamp(
+        -static_cast<double>(surface.normal.x() * ray.dir_x + surface.normal.y() * ray.dir_y +
+                             surface.normal.z() * ray.dir_z),
+        0.0, 1.0);
     // Beyond the critical angle the beam slides off; a glittering surface mirrors it away
-    // unless it meets it nearly head on. (Compared as cosines: no acos per pulse.)
-    if (cos_incidence < cos_critical_[mi]) continue;
-    if (m.specular && cos_incidence < cos_specular_[mi]) continue;
+    // unless it meets it nearly head on. (Compared as cosines: no acos per pulse; the
+    // tighter of the two per material.)
+    if (cos_incidence < cos_min_incidence_[mi]) continue;
     // Lidar equation: the echo falls as reflectivity x cos(incidence) / range^2; the
     // detector needs what a reference target gives at the declared range. So a target of
     // reflectivity rho is seen to max_range sqrt(rho cos / ref): 12 m bright, 4 m at 0.1.
-    const double echo = m.reflectivity * cos_incidence;
-    if (static_cast<double>(h.range) * h.range * ref > max_range_sq * echo) continue;
-    double range = h.range;
+    const double echo = materials_[mi].reflectivity * cos_incidence;
+    double range = ray.t_far;
+    if (range * range * ref > max_range_sq * echo) continue;
     if (config_.noise) {
       const double sigma =
           range <= config_.sigma_break_m ? config_.sigma_near_m : config_.sigma_far_m;
-      if (p.index / 2 != cached_pair) {
-        cached_pair = p.index / 2;
-        noise_.gaussian_pair(cached_pair, pair_noise);
-      }
-      range += sigma * pair_noise[p.index % 2];
+      range += sigma * noise_.gaussian_ziggurat(p.index);
     }
-    if (config_.quantize && config_.resolution_m > 0.0)
-      range = std::round(range / config_.resolution_m) * config_.resolution_m;
+    if (range < config_.min_range_m || range <= 0.0) continue;
+    // Rounding half up by truncation (ranges are positive here): no libm call per pulse.
+    if (quantize)
+      range = static_cast<double>(static_cast<std::int64_t>(range * inverse_resolution + 0.5)) *
+              config_.resolution_m;
     if (range < config_.min_range_m || range > config_.max_range_m) continue;
     r.range = static_cast<float>(range);
     r.intensity = static_cast<float>(std::min(1.0, echo / (ref * std::max(1.0, range * range))));

@@ -55,19 +55,20 @@ class LaserModel {
   void scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3d& T_world_sensor0,
             const Eigen::Isometry3d& T_world_sensor1, const EmbreeScene& scene, int threads,
             std::vector<robot::LaserReturn>& out);
-  // The true hit of every pulse of the last scan() call (range 0 for none), for ground truth.
-  const std::vector<Hit>& last_hits() const { return hits_; }
-  const std::vector<Ray>& last_rays() const { return rays_; }
+  // The rays and true hits (range 0 for none) of every pulse of the last scan() call, for
+  // ground truth; built on demand from the traced records.
+  std::vector<Ray> last_rays() const;
+  std::vector<Hit> last_hits() const;
   const LaserConfig& config() const { return config_; }
 
  private:
   LaserConfig config_;
-  std::vector<Material> materials_;  // the world's, then the robot's
-  std::vector<double> cos_critical_, cos_specular_;
+  std::vector<Material> materials_;        // the world's, then the robot's
+  std::vector<double> cos_min_incidence_;  // per material: below it, no return
   RandomStream noise_, mixing_;
   std::vector<Pulse> pulses_;
-  std::vector<Ray> rays_;
-  std::vector<Hit> hits_;
+  std::vector<TracedRay> rays_;
+  const EmbreeScene* last_scene_ = nullptr;
   // The previous scan's last ranges, so that neighbours across calls are seen too.
   std::vector<float> tail_;
 };

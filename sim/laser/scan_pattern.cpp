@@ -140,6 +140,27 @@ class RotatingFan : public ScanPattern {
       advance_cos_.push_back(std::cos(advance));
       advance_sin_.push_back(std::sin(advance));
     }
+    // When a mount turn holds a whole number of lines of a whole number of ns each (40
+    // lines/s at 0.5 rev/s: 80 lines of 25 ms), the pattern repeats every turn: its pulses
+    // are tabulated once (86,480 by default), with no atan2 or asin per pulse in the hot
+    // loop. A stalling mount breaks the repetition.
+    const double lines_per_turn = c.lines_per_second / c.mount_rev_per_s;
+    const double ns_per_line = 1e9 / c.lines_per_second;
+    if (std::abs(lines_per_turn - std::round(lines_per_turn)) < 1e-9 &&
+        lines_per_turn * c.beams <= 4e6 && ns_per_line == std::floor(ns_per_line) &&
+        c.mount_stalls_s.empty()) {
+      lines_per_turn_ = static_cast<std::uint64_t>(std::llround(lines_per_turn));
+      table_.reserve(lines_per_turn_ * static_cast<std::size_t>(c.beams));
+      for (std::uint64_t line = 0; line < lines_per_turn_; ++line) {
+        const double mount0 =
+            kTwoPi * c.mount_rev_per_s * robot::to_seconds(emission_time(line, c.lines_per_second));
+        const double c0 = std::cos(mount0), s0 = std::sin(mount0);
+        for (int b = 0; b < c.beams; ++b) {
+          table_.push_back(beam_pulse(b, c0 * advance_cos_[b] - s0 * advance_sin_[b],
+                                      s0 * advance_cos_[b] + c0 * advance_sin_[b]));
+        }
+      }
+    }
   }
 
   void pulses(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& out) const override {
@@ -151,14 +172,30 @@ class RotatingFan : public ScanPattern {
     for (;; ++line) {
       const robot::TimeNs start = emission_time(line, c_.lines_per_second);
       if (start >= t1) break;
+      // The first beam at or after t0 (offsets grow along the line).
+      int b =
+          static_cast<int>(std::lower_bound(beam_offset_.begin(), beam_offset_.end(), t0 - start) -
+                           beam_offset_.begin());
+      const std::uint64_t first_index = line * static_cast<std::uint64_t>(c_.beams);
+      if (!table_.empty()) {
+        // The hot case: directions, azimuths and elevations read from the table.
+        const Pulse* row = &table_[(line % lines_per_turn_) * static_cast<std::size_t>(c_.beams)];
+        for (; b < c_.beams; ++b) {
+          const robot::TimeNs t = start + beam_offset_[b];
+          if (t >= t1) break;
+          out.push_back(row[b]);
+          out.back().index = first_index + b;
+          out.back().time = t;
+        }
+        continue;
+      }
       // The mount angle at the line's start; each beam adds its own tabulated advance.
       // (While the mount motor stalls, each beam's angle is the motor's own clock's.)
       const double mount0 = kTwoPi * c_.mount_rev_per_s * motor_seconds(start);
       const double c0 = std::cos(mount0), s0 = std::sin(mount0);
       const bool stalls = stalled_near(start);
-      for (int b = 0; b < c_.beams; ++b) {
+      for (; b < c_.beams; ++b) {
         const robot::TimeNs t = start + beam_offset_[b];
-        if (t < t0) continue;
         if (t >= t1) break;
         double cm = c0 * advance_cos_[b] - s0 * advance_sin_[b];
         double sm = s0 * advance_cos_[b] + c0 * advance_sin_[b];
@@ -167,20 +204,9 @@ class RotatingFan : public ScanPattern {
           cm = std::cos(mount);
           sm = std::sin(mount);
         }
-        // Head forward u at the mount angle, fan in the plane of u and the mount axis.
-        double d[3];
-        for (int i = 0; i < 3; ++i)
-          d[i] = fan_cos_[b] * (cm * forward_[i] + sm * side_[i]) + fan_sin_[b] * axis_[i];
-        Pulse p{line * static_cast<std::uint64_t>(c_.beams) + b,
-                t,
-                0.f,
-                0.f,
-                static_cast<std::uint32_t>(b),
-                {}};
-        for (int i = 0; i < 3; ++i) p.direction[i] = static_cast<float>(d[i]);
-        p.azimuth = static_cast<float>(std::atan2(d[1], d[0]));
-        p.elevation = static_cast<float>(std::asin(std::clamp(d[2], -1.0, 1.0)));
-        out.push_back(p);
+        out.push_back(beam_pulse(b, cm, sm));
+        out.back().index = first_index + b;
+        out.back().time = t;
       }
     }
   }
@@ -200,6 +226,18 @@ class RotatingFan : public ScanPattern {
       if (now > b) s -= std::min(now, e) - b;
     return s;
   }
+  // Beam b with the head's forward direction at mount angle (cos cm, sin sm): the fan lies
+  // in the plane of that direction and the mount axis.
+  Pulse beam_pulse(int b, double cm, double sm) const {
+    double d[3];
+    for (int i = 0; i < 3; ++i)
+      d[i] = fan_cos_[b] * (cm * forward_[i] + sm * side_[i]) + fan_sin_[b] * axis_[i];
+    Pulse p{0, 0, 0.f, 0.f, static_cast<std::uint32_t>(b), {}};
+    for (int i = 0; i < 3; ++i) p.direction[i] = static_cast<float>(d[i]);
+    p.azimuth = static_cast<float>(std::atan2(d[1], d[0]));
+    p.elevation = static_cast<float>(std::asin(std::clamp(d[2], -1.0, 1.0)));
+    return p;
+  }
   // Whether a stall begins or ends within a line of t (then each beam's angle is computed).
   bool stalled_near(robot::TimeNs start) const {
     const double a = robot::to_seconds(start), z = a + 1.0 / c_.lines_per_second;
@@ -215,6 +253,9 @@ class RotatingFan : public ScanPattern {
   Eigen3 axis_{}, forward_{}, side_{};
   std::vector<double> fan_cos_, fan_sin_, advance_cos_, advance_sin_;
   std::vector<robot::TimeNs> beam_offset_;
+  // One mount turn of pulses when it repeats exactly, else empty (see the constructor).
+  std::vector<Pulse> table_;
+  std::uint64_t lines_per_turn_ = 0;
 };
 
 class MultiBeam : public ScanPattern {

@@ -1,14 +1,14 @@
 // Laser benchmark: pulses per second of the whole laser model (pattern, per-pulse poses,
 // tracing, noise, materials) against raw Embree tracing of the very same rays on the same
 // kind of two-level scene, in its fastest call pattern (rtcIntersect1M, COHERENT), in the
-// same run. Scene: 100 x 100 m of rough terrain at 0.1 m (2,000,000 triangles) and 300
-// objects; the sensor 1 m above the ground at the centre.
+// same run, alternating scan by scan. Scene: 100 x 100 m of rough terrain at 0.1 m (2,000,000
+// triangles) and 300 objects; the sensor 1 m above the ground at the centre.
 #include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstring>
-#include <map>
 #include <string>
 
 #include "robot/robot_model.hpp"
@@ -114,40 +114,28 @@ sim::laser::LaserConfig preset(int which) {
 constexpr robot::TimeNs kStep =
     6'250'000;  // the simulator's physics step: pulses come in these windows
 
-// The model as the simulator runs it: one call per physics step over one full 3D scan.
-void BM_LaserModel(benchmark::State& state) {
+// One full 3D scan of the model as the simulator runs it (one call per physics step).
+std::size_t model_scan(sim::laser::LaserModel& laser, std::vector<robot::LaserReturn>& out) {
   Fixture& f = fixture();
-  sim::laser::LaserModel laser(preset(static_cast<int>(state.range(0))), f.world.materials(),
-                               sim::Material{}, 1);
+  out.clear();
   const robot::TimeNs scan = laser.config().pattern->scan_period();
-  std::vector<robot::LaserReturn> out;
-  std::size_t pulses = 0, hits = 0;
-  for (auto _ : state) {
-    out.clear();
-    for (robot::TimeNs t = 0; t < scan; t += kStep)
-      laser.scan(t, t + kStep, f.T_world_sensor, f.T_world_sensor, f.scene, 1, out);
-    pulses += out.size();
-  }
-  for (const auto& r : out) hits += r.range > 0.f;
-  state.counters["pulses_per_s"] =
-      benchmark::Counter(static_cast<double>(pulses), benchmark::Counter::kIsRate);
-  state.counters["return_fraction"] = static_cast<double>(hits) / static_cast<double>(out.size());
-  state.SetLabel(state.range(0) == 0 ? "helpmate_spiral" : "rotating_utm30");
+  for (robot::TimeNs t = 0; t < scan; t += kStep)
+    laser.scan(t, t + kStep, f.T_world_sensor, f.T_world_sensor, f.scene, 1, out);
+  return out.size();
 }
 
-// Raw Embree on the same rays: one stream per physics step, as the model traces them.
-void BM_RawEmbree(benchmark::State& state) {
+// The same rays in Embree's layout, one stream per physics step as the model traces them.
+std::vector<std::vector<RTCRayHit>> raw_batches(sim::laser::LaserModel& laser) {
   Fixture& f = fixture();
-  sim::laser::LaserModel laser(preset(static_cast<int>(state.range(0))), f.world.materials(),
-                               sim::Material{}, 1);
   const robot::TimeNs scan = laser.config().pattern->scan_period();
   std::vector<std::vector<RTCRayHit>> batches;
   std::vector<robot::LaserReturn> out;
   for (robot::TimeNs t = 0; t < scan; t += kStep) {
     laser.scan(t, t + kStep, f.T_world_sensor, f.T_world_sensor, f.scene, 1, out);
-    std::vector<RTCRayHit> batch(laser.last_rays().size());
+    const std::vector<sim::laser::Ray> rays = laser.last_rays();
+    std::vector<RTCRayHit> batch(rays.size());
     for (std::size_t i = 0; i < batch.size(); ++i) {
-      const auto& r = laser.last_rays()[i];
+      const auto& r = rays[i];
       RTCRayHit& q = batch[i];
       q.ray.org_x = r.origin.x(), q.ray.org_y = r.origin.y(), q.ray.org_z = r.origin.z();
       q.ray.dir_x = r.direction.x(), q.ray.dir_y = r.direction.y(), q.ray.dir_z = r.direction.z();
@@ -157,43 +145,75 @@ void BM_RawEmbree(benchmark::State& state) {
     }
     batches.push_back(std::move(batch));
   }
-  std::vector<std::vector<RTCRayHit>> work = batches;
-  std::size_t rays = 0, hits = 0;
+  return batches;
+}
+
+std::size_t raw_scan(std::vector<std::vector<RTCRayHit>>& work) {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  std::size_t rays = 0;
+  for (auto& batch : work) {
+    rtcIntersect1M(fixture().raw_top, &context, batch.data(), static_cast<unsigned>(batch.size()),
+                   sizeof(RTCRayHit));
+    rays += batch.size();
+  }
+  return rays;
+}
+
+// The model and raw Embree on the same rays, alternating scan by scan (each goes first every
+// other time), each timed on its own: this VM's speed drifts by tens of percent between
+// seconds, which separate benchmarks a few seconds apart would read as a ratio.
+void BM_ModelBesideRawEmbree(benchmark::State& state) {
+  using Clock = std::chrono::steady_clock;
+  sim::laser::LaserModel laser(preset(static_cast<int>(state.range(0))),
+                               fixture().world.materials(), sim::Material{}, 1);
+  const std::vector<std::vector<RTCRayHit>> batches = raw_batches(laser);
+  std::vector<std::vector<RTCRayHit>> work = batches;
+  std::vector<robot::LaserReturn> out;
+  double model_s = 0.0, raw_s = 0.0;
+  std::size_t pulses = 0, rays = 0, iteration = 0;
   for (auto _ : state) {
-    state.PauseTiming();
-    work = batches;  // fresh tfar and hit ids every time
-    state.ResumeTiming();
-    for (auto& batch : work) {
-      rtcIntersect1M(f.raw_top, &context, batch.data(), static_cast<unsigned>(batch.size()),
-                     sizeof(RTCRayHit));
-      rays += batch.size();
+    work = batches;  // fresh tfar and hit ids every time, outside both timings
+    const bool model_first = iteration++ % 2 == 0;
+    for (int k = 0; k < 2; ++k) {
+      const auto begin = Clock::now();
+      if ((k == 0) == model_first) {
+        pulses += model_scan(laser, out);
+        model_s += std::chrono::duration<double>(Clock::now() - begin).count();
+      } else {
+        rays += raw_scan(work);
+        raw_s += std::chrono::duration<double>(Clock::now() - begin).count();
+      }
     }
   }
+  std::size_t returns = 0, hits = 0;
+  for (const auto& r : out) returns += r.range > 0.f;
   for (const auto& b : work) {
     for (const auto& q : b) hits += q.hit.geomID != RTC_INVALID_GEOMETRY_ID;
   }
-  state.counters["rays_per_s"] =
-      benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
-  state.counters["hit_fraction"] =
-      static_cast<double>(hits) /
-      static_cast<double>(rays / std::max<std::size_t>(1, state.iterations()));
+  state.counters["model_pulses_per_s"] = static_cast<double>(pulses) / model_s;
+  state.counters["raw_rays_per_s"] = static_cast<double>(rays) / raw_s;
+  state.counters["keeps"] =
+      (static_cast<double>(pulses) / model_s) / (static_cast<double>(rays) / raw_s);
+  state.counters["hit_fraction"] = static_cast<double>(hits) / static_cast<double>(out.size());
+  state.counters["return_fraction"] =
+      static_cast<double>(returns) / static_cast<double>(out.size());
   state.SetLabel(state.range(0) == 0 ? "helpmate_spiral" : "rotating_utm30");
 }
 
-BENCHMARK(BM_RawEmbree)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(BM_LaserModel)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_ModelBesideRawEmbree)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const auto& r : runs) {
-      const std::string name = r.benchmark_name();
-      const auto it =
-          r.counters.find(name.find("Raw") != std::string::npos ? "rays_per_s" : "pulses_per_s");
-      if (it != r.counters.end()) rate_[name] = it->second.value;
+      if (r.run_type != Run::RT_Iteration) continue;
+      const auto model = r.counters.find("model_pulses_per_s");
+      const auto raw = r.counters.find("raw_rays_per_s");
+      if (model != r.counters.end() && raw != r.counters.end())
+        lines_.push_back({r.report_label, model->second.value, raw->second.value,
+                          r.counters.at("hit_fraction").value});
     }
     ConsoleReporter::ReportRuns(runs);
   }
@@ -201,20 +221,20 @@ class RatioReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::Finalize();
     std::printf("\nscene: %zu triangles, 300 objects, sensor 1 m above the ground; one thread\n",
                 fixture().world.static_mesh().triangles.size());
-    for (const char* arg : {"0", "1"}) {
-      const double model = rate_[std::string("BM_LaserModel/") + arg + "/min_time:1.000"];
-      const double raw = rate_[std::string("BM_RawEmbree/") + arg + "/min_time:1.000"];
-      if (model > 0 && raw > 0) {
-        std::printf(
-            "%s: model %.2f M pulses/s, raw Embree %.2f M rays/s: the model keeps %.0f %%\n",
-            std::string(arg) == "0" ? "helpmate_spiral" : "rotating_utm30", model / 1e6, raw / 1e6,
-            100.0 * model / raw);
-      }
+    for (const auto& l : lines_) {
+      std::printf(
+          "%s: model %.2f M pulses/s, raw Embree %.2f M rays/s (hit fraction %.2f): the model "
+          "keeps %.0f %%\n",
+          l.label.c_str(), l.model / 1e6, l.raw / 1e6, l.hit_fraction, 100.0 * l.model / l.raw);
     }
   }
 
  private:
-  std::map<std::string, double> rate_;
+  struct Line {
+    std::string label;
+    double model, raw, hit_fraction;
+  };
+  std::vector<Line> lines_;
 };
 
 }  // namespace

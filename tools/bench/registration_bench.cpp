@@ -58,9 +58,10 @@ ScanPair make_pair(bool noise) {
     std::vector<robot::LaserReturn> returns;
     const Eigen::Isometry3d& T = k == 0 ? T1 : T2;
     laser.scan(0, config.pattern->scan_period(), T, T, scene, 1, returns);
+    const std::vector<sim::laser::Ray> rays = laser.last_rays();
     for (std::size_t i = 0; i < returns.size(); ++i) {
       if (returns[i].range <= 0.f) continue;
-      const auto& ray = laser.last_rays()[i];
+      const auto& ray = rays[i];
       const Eigen::Vector3d p = (ray.origin + returns[i].range * ray.direction).cast<double>();
       if (k == 0) {
         pair.model.push_back(p);
