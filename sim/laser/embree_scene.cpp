@@ -2,6 +2,7 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstring>
@@ -217,31 +218,45 @@ void EmbreeScene::trace(std::vector<TracedRay>& rays, std::size_t begin, std::si
                  static_cast<unsigned>(end - begin), sizeof(RTCRayHit));
 }
 
-Surface EmbreeScene::surface(const TracedRay& ray) const {
+// The static scene is instanced with the identity; a moving instance's normal (given by
+// Embree in the instanced scene's frame) turns with it.
+Eigen::Vector3f EmbreeScene::world_normal(const TracedRay& ray) const {
+  const Eigen::Vector3f n(ray.ng_x, ray.ng_y, ray.ng_z);
+  if (ray.inst_id == impl_->static_instance) return n;
+  return impl_->instances[ray.inst_id].rotation * n;
+}
+
+int EmbreeScene::material(const TracedRay& ray) const {
   const Impl& s = *impl_;
-  const unsigned inst = ray.inst_id;
-  // Embree gives the normal in the instanced scene's frame: turn it into the world's
-  // (the static scene is instanced with the identity).
-  Eigen::Vector3f n(ray.ng_x, ray.ng_y, ray.ng_z);
-  if (inst != s.static_instance) n = s.instances[inst].rotation * n;
-  n.normalize();
-  if (n.x() * ray.dir_x + n.y() * ray.dir_y + n.z() * ray.dir_z > 0.f) n = -n;
-  if (inst != s.static_instance) return {n, s.instances[inst].material};
+  if (ray.inst_id != s.static_instance) return s.instances[ray.inst_id].material;
   // Terrain triangles come first and share one material: no lookup in tables of millions
   // of entries (a cache miss a pulse) for the ground.
-  if (ray.prim_id < s.world->terrain_triangle_count())
-    return {n, s.world->terrain_triangle_count() > 0 ? s.world->triangle_material()[0] : 0};
-  return {n, s.world->triangle_material()[ray.prim_id]};
+  if (ray.prim_id < s.world->terrain_triangle_count()) return s.world->triangle_material()[0];
+  return s.world->triangle_material()[ray.prim_id];
+}
+
+void EmbreeScene::incidence(const std::vector<TracedRay>& rays, std::size_t begin, std::size_t end,
+                            std::vector<Incidence>& out) const {
+  for (std::size_t i = begin; i < end; ++i) {
+    const TracedRay& ray = rays[i];
+    if (!ray.hit()) continue;
+    // |n . d| / |n|: Embree's normal is not unit, and faces either way.
+    const Eigen::Vector3f n = world_normal(ray);
+    const float dot = n.x() * ray.dir_x + n.y() * ray.dir_y + n.z() * ray.dir_z;
+    out[i].cos_incidence = std::min(1.f, std::abs(dot) / n.norm());
+    out[i].material = material(ray);
+  }
 }
 
 Hit EmbreeScene::hit(const TracedRay& ray) const {
   Hit h;
   if (!ray.hit()) return h;
   const Impl& s = *impl_;
-  const Surface surface = this->surface(ray);
+  Eigen::Vector3f n = world_normal(ray).normalized();
+  if (n.x() * ray.dir_x + n.y() * ray.dir_y + n.z() * ray.dir_z > 0.f) n = -n;
   h.range = ray.t_far;
-  h.normal = surface.normal;
-  h.material = surface.material;
+  h.normal = n;
+  h.material = material(ray);
   if (ray.inst_id == s.static_instance) {
     if (ray.prim_id >= s.world->terrain_triangle_count())
       h.object = s.world->triangle_object()[ray.prim_id];

@@ -53,10 +53,11 @@ struct alignas(16) TracedRay {
   Ray ray() const { return {{org_x, org_y, org_z}, {dir_x, dir_y, dir_z}, t_near, t_far}; }
 };
 
-// What a traced ray met: its unit normal in the world frame, facing the ray, and material.
-struct Surface {
-  Eigen::Vector3f normal;
-  int material;
+// What a laser model needs of a traced ray's hit: the cosine of the angle between the ray
+// and the surface normal, and the surface's material.
+struct Incidence {
+  float cos_incidence = 0.f;  // in [0, 1]
+  int material = -1;
 };
 
 class EmbreeScene {
@@ -72,13 +73,18 @@ class EmbreeScene {
               const std::vector<double>& wheel_angles);
   // Traces rays [begin, end) in place, given in emission order. Thread-safe.
   void trace(std::vector<TracedRay>& rays, std::size_t begin, std::size_t end) const;
-  // The surface that a traced ray hit (ray.hit() must hold), and the whole hit record.
-  Surface surface(const TracedRay& ray) const;
+  // The incidence of each traced ray [begin, end) that hit (out[i] for rays[i]; others are
+  // left alone): one call per batch, not per ray, in the model's hot loop.
+  void incidence(const std::vector<TracedRay>& rays, std::size_t begin, std::size_t end,
+                 std::vector<Incidence>& out) const;
+  // The whole hit record of a traced ray, for ground truth.
   Hit hit(const TracedRay& ray) const;
   int robot_material() const;
 
  private:
   struct Impl;
+  Eigen::Vector3f world_normal(const TracedRay& ray) const;  // not unit
+  int material(const TracedRay& ray) const;
   std::unique_ptr<Impl> impl_;
 };
 

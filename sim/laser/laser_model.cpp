@@ -124,6 +124,8 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
     for (auto& t : pool) t.join();
   }
   last_scene_ = &scene;
+  incidence_.resize(n);
+  scene.incidence(rays_, 0, n, incidence_);
 
   const std::size_t first = out.size();
   out.reserve(first + n);
@@ -131,18 +133,18 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
   const double max_range_sq = config_.max_range_m * config_.max_range_m;
   const double inverse_resolution = config_.resolution_m > 0.0 ? 1.0 / config_.resolution_m : 0.0;
   const bool quantize = config_.quantize && config_.resolution_m > 0.0;
+  const float inverse_ref = static_cast<float>(1.0 / ref);
+  const std::size_t stride = static_cast<std::size_t>(std::max(1, config_.neighbour_stride));
+  const float jump = static_cast<float>(config_.mixed_pixel_jump_m);
   for (std::size_t i = 0; i < n; ++i) {
     const Pulse& p = pulses_[i];
     const TracedRay& ray = rays_[i];
     robot::LaserReturn& r =
         out.emplace_back(robot::LaserReturn{p.time, p.azimuth, p.elevation, 0.f, 0.f, p.beam});
     if (!ray.hit()) continue;
-    const Surface surface = scene.surface(ray);
-    const std::size_t mi = static_cast<std::size_t>(surface.material);
-    const double cos_incidence = std::clamp(
-        -static_cast<double>(surface.normal.x() * ray.dir_x + surface.normal.y() * ray.dir_y +
-                             surface.normal.z() * ray.dir_z),
-        0.0, 1.0);
+    const Incidence& incidence = incidence_[i];
+    const std::size_t mi = static_cast<std::size_t>(incidence.material);
+    const double cos_incidence = incidence.cos_incidence;
     // Beyond the critical angle the beam slides off; a glittering surface mirrors it away
     // unless it meets it nearly head on. (Compared as cosines: no acos per pulse; the
     // tighter of the two per material.)
@@ -153,6 +155,10 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
     const double echo = materials_[mi].reflectivity * cos_incidence;
     double range = ray.t_far;
     if (range * range * ref > max_range_sq * echo) continue;
+    // The echo's strength at the true range (in float: the division is what this loop
+    // waited for most when it came last).
+    const float intensity = std::min(
+        1.f, static_cast<float>(echo) * inverse_ref / std::max(1.f, ray.t_far * ray.t_far));
     if (config_.noise) {
       const double sigma =
           range <= config_.sigma_break_m ? config_.sigma_near_m : config_.sigma_far_m;
@@ -165,28 +171,26 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
               config_.resolution_m;
     if (range < config_.min_range_m || range > config_.max_range_m) continue;
     r.range = static_cast<float>(range);
-    r.intensity = static_cast<float>(std::min(1.0, echo / (ref * std::max(1.0, range * range))));
+    r.intensity = intensity;
+
+    if (!config_.mixed_pixels) continue;
+    // A beam whose footprint straddles a depth jump returns a blend of the two surfaces
+    // (the neighbour as returned, after its own blending: pulses are taken in order).
+    float neighbour;
+    if (i >= stride) {
+      neighbour = out[first + i - stride].range;
+    } else if (tail_.size() >= stride - i) {
+      neighbour = tail_[tail_.size() - (stride - i)];
+    } else {
+      continue;
+    }
+    if (neighbour <= 0.f || std::abs(r.range - neighbour) <= jump) continue;
+    if (mixing_.uniform(2 * p.index) >= config_.mixed_pixel_probability) continue;
+    const double u = mixing_.uniform(2 * p.index + 1);
+    r.range = static_cast<float>(neighbour + u * (r.range - neighbour));
   }
 
   if (config_.mixed_pixels) {
-    // A beam whose footprint straddles a depth jump returns a blend of the two surfaces.
-    const std::size_t stride = static_cast<std::size_t>(std::max(1, config_.neighbour_stride));
-    for (std::size_t i = 0; i < n; ++i) {
-      float neighbour;
-      if (i >= stride) {
-        neighbour = out[first + i - stride].range;
-      } else if (tail_.size() >= stride - i) {
-        neighbour = tail_[tail_.size() - (stride - i)];
-      } else {
-        continue;
-      }
-      robot::LaserReturn& r = out[first + i];
-      if (r.range <= 0.f || neighbour <= 0.f) continue;
-      if (std::abs(r.range - neighbour) <= config_.mixed_pixel_jump_m) continue;
-      if (mixing_.uniform(2 * pulses_[i].index) >= config_.mixed_pixel_probability) continue;
-      const double u = mixing_.uniform(2 * pulses_[i].index + 1);
-      r.range = static_cast<float>(neighbour + u * (r.range - neighbour));
-    }
     tail_.clear();
     for (std::size_t i = n > stride ? n - stride : 0; i < n; ++i)
       tail_.push_back(out[first + i].range);

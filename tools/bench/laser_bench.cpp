@@ -114,14 +114,24 @@ sim::laser::LaserConfig preset(int which) {
 constexpr robot::TimeNs kStep =
     6'250'000;  // the simulator's physics step: pulses come in these windows
 
-// One full 3D scan of the model as the simulator runs it (one call per physics step).
-std::size_t model_scan(sim::laser::LaserModel& laser, std::vector<robot::LaserReturn>& out) {
+// One full 3D scan of the model as the simulator runs it: one call per physics step, the
+// returns buffer emptied before each (the simulator copies them into its slices).
+struct ScanCount {
+  std::size_t pulses = 0, returns = 0;
+};
+ScanCount model_scan(sim::laser::LaserModel& laser, std::vector<robot::LaserReturn>& out,
+                     bool count_returns) {
   Fixture& f = fixture();
-  out.clear();
+  ScanCount count;
   const robot::TimeNs scan = laser.config().pattern->scan_period();
-  for (robot::TimeNs t = 0; t < scan; t += kStep)
+  for (robot::TimeNs t = 0; t < scan; t += kStep) {
+    out.clear();
     laser.scan(t, t + kStep, f.T_world_sensor, f.T_world_sensor, f.scene, 1, out);
-  return out.size();
+    count.pulses += out.size();
+    if (!count_returns) continue;
+    for (const auto& r : out) count.returns += r.range > 0.f;
+  }
+  return count;
 }
 
 // The same rays in Embree's layout, one stream per physics step as the model traces them.
@@ -179,7 +189,7 @@ void BM_ModelBesideRawEmbree(benchmark::State& state) {
     for (int k = 0; k < 2; ++k) {
       const auto begin = Clock::now();
       if ((k == 0) == model_first) {
-        pulses += model_scan(laser, out);
+        pulses += model_scan(laser, out, false).pulses;
         model_s += std::chrono::duration<double>(Clock::now() - begin).count();
       } else {
         rays += raw_scan(work);
@@ -187,18 +197,19 @@ void BM_ModelBesideRawEmbree(benchmark::State& state) {
       }
     }
   }
-  std::size_t returns = 0, hits = 0;
-  for (const auto& r : out) returns += r.range > 0.f;
+  const ScanCount count = model_scan(laser, out, true);  // untimed
+  std::size_t hits = 0, traced = 0;
   for (const auto& b : work) {
     for (const auto& q : b) hits += q.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+    traced += b.size();
   }
   state.counters["model_pulses_per_s"] = static_cast<double>(pulses) / model_s;
   state.counters["raw_rays_per_s"] = static_cast<double>(rays) / raw_s;
   state.counters["keeps"] =
       (static_cast<double>(pulses) / model_s) / (static_cast<double>(rays) / raw_s);
-  state.counters["hit_fraction"] = static_cast<double>(hits) / static_cast<double>(out.size());
+  state.counters["hit_fraction"] = static_cast<double>(hits) / static_cast<double>(traced);
   state.counters["return_fraction"] =
-      static_cast<double>(returns) / static_cast<double>(out.size());
+      static_cast<double>(count.returns) / static_cast<double>(count.pulses);
   state.SetLabel(state.range(0) == 0 ? "helpmate_spiral" : "rotating_utm30");
 }
 
