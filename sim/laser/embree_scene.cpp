@@ -235,16 +235,29 @@ int EmbreeScene::material(const TracedRay& ray) const {
   return s.world->triangle_material()[ray.prim_id];
 }
 
-void EmbreeScene::incidence(const std::vector<TracedRay>& rays, std::size_t begin, std::size_t end,
-                            std::vector<Incidence>& out) const {
+void EmbreeScene::incidence(const std::vector<TracedRay>& rays, std::size_t begin,
+                            std::size_t end, std::vector<Incidence>& out) const {
+  const Impl& s = *impl_;
+  const unsigned static_instance = s.static_instance;
+  const std::size_t terrain_triangles = s.world->terrain_triangle_count();
+  const auto& triangle_material = s.world->triangle_material();
+  const int terrain_material = terrain_triangles > 0 ? triangle_material[0] : 0;
   for (std::size_t i = begin; i < end; ++i) {
     const TracedRay& ray = rays[i];
     if (!ray.hit()) continue;
+    // The static scene (most hits) inline; the rest as in world_normal() and material().
+    Eigen::Vector3f n(ray.ng_x, ray.ng_y, ray.ng_z);
+    int material = terrain_material;
+    if (ray.inst_id != static_instance) {
+      n = s.instances[ray.inst_id].rotation * n;
+      material = s.instances[ray.inst_id].material;
+    } else if (ray.prim_id >= terrain_triangles) {
+      material = triangle_material[ray.prim_id];
+    }
     // |n . d| / |n|: Embree's normal is not unit, and faces either way.
-    const Eigen::Vector3f n = world_normal(ray);
     const float dot = n.x() * ray.dir_x + n.y() * ray.dir_y + n.z() * ray.dir_z;
     out[i].cos_incidence = std::min(1.f, std::abs(dot) / n.norm());
-    out[i].material = material(ray);
+    out[i].material = material;
   }
 }
 

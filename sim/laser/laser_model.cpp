@@ -133,6 +133,12 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
   const double max_range_sq = config_.max_range_m * config_.max_range_m;
   const double inverse_resolution = config_.resolution_m > 0.0 ? 1.0 / config_.resolution_m : 0.0;
   const bool quantize = config_.quantize && config_.resolution_m > 0.0;
+  // The configuration in locals: the loop's stores into `out` would make the compiler
+  // reload every member on every pulse.
+  const bool noise = config_.noise;
+  const double sigma_near = config_.sigma_near_m, sigma_far = config_.sigma_far_m;
+  const double sigma_break = config_.sigma_break_m, resolution = config_.resolution_m;
+  const double min_range = config_.min_range_m, max_range = config_.max_range_m;
   const float inverse_ref = static_cast<float>(1.0 / ref);
   const std::size_t stride = static_cast<std::size_t>(std::max(1, config_.neighbour_stride));
   const float jump = static_cast<float>(config_.mixed_pixel_jump_m);
@@ -159,17 +165,13 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
     // waited for most when it came last).
     const float intensity = std::min(
         1.f, static_cast<float>(echo) * inverse_ref / std::max(1.f, ray.t_far * ray.t_far));
-    if (config_.noise) {
-      const double sigma =
-          range <= config_.sigma_break_m ? config_.sigma_near_m : config_.sigma_far_m;
-      range += sigma * noise_.gaussian_ziggurat(p.index);
-    }
-    if (range < config_.min_range_m || range <= 0.0) continue;
-    // Rounding half up by truncation (ranges are positive here): no libm call per pulse.
-    if (quantize)
-      range = static_cast<double>(static_cast<std::int64_t>(range * inverse_resolution + 0.5)) *
-              config_.resolution_m;
-    if (range < config_.min_range_m || range > config_.max_range_m) continue;
+    if (noise)
+      range += (range <= sigma_break ? sigma_near : sigma_far) * noise_.gaussian_ziggurat(p.index);
+    if (range < min_range || range <= 0.0) continue;
+    // Rounding to the nearest step by adding and taking away 2^52 (exact for ranges below
+    // 2^51 steps): two additions, no conversion to integer and back, no libm call.
+    if (quantize) range = ((range * inverse_resolution + 0x1p52) - 0x1p52) * resolution;
+    if (range < min_range || range > max_range) continue;
     r.range = static_cast<float>(range);
     r.intensity = intensity;
 

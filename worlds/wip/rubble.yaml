@@ -26,7 +26,7 @@ world:
 sensors:
   - {preset: rotating_utm30, name: utm30}
 robot:
-  urdf: ../robot/models/field_rover.urdf
+  urdf: ../../robot/models/field_rover.urdf
   start: {x: -9, y: 0}
 mission:
   goal: {x: 9, y: 0}
