@@ -72,12 +72,15 @@ class Spiral : public ScanPattern {
     // The tabulated case is the hot one: whole ns per pulse, one division per call.
     const robot::TimeNs period = static_cast<robot::TimeNs>(1e9 / c_.pulse_rate_hz);
     std::size_t row = first % table_.size();
-    for (std::uint64_t k = first;; ++k) {
-      const robot::TimeNs t = static_cast<robot::TimeNs>(k) * period;
-      if (t >= t1) break;
-      out.push_back(table_[row]);
-      out.back().index = k;
-      out.back().time = t;
+    // Pulses first..end-1 leave before t1: end = ceil(t1 / period).
+    const auto end =
+        t1 <= 0 ? std::uint64_t{0} : static_cast<std::uint64_t>((t1 + period - 1) / period);
+    if (end <= first) return;
+    out.reserve(out.size() + (end - first));
+    for (std::uint64_t k = first; k < end; ++k) {
+      Pulse& p = out.emplace_back(table_[row]);
+      p.index = k;
+      p.time = static_cast<robot::TimeNs>(k) * period;
       if (++row == table_.size()) row = 0;
     }
   }
