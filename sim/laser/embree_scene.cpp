@@ -66,12 +66,13 @@ struct EmbreeScene::Impl {
     int object = -1;      // moving object index into World::moving_objects(), or -1
     int robot_body = -1;  // RobotModel::bodies index, or -1
     int material = -1;
-    Eigen::Matrix3f rotation = Eigen::Matrix3f::Identity();  // object to world, for normals
   };
   std::vector<Instance> instances;
+  // Per instance, beside `instances` as HitLookup reads them: object to world rotation (for
+  // normals) and material.
+  std::vector<Eigen::Matrix3f> rotations;
+  std::vector<int> materials;
   unsigned static_instance = 0;
-  std::vector<std::uint16_t> static_material;
-  std::vector<std::int32_t> static_object;
 
   RTCScene make_scene(const robot::TriangleMesh& mesh, RTCBuildQuality quality) {
     RTCScene scene = rtcNewScene(device);
@@ -110,17 +111,22 @@ struct EmbreeScene::Impl {
                             Eigen::Matrix<float, 3, 4>::Identity().eval().data());
     rtcCommitGeometry(instance);
     const unsigned id = rtcAttachGeometry(top, instance);
-    if (id >= instances.size()) instances.resize(id + 1);
+    if (id >= instances.size()) {
+      instances.resize(id + 1);
+      rotations.resize(id + 1, Eigen::Matrix3f::Identity());
+      materials.resize(id + 1, -1);
+    }
     instances[id] = info;
     instances[id].geometry = instance;
+    materials[id] = info.material;
     return id;
   }
 
-  static void set_transform(Instance& instance, const Eigen::Isometry3d& T) {
+  void set_transform(unsigned id, const Eigen::Isometry3d& T) {
     const Eigen::Matrix<float, 3, 4> m = T.matrix().topRows<3>().cast<float>();
-    rtcSetGeometryTransform(instance.geometry, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, m.data());
-    rtcCommitGeometry(instance.geometry);
-    instance.rotation = m.leftCols<3>();
+    rtcSetGeometryTransform(instances[id].geometry, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, m.data());
+    rtcCommitGeometry(instances[id].geometry);
+    rotations[id] = m.leftCols<3>();
   }
 };
 
@@ -166,11 +172,12 @@ int EmbreeScene::robot_material() const {
 void EmbreeScene::update(robot::TimeNs t, const Eigen::Isometry3d& T_world_base,
                          const std::vector<double>& wheel_angles) {
   Impl& s = *impl_;
-  for (auto& instance : s.instances) {
+  for (unsigned id = 0; id < s.instances.size(); ++id) {
+    const Impl::Instance& instance = s.instances[id];
     if (instance.geometry == nullptr) continue;
     if (instance.object >= 0) {
-      Impl::set_transform(instance, s.world->moving_objects()[instance.object].T_world_object(
-                                        t, s.world->terrain()));
+      s.set_transform(
+          id, s.world->moving_objects()[instance.object].T_world_object(t, s.world->terrain()));
     } else if (instance.robot_body >= 0) {
       const robot::Body& body = s.robot->bodies[instance.robot_body];
       Eigen::Isometry3d T = T_world_base;
@@ -182,7 +189,7 @@ void EmbreeScene::update(robot::TimeNs t, const Eigen::Isometry3d& T_world_base,
         }
         T = T * body.T_parent_body * Eigen::AngleAxisd(angle, body.axis_body);
       }
-      Impl::set_transform(instance, T);
+      s.set_transform(id, T);
     }
   }
   rtcCommitScene(s.top);
@@ -218,58 +225,33 @@ void EmbreeScene::trace(std::vector<TracedRay>& rays, std::size_t begin, std::si
                  static_cast<unsigned>(end - begin), sizeof(RTCRayHit));
 }
 
-// The static scene is instanced with the identity; a moving instance's normal (given by
-// Embree in the instanced scene's frame) turns with it.
-Eigen::Vector3f EmbreeScene::world_normal(const TracedRay& ray) const {
-  const Eigen::Vector3f n(ray.ng_x, ray.ng_y, ray.ng_z);
-  if (ray.inst_id == impl_->static_instance) return n;
-  return impl_->instances[ray.inst_id].rotation * n;
-}
-
-int EmbreeScene::material(const TracedRay& ray) const {
+HitLookup EmbreeScene::lookup() const {
   const Impl& s = *impl_;
-  if (ray.inst_id != s.static_instance) return s.instances[ray.inst_id].material;
+  HitLookup l;
+  l.static_instance = s.static_instance;
+  l.terrain_triangles = s.world->terrain_triangle_count();
+  l.triangle_material = s.world->triangle_material().data();
   // Terrain triangles come first and share one material: no lookup in tables of millions
   // of entries (a cache miss a pulse) for the ground.
-  if (ray.prim_id < s.world->terrain_triangle_count()) return s.world->triangle_material()[0];
-  return s.world->triangle_material()[ray.prim_id];
-}
-
-void EmbreeScene::incidence(const std::vector<TracedRay>& rays, std::size_t begin,
-                            std::size_t end, std::vector<Incidence>& out) const {
-  const Impl& s = *impl_;
-  const unsigned static_instance = s.static_instance;
-  const std::size_t terrain_triangles = s.world->terrain_triangle_count();
-  const auto& triangle_material = s.world->triangle_material();
-  const int terrain_material = terrain_triangles > 0 ? triangle_material[0] : 0;
-  for (std::size_t i = begin; i < end; ++i) {
-    const TracedRay& ray = rays[i];
-    if (!ray.hit()) continue;
-    // The static scene (most hits) inline; the rest as in world_normal() and material().
-    Eigen::Vector3f n(ray.ng_x, ray.ng_y, ray.ng_z);
-    int material = terrain_material;
-    if (ray.inst_id != static_instance) {
-      n = s.instances[ray.inst_id].rotation * n;
-      material = s.instances[ray.inst_id].material;
-    } else if (ray.prim_id >= terrain_triangles) {
-      material = triangle_material[ray.prim_id];
-    }
-    // |n . d| / |n|: Embree's normal is not unit, and faces either way.
-    const float dot = n.x() * ray.dir_x + n.y() * ray.dir_y + n.z() * ray.dir_z;
-    out[i].cos_incidence = std::min(1.f, std::abs(dot) / n.norm());
-    out[i].material = material;
-  }
+  l.terrain_material = l.terrain_triangles > 0 ? l.triangle_material[0] : 0;
+  l.instance_rotation = s.rotations.data();
+  l.instance_material = s.materials.data();
+  return l;
 }
 
 Hit EmbreeScene::hit(const TracedRay& ray) const {
   Hit h;
   if (!ray.hit()) return h;
   const Impl& s = *impl_;
-  Eigen::Vector3f n = world_normal(ray).normalized();
+  // The static scene is instanced with the identity; a moving instance's normal (given by
+  // Embree in the instanced scene's frame) turns with it.
+  Eigen::Vector3f n(ray.ng_x, ray.ng_y, ray.ng_z);
+  if (ray.inst_id != s.static_instance) n = s.rotations[ray.inst_id] * n;
+  n.normalize();
   if (n.x() * ray.dir_x + n.y() * ray.dir_y + n.z() * ray.dir_z > 0.f) n = -n;
   h.range = ray.t_far;
   h.normal = n;
-  h.material = material(ray);
+  h.material = lookup().incidence(ray).material;
   if (ray.inst_id == s.static_instance) {
     if (ray.prim_id >= s.world->terrain_triangle_count())
       h.object = s.world->triangle_object()[ray.prim_id];

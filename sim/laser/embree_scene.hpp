@@ -4,6 +4,8 @@
 // once, plus one instance per moving body (scripted objects, the robot's own chassis and
 // wheels) whose transforms are updated each step instead of rebuilding anything.
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -54,10 +56,38 @@ struct alignas(16) TracedRay {
 };
 
 // What a laser model needs of a traced ray's hit: the cosine of the angle between the ray
-// and the surface normal, and the surface's material.
+// and the surface normal as |n . d| / |n| of Embree's normal n, which is not unit (the
+// model folds the division into its own), and the surface's material.
 struct Incidence {
-  float cos_incidence = 0.f;  // in [0, 1]
+  float abs_dot = 0.f;      // |n . d|
+  float normal_norm = 1.f;  // |n|
   int material = -1;
+};
+
+// The scene's tables that turn a traced ray's ids into its material and world normal, for a
+// model's hot loop to read inline, without a call per ray (EmbreeScene::lookup(); valid
+// while the scene lives; the rotations follow update()).
+struct HitLookup {
+  unsigned static_instance = 0;
+  std::size_t terrain_triangles = 0;  // the static scene's first triangles: one material
+  int terrain_material = 0;
+  const std::uint16_t* triangle_material = nullptr;    // the static scene's, per triangle
+  const Eigen::Matrix3f* instance_rotation = nullptr;  // per instance: object to world
+  const int* instance_material = nullptr;
+
+  // A ray that hit (ray.hit()); Embree's normal faces either way.
+  Incidence incidence(const TracedRay& ray) const {
+    Eigen::Vector3f n(ray.ng_x, ray.ng_y, ray.ng_z);
+    int material = terrain_material;
+    if (ray.inst_id != static_instance) {
+      n = instance_rotation[ray.inst_id] * n;
+      material = instance_material[ray.inst_id];
+    } else if (ray.prim_id >= terrain_triangles) {
+      material = triangle_material[ray.prim_id];
+    }
+    const float dot = n.x() * ray.dir_x + n.y() * ray.dir_y + n.z() * ray.dir_z;
+    return {std::abs(dot), n.norm(), material};
+  }
 };
 
 class EmbreeScene {
@@ -73,18 +103,13 @@ class EmbreeScene {
               const std::vector<double>& wheel_angles);
   // Traces rays [begin, end) in place, given in emission order. Thread-safe.
   void trace(std::vector<TracedRay>& rays, std::size_t begin, std::size_t end) const;
-  // The incidence of each traced ray [begin, end) that hit (out[i] for rays[i]; others are
-  // left alone): one call per batch, not per ray, in the model's hot loop.
-  void incidence(const std::vector<TracedRay>& rays, std::size_t begin, std::size_t end,
-                 std::vector<Incidence>& out) const;
+  HitLookup lookup() const;
   // The whole hit record of a traced ray, for ground truth.
   Hit hit(const TracedRay& ray) const;
   int robot_material() const;
 
  private:
   struct Impl;
-  Eigen::Vector3f world_normal(const TracedRay& ray) const;  // not unit
-  int material(const TracedRay& ray) const;
   std::unique_ptr<Impl> impl_;
 };
 

@@ -124,8 +124,7 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
     for (auto& t : pool) t.join();
   }
   last_scene_ = &scene;
-  incidence_.resize(n);
-  scene.incidence(rays_, 0, n, incidence_);
+  const HitLookup lookup = scene.lookup();
 
   const std::size_t first = out.size();
   out.reserve(first + n);
@@ -142,15 +141,20 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
   const float inverse_ref = static_cast<float>(1.0 / ref);
   const std::size_t stride = static_cast<std::size_t>(std::max(1, config_.neighbour_stride));
   const float jump = static_cast<float>(config_.mixed_pixel_jump_m);
+  const bool mixed_pixels = config_.mixed_pixels;
+  const double mixed_pixel_probability = config_.mixed_pixel_probability;
   for (std::size_t i = 0; i < n; ++i) {
     const Pulse& p = pulses_[i];
     const TracedRay& ray = rays_[i];
     robot::LaserReturn& r =
         out.emplace_back(robot::LaserReturn{p.time, p.azimuth, p.elevation, 0.f, 0.f, p.beam});
     if (!ray.hit()) continue;
-    const Incidence& incidence = incidence_[i];
+    const Incidence incidence = lookup.incidence(ray);
     const std::size_t mi = static_cast<std::size_t>(incidence.material);
-    const double cos_incidence = incidence.cos_incidence;
+    // One division for both the cosine, |n . d| / |n|, and the intensity's 1 / range^2.
+    const float range_sq = std::max(1.f, ray.t_far * ray.t_far);
+    const float inverse = 1.f / (incidence.normal_norm * range_sq);
+    const double cos_incidence = std::min(1.f, incidence.abs_dot * inverse * range_sq);
     // Beyond the critical angle the beam slides off; a glittering surface mirrors it away
     // unless it meets it nearly head on. (Compared as cosines: no acos per pulse; the
     // tighter of the two per material.)
@@ -161,10 +165,9 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
     const double echo = materials_[mi].reflectivity * cos_incidence;
     double range = ray.t_far;
     if (range * range * ref > max_range_sq * echo) continue;
-    // The echo's strength at the true range (in float: the division is what this loop
-    // waited for most when it came last).
-    const float intensity = std::min(
-        1.f, static_cast<float>(echo) * inverse_ref / std::max(1.f, ray.t_far * ray.t_far));
+    // The echo's strength at the true range.
+    const float intensity =
+        std::min(1.f, static_cast<float>(echo) * inverse_ref * inverse * incidence.normal_norm);
     if (noise)
       range += (range <= sigma_break ? sigma_near : sigma_far) * noise_.gaussian_ziggurat(p.index);
     if (range < min_range || range <= 0.0) continue;
@@ -175,7 +178,7 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
     r.range = static_cast<float>(range);
     r.intensity = intensity;
 
-    if (!config_.mixed_pixels) continue;
+    if (!mixed_pixels) continue;
     // A beam whose footprint straddles a depth jump returns a blend of the two surfaces
     // (the neighbour as returned, after its own blending: pulses are taken in order).
     float neighbour;
@@ -187,7 +190,7 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
       continue;
     }
     if (neighbour <= 0.f || std::abs(r.range - neighbour) <= jump) continue;
-    if (mixing_.uniform(2 * p.index) >= config_.mixed_pixel_probability) continue;
+    if (mixing_.uniform(2 * p.index) >= mixed_pixel_probability) continue;
     const double u = mixing_.uniform(2 * p.index + 1);
     r.range = static_cast<float>(neighbour + u * (r.range - neighbour));
   }

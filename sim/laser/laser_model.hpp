@@ -68,7 +68,6 @@ class LaserModel {
   RandomStream noise_, mixing_;
   std::vector<Pulse> pulses_;
   std::vector<TracedRay> rays_;
-  std::vector<Incidence> incidence_;
   const EmbreeScene* last_scene_ = nullptr;
   // The previous scan's last ranges, so that neighbours across calls are seen too.
   std::vector<float> tail_;
