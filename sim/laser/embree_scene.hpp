@@ -57,10 +57,11 @@ struct alignas(16) TracedRay {
 
 // What a laser model needs of a traced ray's hit: the cosine of the angle between the ray
 // and the surface normal as |n . d| / |n| of Embree's normal n, which is not unit (the
-// model folds the division into its own), and the surface's material.
+// model decides what it can on the squares, before any square root or division), and the
+// surface's material.
 struct Incidence {
-  float abs_dot = 0.f;      // |n . d|
-  float normal_norm = 1.f;  // |n|
+  float abs_dot = 0.f;         // |n . d|
+  float normal_norm_sq = 1.f;  // |n|^2
   int material = -1;
 };
 
@@ -86,7 +87,7 @@ struct HitLookup {
       material = triangle_material[ray.prim_id];
     }
     const float dot = n.x() * ray.dir_x + n.y() * ray.dir_y + n.z() * ray.dir_z;
-    return {std::abs(dot), n.norm(), material};
+    return {std::abs(dot), n.squaredNorm(), material};
   }
 };
 

@@ -51,8 +51,9 @@ LaserModel::LaserModel(LaserConfig config, std::vector<Material> materials, Mate
   materials_.push_back(robot_material);
   for (const auto& m : materials_) {
     const double critical = std::cos(m.critical_incidence);
-    cos_min_incidence_.push_back(m.specular ? std::max(critical, std::cos(m.specular_cone))
-                                            : critical);
+    const double cos_min = m.specular ? std::max(critical, std::cos(m.specular_cone)) : critical;
+    response_.push_back(
+        {static_cast<float>(cos_min * cos_min), static_cast<float>(m.reflectivity)});
   }
 }
 
@@ -139,6 +140,8 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
   const double sigma_break = config_.sigma_break_m, resolution = config_.resolution_m;
   const double min_range = config_.min_range_m, max_range = config_.max_range_m;
   const float inverse_ref = static_cast<float>(1.0 / ref);
+  const float reference = static_cast<float>(ref);
+  const float max_range_sq_f = static_cast<float>(max_range_sq);
   const std::size_t stride = static_cast<std::size_t>(std::max(1, config_.neighbour_stride));
   const float jump = static_cast<float>(config_.mixed_pixel_jump_m);
   const bool mixed_pixels = config_.mixed_pixels;
@@ -151,23 +154,25 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
     if (!ray.hit()) continue;
     const Incidence incidence = lookup.incidence(ray);
     const std::size_t mi = static_cast<std::size_t>(incidence.material);
-    // One division for both the cosine, |n . d| / |n|, and the intensity's 1 / range^2.
-    const float range_sq = std::max(1.f, ray.t_far * ray.t_far);
-    const float inverse = 1.f / (incidence.normal_norm * range_sq);
-    const double cos_incidence = std::min(1.f, incidence.abs_dot * inverse * range_sq);
+    const MaterialResponse& m = response_[mi];
+    // Both tests below on squares, as |n . d| against cos * |n|: the branches wait for no
+    // square root or division (those then run beside the noise).
     // Beyond the critical angle the beam slides off; a glittering surface mirrors it away
-    // unless it meets it nearly head on. (Compared as cosines: no acos per pulse; the
-    // tighter of the two per material.)
-    if (cos_incidence < cos_min_incidence_[mi]) continue;
+    // unless it meets it nearly head on (the tighter of the two cosines per material).
+    const float dot = incidence.abs_dot, norm_sq = incidence.normal_norm_sq;
+    if (dot * dot < m.cos_min_sq * norm_sq) continue;
     // Lidar equation: the echo falls as reflectivity x cos(incidence) / range^2; the
     // detector needs what a reference target gives at the declared range. So a target of
     // reflectivity rho is seen to max_range sqrt(rho cos / ref): 12 m bright, 4 m at 0.1.
-    const double echo = materials_[mi].reflectivity * cos_incidence;
-    double range = ray.t_far;
-    if (range * range * ref > max_range_sq * echo) continue;
-    // The echo's strength at the true range.
+    // Here range^2 ref > max_range^2 rho |n . d| / |n|, squared.
+    const float t = ray.t_far;
+    const float lhs = t * t * reference, rhs = max_range_sq_f * m.reflectivity * dot;
+    if (lhs * lhs * norm_sq > rhs * rhs) continue;
+    double range = t;
+    // The echo's strength at the true range: rho cos / (ref max(1, range^2)), cos clamped.
+    const float cos_incidence = std::min(1.f, dot / std::sqrt(norm_sq));
     const float intensity =
-        std::min(1.f, static_cast<float>(echo) * inverse_ref * inverse * incidence.normal_norm);
+        std::min(1.f, m.reflectivity * cos_incidence * inverse_ref / std::max(1.f, t * t));
     if (noise)
       range += (range <= sigma_break ? sigma_near : sigma_far) * noise_.gaussian_ziggurat(p.index);
     if (range < min_range || range <= 0.0) continue;

@@ -63,8 +63,14 @@ class LaserModel {
 
  private:
   LaserConfig config_;
-  std::vector<Material> materials_;        // the world's, then the robot's
-  std::vector<double> cos_min_incidence_;  // per material: below it, no return
+  std::vector<Material> materials_;  // the world's, then the robot's
+  // Per material: the squared cosine of incidence below which nothing returns, and the
+  // reflectivity, as the hot loop reads them.
+  struct MaterialResponse {
+    float cos_min_sq;
+    float reflectivity;
+  };
+  std::vector<MaterialResponse> response_;
   RandomStream noise_, mixing_;
   std::vector<Pulse> pulses_;
   std::vector<TracedRay> rays_;
