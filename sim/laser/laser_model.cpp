@@ -129,8 +129,6 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
 
   const std::size_t first = out.size();
   out.reserve(first + n);
-  const double ref = config_.reference_reflectivity;
-  const double max_range_sq = config_.max_range_m * config_.max_range_m;
   const double inverse_resolution = config_.resolution_m > 0.0 ? 1.0 / config_.resolution_m : 0.0;
   const bool quantize = config_.quantize && config_.resolution_m > 0.0;
   // The configuration in locals: the loop's stores into `out` would make the compiler
@@ -139,9 +137,9 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
   const double sigma_near = config_.sigma_near_m, sigma_far = config_.sigma_far_m;
   const double sigma_break = config_.sigma_break_m, resolution = config_.resolution_m;
   const double min_range = config_.min_range_m, max_range = config_.max_range_m;
-  const float inverse_ref = static_cast<float>(1.0 / ref);
-  const float reference = static_cast<float>(ref);
-  const float max_range_sq_f = static_cast<float>(max_range_sq);
+  const float reference = static_cast<float>(config_.reference_reflectivity);
+  const float inverse_ref = static_cast<float>(1.0 / config_.reference_reflectivity);
+  const float max_range_sq = static_cast<float>(config_.max_range_m * config_.max_range_m);
   const std::size_t stride = static_cast<std::size_t>(std::max(1, config_.neighbour_stride));
   const float jump = static_cast<float>(config_.mixed_pixel_jump_m);
   const bool mixed_pixels = config_.mixed_pixels;
@@ -166,7 +164,7 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
     // reflectivity rho is seen to max_range sqrt(rho cos / ref): 12 m bright, 4 m at 0.1.
     // Here range^2 ref > max_range^2 rho |n . d| / |n|, squared.
     const float t = ray.t_far;
-    const float lhs = t * t * reference, rhs = max_range_sq_f * m.reflectivity * dot;
+    const float lhs = t * t * reference, rhs = max_range_sq * m.reflectivity * dot;
     if (lhs * lhs * norm_sq > rhs * rhs) continue;
     double range = t;
     // The echo's strength at the true range: rho cos / (ref max(1, range^2)), cos clamped.
