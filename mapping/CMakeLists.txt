@@ -6,6 +6,7 @@ pkg_check_modules(PCL_REGISTRATION REQUIRED IMPORTED_TARGET pcl_registration>=1.
 find_package(Ceres 2.1 REQUIRED)
 add_library(crossbench_mapping
   crossability.cpp
+  crossability_sweep.cpp
   drivability.cpp
   elevation_map.cpp
   grid_window.cpp

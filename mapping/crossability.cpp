@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mapping/crossability_sweep.hpp"
+
 namespace crossbench::mapping {
 
 namespace {
@@ -141,11 +143,17 @@ CrossingSummary CrossabilityMap::summary(CellIndex c) const {
 }
 
 void CrossabilityMap::update_all(const HeightGrid& heights) {
-  window_.move_origin(heights.window.origin(), [](std::size_t) {});
-  for (int j = 0; j < window_.cells(); ++j) {
-    for (int i = 0; i < window_.cells(); ++i) {
-      const CellIndex c = window_.at(i, j);
-      bits_[window_.index(c)] = evaluate(heights, c, rules_);
+  follow(heights);
+  store_rectangle(heights, window_.origin(), window_.cells(), window_.cells());
+}
+
+void CrossabilityMap::store_rectangle(const HeightGrid& heights, CellIndex lo, int width,
+                                      int height) {
+  evaluate_rectangle(heights, rules_, lo, width, height, rectangle_);
+  for (int j = 0; j < height; ++j) {
+    for (int i = 0; i < width; ++i) {
+      bits_[window_.index(CellIndex{lo.x + i, lo.y + j})] =
+          rectangle_[static_cast<std::size_t>(j) * width + i];
     }
   }
 }
@@ -156,7 +164,7 @@ void CrossabilityMap::update(const HeightGrid& heights, std::span<const std::uin
 }
 
 void CrossabilityMap::mark(const HeightGrid& heights, std::span<const std::uint32_t> changed) {
-  window_.move_origin(heights.window.origin(), [&](std::size_t i) { bits_[i] = 0; });
+  follow(heights);
   const int reach = rules_.reach;
   // Blocks are marked in a small wrapped grid: every block that overlaps the window has its
   // own slot, so a flag per slot dedups them without sorting.
@@ -178,18 +186,57 @@ void CrossabilityMap::mark(const HeightGrid& heights, std::span<const std::uint3
   }
 }
 
-void CrossabilityMap::refresh(const HeightGrid& heights) {
-  window_.move_origin(heights.window.origin(), [&](std::size_t i) { bits_[i] = 0; });
+void CrossabilityMap::follow(const HeightGrid& heights) {
+  if (!window_.move_origin(heights.window.origin(), [&](std::size_t i) { bits_[i] = 0; })) return;
+  // Pending blocks that left the window are dropped: a block entering later may take the
+  // same slot, and its mark must not be mistaken for theirs.
   const int slots = window_.cells() / kBlock + 2;
   const auto slot_of = [&](std::int32_t b) { return ((b % slots) + slots) % slots; };
+  const CellIndex o = window_.origin();
+  const int n = window_.cells();
+  const auto overlaps = [&](std::int32_t b, std::int32_t lo) {
+    return (b + 1) * kBlock > lo && b * kBlock < lo + n;
+  };
+  std::erase_if(pending_, [&](std::int64_t key) {
+    const std::int32_t bx = static_cast<std::int32_t>(key >> 32);
+    const std::int32_t by = static_cast<std::int32_t>(static_cast<std::uint32_t>(key));
+    if (overlaps(bx, o.x) && overlaps(by, o.y)) return false;
+    pending_slot_[slot_of(by) * slots + slot_of(bx)] = 0;
+    return true;
+  });
+}
+
+void CrossabilityMap::refresh(const HeightGrid& heights) {
+  follow(heights);
+  if (pending_.empty()) return;
+  const int slots = window_.cells() / kBlock + 2;
+  const auto slot_of = [&](std::int32_t b) { return ((b % slots) + slots) % slots; };
+  // Blocks that fill a good part of their bounding box are evaluated as one rectangle, which
+  // costs a fraction of evaluating cell by cell; a few scattered ones cell by cell.
+  const CellIndex o = window_.origin();
+  const int n = window_.cells();
+  std::int32_t x0 = o.x + n, y0 = o.y + n, x1 = o.x, y1 = o.y;
   for (const std::int64_t key : pending_) {
     const std::int32_t bx = static_cast<std::int32_t>(key >> 32);
     const std::int32_t by = static_cast<std::int32_t>(static_cast<std::uint32_t>(key));
     pending_slot_[slot_of(by) * slots + slot_of(bx)] = 0;
-    for (int y = by * kBlock; y < (by + 1) * kBlock; ++y) {
-      for (int x = bx * kBlock; x < (bx + 1) * kBlock; ++x) {
-        const CellIndex c{x, y};
-        if (window_.contains(c)) bits_[window_.index(c)] = evaluate(heights, c, rules_);
+    x0 = std::min(x0, std::max(o.x, bx * kBlock));
+    y0 = std::min(y0, std::max(o.y, by * kBlock));
+    x1 = std::max(x1, std::min(o.x + n, (bx + 1) * kBlock));
+    y1 = std::max(y1, std::min(o.y + n, (by + 1) * kBlock));
+  }
+  const double box = static_cast<double>(x1 - x0) * (y1 - y0);
+  if (box <= 4.0 * kBlock * kBlock * static_cast<double>(pending_.size())) {
+    store_rectangle(heights, CellIndex{x0, y0}, x1 - x0, y1 - y0);
+  } else {
+    for (const std::int64_t key : pending_) {
+      const std::int32_t bx = static_cast<std::int32_t>(key >> 32);
+      const std::int32_t by = static_cast<std::int32_t>(static_cast<std::uint32_t>(key));
+      for (int y = by * kBlock; y < (by + 1) * kBlock; ++y) {
+        for (int x = bx * kBlock; x < (bx + 1) * kBlock; ++x) {
+          const CellIndex c{x, y};
+          if (window_.contains(c)) bits_[window_.index(c)] = evaluate(heights, c, rules_);
+        }
       }
     }
   }

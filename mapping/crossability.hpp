@@ -76,12 +76,18 @@ class CrossabilityMap {
   static std::uint16_t evaluate(const HeightGrid& heights, CellIndex c, const Rules& rules);
 
  private:
+  // Follows the height grid's window if it scrolled.
+  void follow(const HeightGrid& heights);
+  // Evaluates the cells [lo, lo + (width, height)) of the window together.
+  void store_rectangle(const HeightGrid& heights, CellIndex lo, int width, int height);
+
   GridWindow window_;
   CrossabilityLimits limits_;
   Rules rules_;
   std::vector<std::uint16_t> bits_;         // 2 bits per heading
   std::vector<std::int64_t> pending_;       // blocks to re-evaluate
   std::vector<std::uint8_t> pending_slot_;  // per wrapped block slot: marked and pending
+  std::vector<std::uint16_t> rectangle_;    // scratch of store_rectangle
 };
 
 }  // namespace crossbench::mapping

@@ -62,12 +62,17 @@ void MapBuilder::update_composites() {
   const StampedPose& pose = poses_.latest();
   const Eigen::Vector2d robot_xy = pose.T_map_base.translation().head<2>();
   local_elevation_.fill_occluded(robot_xy);
-  local_crossability_.update(local_elevation_.grid(), local_elevation_.take_changes());
+  local_crossability_.mark(local_elevation_.grid(), local_elevation_.take_changes());
   composite_occupancy_.project(local_occupancy_, robot_xy, pose.covariance_xy_yaw);
   composite_elevation_.project(local_elevation_);
   composite_crossability_.mark(composite_elevation_.grid(), composite_elevation_.take_changes());
   local_occupancy_.move_to(robot_xy);
   local_elevation_.move_to(robot_xy);
+}
+
+const CrossabilityMap& MapBuilder::local_crossability() {
+  local_crossability_.refresh(local_elevation_.grid());
+  return local_crossability_;
 }
 
 const CrossabilityMap& MapBuilder::composite_crossability() {

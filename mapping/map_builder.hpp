@@ -52,8 +52,9 @@ class MapBuilder {
   const CompositeOccupancyMap& composite_occupancy() const { return composite_occupancy_; }
   const LocalElevationMap& local_elevation() const { return local_elevation_; }
   const CompositeElevationMap& composite_elevation() const { return composite_elevation_; }
-  const CrossabilityMap& local_crossability() const { return local_crossability_; }
-  // Evaluated when read: the composite is large and read rarely (planning, pictures).
+  // Both crossability maps are evaluated when read: the closed loop plans on its own coarser
+  // grid, so only pictures, reports and tests read them, and rarely.
+  const CrossabilityMap& local_crossability();
   const CrossabilityMap& composite_crossability();
   // Every return so far, merged per voxel; nullptr when the config keeps none.
   const PointMap* point_map() const { return point_map_ ? &*point_map_ : nullptr; }

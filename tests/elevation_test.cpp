@@ -6,9 +6,11 @@
 #include <fstream>
 #include <map>
 #include <numbers>
+#include <random>
 #include <sstream>
 
 #include "mapping/crossability.hpp"
+#include "mapping/crossability_sweep.hpp"
 #include "mapping/drivability.hpp"
 #include "tests/mapping_support.hpp"
 
@@ -266,6 +268,98 @@ TEST(Crossability, AStepBetweenTheLimitsIsCrossableDownButNotUp) {
   EXPECT_EQ(crossing(bits, 5), Crossing::kUnknown);
   EXPECT_EQ(crossing(bits, kNorth), Crossing::kBlocked);  // the baselines of N, S, E and W miss it
   EXPECT_EQ(crossing(bits, kEast), Crossing::kTraversable);
+}
+
+// Rough random ground with steps, spikes and holes of unknown cells, on a window whose
+// storage wraps: every kind of answer occurs, and the rectangle reaches past the window.
+mapping::HeightGrid rough_grid(double resolution, int cells, unsigned seed) {
+  mapping::HeightGrid g(mapping::GridWindow(resolution, cells, Eigen::Vector2d::Zero()));
+  g.window.move_origin(CellIndex{g.window.origin().x + 37, g.window.origin().y - 23},
+                       [](std::size_t) {});
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int j = 0; j < cells; ++j) {
+    for (int i = 0; i < cells; ++i) {
+      const CellIndex c = g.window.at(i, j);
+      const Eigen::Vector2d p = g.window.centre_of(c);
+      double z =
+          0.5 * std::sin(1.3 * p.x()) * std::cos(0.9 * p.y()) + 0.12 * std::floor(p.y() / 1.5);
+      if (u(rng) < 0.02) z += 0.3 * (u(rng) - 0.5);  // spikes
+      const std::size_t k = g.window.index(c);
+      g.height[k] = static_cast<float>(z);
+      g.state[k] = u(rng) < 0.002 ? HeightState::kUnknown
+                   : u(rng) < 0.2 ? HeightState::kOccluded
+                                  : HeightState::kKnown;
+    }
+  }
+  return g;
+}
+
+TEST(Crossability, ARectangleSweptAtOnceEqualsEveryCellEvaluatedAlone) {
+  mapping::CrossabilityLimits wide = kLimits;
+  wide.step_window_m = 0.3;  // six cells at 5 cm: the window longer than the profile's tail
+  const struct {
+    double resolution;
+    mapping::CrossabilityLimits limits;
+  } cases[] = {{0.05, kLimits}, {0.1, kLimits}, {0.05, wide}, {0.2, kLimits}};
+  for (const auto& k : cases) {
+    SCOPED_TRACE(testing::Message() << k.resolution << " m, window " << k.limits.step_window_m);
+    const auto g = rough_grid(k.resolution, 90, 5);
+    const mapping::CrossabilityMap::Rules rules(k.resolution, k.limits);
+    const CellIndex lo{g.window.origin().x - 6, g.window.origin().y + 10};
+    std::vector<std::uint16_t> swept;
+    mapping::evaluate_rectangle(g, rules, lo, 100, 70, swept);
+    int differ = 0, counts[3] = {};
+    for (int j = 0; j < 70; ++j) {
+      for (int i = 0; i < 100; ++i) {
+        const auto alone =
+            mapping::CrossabilityMap::evaluate(g, CellIndex{lo.x + i, lo.y + j}, rules);
+        differ += swept[static_cast<std::size_t>(j) * 100 + i] != alone;
+        for (int h = 0; h < mapping::kHeadings; ++h) ++counts[static_cast<int>(crossing(alone, h))];
+      }
+    }
+    EXPECT_EQ(differ, 0);
+    for (const int n : counts) EXPECT_GT(n, 2000);  // unknown, traversable and blocked all occur
+  }
+}
+
+TEST(Crossability, MarkedCellsAreEvaluatedWhenReadAfterTheWindowScrolled) {
+  // A window that scrolls by more than a block between marks, as a local map does between
+  // reads: every cell read afterwards is what evaluating it alone gives.
+  const auto height = [](CellIndex c) {
+    return static_cast<float>(0.2 * std::sin(0.31 * c.x) + (c.y % 17 == 0 ? 0.15 : 0.0));
+  };
+  mapping::HeightGrid g(mapping::GridWindow(0.05, 120, Eigen::Vector2d::Zero()));
+  mapping::CrossabilityMap map(g.window, kLimits);
+  std::vector<std::uint32_t> changed;
+  const auto fill = [&](std::size_t k) {
+    g.height[k] = height(g.window.cell_at_storage(k));
+    g.state[k] = HeightState::kKnown;
+    changed.push_back(static_cast<std::uint32_t>(k));
+  };
+  for (std::size_t k = 0; k < g.window.cell_count(); ++k) fill(k);
+  map.mark(g, changed);
+  for (int move = 1; move <= 6; ++move) {
+    std::vector<std::size_t> entered;
+    g.window.move_origin(
+        CellIndex{g.window.origin().x + 9, g.window.origin().y + (move % 2 ? 5 : -3)},
+        [&](std::size_t k) { entered.push_back(k); });
+    changed.clear();
+    for (const std::size_t k : entered) fill(k);
+    map.mark(g, changed);
+  }
+  map.refresh(g);
+  int differ = 0;
+  for (int j = 0; j < 120; ++j) {
+    for (int i = 0; i < 120; ++i) {
+      const CellIndex c = g.window.at(i, j);
+      std::uint16_t bits = 0;
+      for (int h = 0; h < mapping::kHeadings; ++h)
+        bits |= static_cast<std::uint16_t>(static_cast<int>(map.at(c, h)) << (2 * h));
+      differ += bits != mapping::CrossabilityMap::evaluate(g, c, kLimits);
+    }
+  }
+  EXPECT_EQ(differ, 0);
 }
 
 // The same two worlds, mapped by the spiral scanner from a rover turning on the spot.

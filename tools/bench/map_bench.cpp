@@ -1,8 +1,9 @@
 // Map benchmark: one revolution of the spiral scanner (about 2000 returns) and one 3D scan
 // of the rotating UTM-30 (about 43,000) inserted into all the maps of Mapping I (local 2D
-// occupancy, local elevation with occlusion fill, local crossability; projection into the
-// composite ones), against OctoMap inserting the same returns, slice by slice from each
-// slice's sensor origin, in the same run. Maps at 5 cm; local 24 m, composite 100 m square.
+// occupancy, local elevation with occlusion fill; projection into the composite ones; the
+// crossability maps are evaluated when read, so a second variant reads both every unit),
+// against OctoMap inserting the same returns, slice by slice from each slice's sensor
+// origin, in the same run. Maps at 5 cm; local 24 m, composite 100 m square.
 // The rover drives at 0.5 m/s over rough terrain with rocks and boxes; returns were
 // recorded beforehand, so only the maps are timed.
 #include <benchmark/benchmark.h>
@@ -142,12 +143,15 @@ void BM_Maps(benchmark::State& state) {
       maps->on_laser_scan(s.scan);
     }
     maps->update_composites();
-    if (state.range(1)) maps->composite_crossability();  // read every unit: evaluated now
+    if (state.range(1)) {  // read every unit: evaluated now
+      maps->local_crossability();
+      maps->composite_crossability();
+    }
     ++next;
   }
   state.counters["returns_per_unit"] = static_cast<double>(rec.returns) / rec.units.size();
   state.SetLabel(std::string(rec.sensor == "spiral" ? "spiral revolution" : "utm30 3D scan") +
-                 (state.range(1) ? ", composite crossability read" : ""));
+                 (state.range(1) ? ", crossability read" : ""));
 }
 
 void BM_OctoMap(benchmark::State& state) {
@@ -211,8 +215,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
       const double read = time_[std::string("BM_Maps/") + arg + "/1/min_time:2.000"];
       const double octo = time_[std::string("BM_OctoMap/") + arg + "/min_time:2.000"];
       std::printf(
-          "%s: %.0f returns per unit; all maps %.2f ms (%.2f ms reading the composite "
-          "crossability every unit), OctoMap %.2f ms: %.1fx\n",
+          "%s: %.0f returns per unit; all maps %.2f ms (%.2f ms reading both crossability "
+          "maps every unit), OctoMap %.2f ms: %.1fx\n",
           rec.sensor.c_str(), double(rec.returns) / rec.units.size(), maps, read, octo,
           maps > 0 ? octo / maps : 0.0);
     }
