@@ -34,6 +34,8 @@ CrossabilityMap::Rules::Rules(double resolution, const CrossabilityLimits& limit
     along[a] = cells(limits.baseline_along_m / 2);
     across[a] = cells(limits.baseline_across_m / 2);
     window[a] = std::max(2, cells(limits.step_window_m));
+    along_scale[a] = 1.0 / (3.0 * 2 * along[a] * step[a]);
+    across_scale[a] = 1.0 / (3.0 * 2 * across[a] * step[a]);
     // The profiles reach one cell beyond each baseline; the tracks' run a track out.
     reach = std::max(reach, along[a] + across[a] + 1);
   }
@@ -70,12 +72,10 @@ std::uint16_t CrossabilityMap::evaluate(const HeightGrid& heights, CellIndex c,
   };
   // The attitude the robot would take over a profile of 2n + 1 samples `step` apart, sampled
   // one cell beyond its baseline of 2(n - 1) steps: the difference of the mean heights under
-  // its two ends (three cells each, about a tyre's contact), over the baseline. A lone
-  // outlier then moves it a third as much as a single-cell difference would.
-  const auto slope = [](const double* h, int n, double step) {
-    const double high = (h[2 * n] + h[2 * n - 1] + h[2 * n - 2]) / 3.0;
-    const double low = (h[0] + h[1] + h[2]) / 3.0;
-    return (high - low) / (2 * (n - 1) * step);
+  // its two ends (three cells each, about a tyre's contact), over the baseline (`scale`). A
+  // lone outlier then moves it a third as much as a single-cell difference would.
+  const auto slope = [](const double* h, int n, double scale) {
+    return ((h[2 * n] + h[2 * n - 1] + h[2 * n - 2]) - (h[0] + h[1] + h[2])) * scale;
   };
   const double tan_climb = rules.tan_climb, tan_descent = rules.tan_descent;
   const double tan_roll = rules.tan_roll;
@@ -84,13 +84,12 @@ std::uint16_t CrossabilityMap::evaluate(const HeightGrid& heights, CellIndex c,
   std::uint16_t bits = 0;
   for (int a = 0; a < 4; ++a) {
     const int na = rules.along[a], nc = rules.across[a];
-    const double step = rules.step[a];
     const int dx = kAxis[a][0], dy = kAxis[a][1];
     if (!profile(dx, dy, na + 1, along_h) || !profile(-dy, dx, nc + 1, across_h)) {
       continue;  // both headings of the axis stay unknown
     }
-    const double along = slope(along_h, na + 1, step);
-    const double across = slope(across_h, nc + 1, step);
+    const double along = slope(along_h, na + 1, rules.along_scale[a]);
+    const double across = slope(across_h, nc + 1, rules.across_scale[a]);
     // Steps are judged under the centre line and under both tracks (the wheels meet them
     // there), on each profile's 3-median, which has no value at the two ends: a one-cell
     // spike (range noise at an edge, a lone outlier) is not a step, while an edge, which is

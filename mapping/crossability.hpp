@@ -70,6 +70,9 @@ class CrossabilityMap {
     double tan_climb = 0, tan_descent = 0, tan_roll = 0, step_up = 0, step_down = 0;
     int along[4] = {}, across[4] = {}, window[4] = {};  // per axis, in cells
     double step[4] = {};                                // cell spacing along each axis [m]
+    // A profile's slope is (sum of its last three heights - sum of its first three) times
+    // this: the mean heights' difference over the baseline, with one multiplication.
+    double along_scale[4] = {}, across_scale[4] = {};
     int reach = 0;  // farthest cell a profile reads, in cells along x or y
     Rules(double resolution, const CrossabilityLimits& limits);
   };

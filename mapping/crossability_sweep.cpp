@@ -12,19 +12,46 @@ constexpr int kAxis[4][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}};  // as in crossab
 double median3(double p, double q, double r) {
   return std::max(std::min(p, q), std::min(std::max(p, q), r));
 }
-}  // namespace
 
-void evaluate_rectangle(const HeightGrid& heights, const CrossabilityMap::Rules& rules,
-                        CellIndex lo, int width, int height, std::vector<std::uint16_t>& out) {
-  out.assign(static_cast<std::size_t>(width) * height, 0);
-  if (width <= 0 || height <= 0) return;
+// In place, v[i] becomes the combination (max, or) of v[i + t * stride], t = 0..length-1, by
+// doubling runs: log2(length) passes over contiguous memory, which the compiler vectorizes,
+// instead of `length` scattered reads per cell. The last entries, whose run would leave the
+// array, are left partial; callers read only cells whose runs stay inside.
+template <class T, class Op>
+void combine_runs(std::vector<T>& v, std::ptrdiff_t stride, int length, Op op) {
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(v.size());
+  T* x = v.data();
+  int have = 1;
+  const auto pass = [&](std::ptrdiff_t offset) {
+    for (std::ptrdiff_t i = 0; i + offset < n; ++i) x[i] = op(x[i], x[i + offset]);
+  };
+  while (2 * have <= length) {
+    pass(have * stride);
+    have *= 2;
+  }
+  if (have < length) pass((length - have) * stride);  // overlapping runs: max and or allow it
+}
+
+const auto kMax = [](double a, double b) { return std::max(a, b); };
+const auto kOr = [](std::uint8_t a, std::uint8_t b) { return static_cast<std::uint8_t>(a | b); };
+// Scratch arrays of one band, kept between bands.
+struct Scratch {
+  std::vector<double> h, median, rise, drop, tail_rise, tail_drop;
+  std::vector<std::uint8_t> unknown, along_unknown, across_unknown;
+};
+
+// The rows [lo.y, lo.y + height) of the rectangle, into out (rows of `width`).
+void evaluate_band(const HeightGrid& heights, const CrossabilityMap::Rules& rules, CellIndex lo,
+                   int width, int height, std::uint16_t* out, Scratch& scratch) {
   // A dense copy of the rectangle and a margin that every profile of its cells stays in, so
   // that a profile is a run of constant stride: no window test, wrap or index per sample.
   const int margin = rules.reach + 1;
   const int dw = width + 2 * margin, dh = height + 2 * margin;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(dw) * dh;
-  std::vector<double> h(n, 0.0);
-  std::vector<std::uint8_t> unknown(n, 1);
+  std::vector<double>& h = scratch.h;
+  std::vector<std::uint8_t>& unknown = scratch.unknown;
+  h.assign(n, 0.0);
+  unknown.assign(n, 1);
   const GridWindow& w = heights.window;
   for (int j = 0; j < dh; ++j) {
     for (int i = 0; i < dw; ++i) {
@@ -37,104 +64,120 @@ void evaluate_rectangle(const HeightGrid& heights, const CrossabilityMap::Rules&
     }
   }
   std::ptrdiff_t stride[4];
-  for (int a = 0; a < 4; ++a)
-    stride[a] = kAxis[a][0] + static_cast<std::ptrdiff_t>(kAxis[a][1]) * dw;
-  // Unknown cells counted along each axis's lines (every stride is positive): the count over
-  // c - n s .. c + n s is a difference of two of them.
-  std::vector<std::int32_t> count[4];
   for (int a = 0; a < 4; ++a) {
-    count[a].resize(n);
-    const std::ptrdiff_t s = stride[a];
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
-      count[a][i] = unknown[i] + (i >= s ? count[a][i - s] : 0);
-    }
+    stride[a] = kAxis[a][0] + static_cast<std::ptrdiff_t>(kAxis[a][1]) * dw;  // all positive
   }
-  const auto any_unknown = [&](int a, std::ptrdiff_t c, int half) {
-    const std::ptrdiff_t s = stride[a];
-    return count[a][c + half * s] != count[a][c - (half + 1) * s];
-  };
-  std::vector<double> median(n, 0.0), rise_from(n, 0.0), drop_from(n, 0.0);
-  std::vector<double> rise(n, 0.0), drop(n, 0.0);
   const auto centre_of = [&](int i, int j) {
     return static_cast<std::ptrdiff_t>(j + margin) * dw + (i + margin);
   };
+  std::vector<double>&median = scratch.median, &rise = scratch.rise, &drop = scratch.drop;
+  std::vector<double>&tail_rise = scratch.tail_rise, &tail_drop = scratch.tail_drop;
+  std::vector<std::uint8_t>&along_unknown = scratch.along_unknown,
+  &across_unknown = scratch.across_unknown;
+  for (auto* v : {&median, &rise, &drop, &tail_rise, &tail_drop}) v->resize(n);
   for (int a = 0; a < 4; ++a) {
     const int na = rules.along[a], nc = rules.across[a], window = rules.window[a];
-    const double step = rules.step[a];
     const int dx = kAxis[a][0], dy = kAxis[a][1];
     const std::ptrdiff_t s = stride[a];
     const std::ptrdiff_t perp = -dy + static_cast<std::ptrdiff_t>(dx) * dw;  // (-dy, dx)
-    const int across_axis = (a + 2) % 4;                                     // its stride is |perp|
-    // The 3-median at every cell, and the largest rise and drop from it to a cell at most
-    // `window` further along the axis.
+    // along_unknown[c - (na + 1) s]: an unknown cell among c - (na + 1) s .. c + (na + 1) s;
+    // across_unknown the same across the axis, whose stride is |perp|.
+    along_unknown = unknown;
+    combine_runs(along_unknown, s, 2 * na + 3, kOr);
+    across_unknown = unknown;
+    combine_runs(across_unknown, stride[(a + 2) % 4], 2 * nc + 3, kOr);
+    // The profile centred on c has 3-medians at c + k s, k = -na..na, and its rise is the
+    // largest median[m] - median[k] over k < m <= k + window, both in that range (its drop
+    // the same, reversed). Starts k <= na - window have their whole window inside: the
+    // largest rise from each start (rise[]), combined over the 2 na - window + 1 such starts.
+    // The later starts' pairs all lie within the profile's last `tail` medians, a run
+    // shorter than the window, whose every pair counts (tail_rise[]).
     for (std::ptrdiff_t i = s; i + s < n; ++i) median[i] = median3(h[i - s], h[i], h[i + s]);
-    for (std::ptrdiff_t i = s; i + (window + 1) * s < n; ++i) {
-      double up = median[i + s] - median[i], down = median[i] - median[i + s];
-      for (int m = 2; m <= window; ++m) {
-        up = std::max(up, median[i + m * s] - median[i]);
-        down = std::max(down, median[i] - median[i + m * s]);
+    const int starts = 2 * na - window + 1;
+    const int tail = std::min(window, 2 * na + 1);
+    std::fill(rise.begin(), rise.end(), -std::numeric_limits<double>::infinity());
+    std::fill(drop.begin(), drop.end(), -std::numeric_limits<double>::infinity());
+    if (starts > 0) {
+      for (int m = 1; m <= window; ++m) {
+        const std::ptrdiff_t off = m * s;
+        for (std::ptrdiff_t i = 0; i + off < n; ++i) {
+          rise[i] = std::max(rise[i], median[i + off] - median[i]);
+          drop[i] = std::max(drop[i], median[i] - median[i + off]);
+        }
       }
-      rise_from[i] = up;
-      drop_from[i] = down;
+      combine_runs(rise, s, starts, kMax);
+      combine_runs(drop, s, starts, kMax);
     }
-    // The rise and drop over the profile centred on each cell a track or less away from the
-    // rectangle: the medians at offsets -na..na, pairs at most `window` apart. Pairs that
-    // start `window` or more before the profile's end are whole in rise_from; the last few
-    // starts see the profile end before their window does.
-    const int whole_last = na - window;  // last start whose window fits
-    const int tail_first = std::max(-na, whole_last + 1);
-    for (int j = -nc; j < height + nc; ++j) {
-      for (int i = -nc; i < width + nc; ++i) {
-        const std::ptrdiff_t c = centre_of(i, j);
-        double up = -std::numeric_limits<double>::infinity(), down = up;
-        for (int k = -na; k <= whole_last; ++k) {
-          up = std::max(up, rise_from[c + k * s]);
-          down = std::max(down, drop_from[c + k * s]);
+    std::fill(tail_rise.begin(), tail_rise.end(), -std::numeric_limits<double>::infinity());
+    std::fill(tail_drop.begin(), tail_drop.end(), -std::numeric_limits<double>::infinity());
+    for (int k = 0; k + 1 < tail; ++k) {
+      for (int m = k + 1; m < tail; ++m) {
+        const std::ptrdiff_t from = k * s, to = m * s;
+        for (std::ptrdiff_t i = 0; i + to < n; ++i) {
+          tail_rise[i] = std::max(tail_rise[i], median[i + to] - median[i + from]);
+          tail_drop[i] = std::max(tail_drop[i], median[i + from] - median[i + to]);
         }
-        for (int k = tail_first; k < na; ++k) {
-          for (int m = k + 1; m <= na; ++m) {
-            up = std::max(up, median[c + m * s] - median[c + k * s]);
-            down = std::max(down, median[c + k * s] - median[c + m * s]);
-          }
-        }
-        rise[c] = up;
-        drop[c] = down;
       }
     }
+    const std::ptrdiff_t first_start = -na * s, first_tail = (na - tail + 1) * s;
+    const auto profile_rise = [&](std::ptrdiff_t c) {
+      return std::max(starts > 0 ? rise[c + first_start] : 0.0, tail_rise[c + first_tail]);
+    };
+    const auto profile_drop = [&](std::ptrdiff_t c) {
+      return std::max(starts > 0 ? drop[c + first_start] : 0.0, tail_drop[c + first_tail]);
+    };
     const double tan_climb = rules.tan_climb, tan_descent = rules.tan_descent;
     const double tan_roll = rules.tan_roll, up_limit = rules.step_up, down_limit = rules.step_down;
     const std::ptrdiff_t track = nc * perp;
+    const std::ptrdiff_t along_first = -(na + 1) * s,
+                         across_first = -(nc + 1) * stride[(a + 2) % 4];
     for (int j = 0; j < height; ++j) {
       for (int i = 0; i < width; ++i) {
         const std::ptrdiff_t c = centre_of(i, j);
         // Unknown if a sample of the along, across or either track's profile is.
-        if (any_unknown(a, c, na + 1) || any_unknown(across_axis, c, nc + 1) ||
-            any_unknown(a, c + track, na + 1) || any_unknown(a, c - track, na + 1)) {
+        if (along_unknown[c + along_first] || across_unknown[c + across_first] ||
+            along_unknown[c + track + along_first] || along_unknown[c - track + along_first]) {
           continue;
         }
         // As evaluate(): the mean heights under the two ends over the baseline.
-        const auto slope = [&](std::ptrdiff_t d, int half) {
-          const double high =
-              (h[c + half * d] + h[c + (half - 1) * d] + h[c + (half - 2) * d]) / 3.0;
-          const double low =
-              (h[c - half * d] + h[c - (half - 1) * d] + h[c - (half - 2) * d]) / 3.0;
-          return (high - low) / (2 * (half - 1) * step);
+        const auto slope = [&](std::ptrdiff_t d, int half, double scale) {
+          return ((h[c + half * d] + h[c + (half - 1) * d] + h[c + (half - 2) * d]) -
+                  (h[c - half * d] + h[c - (half - 1) * d] + h[c - (half - 2) * d])) *
+                 scale;
         };
-        const double along = slope(s, na + 1);
-        const double across = slope(perp, nc + 1);
-        const double r = std::max({0.0, rise[c], rise[c + track], rise[c - track]});
-        const double d = std::max({0.0, drop[c], drop[c + track], drop[c - track]});
+        const double along = slope(s, na + 1, rules.along_scale[a]);
+        const double across = slope(perp, nc + 1, rules.across_scale[a]);
+        const double r =
+            std::max({0.0, profile_rise(c), profile_rise(c + track), profile_rise(c - track)});
+        const double d =
+            std::max({0.0, profile_drop(c), profile_drop(c + track), profile_drop(c - track)});
         const bool rolls = std::abs(across) > tan_roll;
         const bool forward_ok = !rolls && along <= tan_climb && -along <= tan_descent &&
                                 r <= up_limit && d <= down_limit;
         const bool backward_ok = !rolls && -along <= tan_climb && along <= tan_descent &&
                                  d <= up_limit && r <= down_limit;
         const auto code = [](bool ok) { return static_cast<std::uint16_t>(ok ? 1 : 2); };
-        std::uint16_t& bits = out[static_cast<std::size_t>(j) * width + i];
+        std::uint16_t& bits = out[static_cast<std::size_t>(j) * width + i];  // zeroed by the caller
         bits |= static_cast<std::uint16_t>(code(forward_ok) << (2 * a));
         bits |= static_cast<std::uint16_t>(code(backward_ok) << (2 * (a + 4)));
       }
     }
+  }
+}
+
+}  // namespace
+
+void evaluate_rectangle(const HeightGrid& heights, const CrossabilityMap::Rules& rules,
+                        CellIndex lo, int width, int height, std::vector<std::uint16_t>& out) {
+  out.assign(static_cast<std::size_t>(width) * height, 0);
+  if (width <= 0 || height <= 0) return;
+  // In bands of rows, so that a band's arrays stay in the cache through the many passes over
+  // them; each band re-reads a margin of rows above and below, a fair price for that.
+  constexpr int kBandRows = 64;
+  Scratch scratch;
+  for (int y = 0; y < height; y += kBandRows) {
+    evaluate_band(heights, rules, CellIndex{lo.x, lo.y + y}, width, std::min(kBandRows, height - y),
+                  out.data() + static_cast<std::size_t>(y) * width, scratch);
   }
 }
 

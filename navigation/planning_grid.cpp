@@ -14,49 +14,88 @@ mapping::HeightGrid planning_grid(const mapping::HeightGrid& fine,
                                  Eigen::Vector2d::Constant(0.5 * fw.resolution());
   mapping::HeightGrid pooled(mapping::GridWindow(res, cells, centre));
   const mapping::GridWindow& cw = pooled.window;
-  // Pool: every known fine cell raises the coarse cell it falls in.
-  for (int j = 0; j < fw.cells(); ++j) {
+  // Pool: every known fine cell raises the coarse cell it falls in. Which coarse column (row)
+  // a fine column (row) falls in depends on that column (row) alone: found once, not per cell.
+  const auto coarse_of = [&](bool column) {
+    std::vector<int> to(fw.cells(), -1);
     for (int i = 0; i < fw.cells(); ++i) {
-      const mapping::CellIndex f = fw.at(i, j);
-      const std::size_t fi = fw.index(f);
+      const Eigen::Vector2d p = fw.centre_of(column ? fw.at(i, 0) : fw.at(0, i));
+      const mapping::CellIndex c = cw.cell_of(p.x(), p.y());
+      const int k = column ? c.x - cw.origin().x : c.y - cw.origin().y;
+      if (k >= 0 && k < cells) to[i] = k;
+    }
+    return to;
+  };
+  const std::vector<int> coarse_column = coarse_of(true), coarse_row = coarse_of(false);
+  for (int j = 0; j < fw.cells(); ++j) {
+    if (coarse_row[j] < 0) continue;
+    for (int i = 0; i < fw.cells(); ++i) {
+      if (coarse_column[i] < 0) continue;
+      const std::size_t fi = fw.index(fw.at(i, j));
       // Only what was seen: an occluded cell's estimate is a bound (the lowest beam over it)
       // or a guess, and planning on it walls off every shadow; the unknown policy decides.
       if (fine.state[fi] != mapping::HeightState::kKnown) continue;
-      const Eigen::Vector2d p = fw.centre_of(f);
-      const mapping::CellIndex c = cw.cell_of(p.x(), p.y());
-      if (!cw.contains(c)) continue;
-      const std::size_t ci = cw.index(c);
+      const std::size_t ci = cw.index(cw.at(coarse_column[i], coarse_row[j]));
       if (pooled.state[ci] != mapping::HeightState::kKnown || fine.height[fi] > pooled.height[ci]) {
         pooled.height[ci] = fine.height[fi];
       }
-      // Seen beats guessed: a coarse cell is known if any fine cell under it is.
-      if (fine.state[fi] == mapping::HeightState::kKnown ||
-          pooled.state[ci] == mapping::HeightState::kUnknown) {
-        pooled.state[ci] = fine.state[fi];
-      }
+      pooled.state[ci] = mapping::HeightState::kKnown;  // seen beats guessed
     }
   }
-  // Fill: unknown cells take the mean of the known cells within the radius.
+  // Fill: unknown cells take the mean of the known cells within the radius. On a dense copy
+  // with a margin of the radius; a summed count of known cells skips, in one look, the many
+  // cells with none in reach.
   mapping::HeightGrid filled = pooled;
-  const int r = static_cast<int>(std::floor(config.fill_radius_m / res));
+  const int r = static_cast<int>(std::floor(config.fill_radius_m / res + 1e-9));  // 0.3/0.1 is 3
+  const int dense = cells + 2 * r;
+  std::vector<float> height(static_cast<std::size_t>(dense) * dense, 0.f);
+  std::vector<std::int32_t> known_sum(static_cast<std::size_t>(dense + 1) * (dense + 1), 0);
+  std::vector<std::uint8_t> known(static_cast<std::size_t>(dense) * dense, 0);
   for (int j = 0; j < cells; ++j) {
     for (int i = 0; i < cells; ++i) {
-      const mapping::CellIndex c = cw.at(i, j);
-      if (pooled.state[cw.index(c)] != mapping::HeightState::kUnknown) continue;
+      const std::size_t k = cw.index(cw.at(i, j));
+      if (pooled.state[k] == mapping::HeightState::kUnknown) continue;
+      const std::size_t d = static_cast<std::size_t>(j + r) * dense + (i + r);
+      known[d] = 1;
+      height[d] = pooled.height[k];
+    }
+  }
+  const auto sum_at = [&](int i, int j) -> std::int32_t& {
+    return known_sum[static_cast<std::size_t>(j) * (dense + 1) + i];
+  };
+  for (int j = 0; j < dense; ++j) {
+    for (int i = 0; i < dense; ++i) {
+      sum_at(i + 1, j + 1) = known[static_cast<std::size_t>(j) * dense + i] + sum_at(i, j + 1) +
+                             sum_at(i + 1, j) - sum_at(i, j);
+    }
+  }
+  std::vector<std::ptrdiff_t> disc;  // in the order the sum runs: rows up, then columns
+  for (int dy = -r; dy <= r; ++dy) {
+    for (int dx = -r; dx <= r; ++dx) {
+      if (dx * dx + dy * dy <= r * r) disc.push_back(static_cast<std::ptrdiff_t>(dy) * dense + dx);
+    }
+  }
+  for (int j = 0; j < cells; ++j) {
+    for (int i = 0; i < cells; ++i) {
+      const std::size_t k = cw.index(cw.at(i, j));
+      if (pooled.state[k] != mapping::HeightState::kUnknown) continue;
+      // Dense cell (i + r, j + r); its square of half-width r spans dense i .. i + 2r.
+      if (sum_at(i + 2 * r + 1, j + 2 * r + 1) - sum_at(i, j + 2 * r + 1) -
+              sum_at(i + 2 * r + 1, j) + sum_at(i, j) ==
+          0) {
+        continue;
+      }
+      const std::ptrdiff_t d = static_cast<std::ptrdiff_t>(j + r) * dense + (i + r);
       double sum = 0.0;
       int n = 0;
-      for (int dy = -r; dy <= r; ++dy) {
-        for (int dx = -r; dx <= r; ++dx) {
-          if (dx * dx + dy * dy > r * r) continue;
-          const mapping::CellIndex q{c.x + dx, c.y + dy};
-          if (pooled.state_at(q) == mapping::HeightState::kUnknown) continue;
-          sum += pooled.height[cw.index(q)];
-          ++n;
-        }
+      for (const std::ptrdiff_t o : disc) {
+        if (!known[d + o]) continue;
+        sum += height[d + o];
+        ++n;
       }
       if (n == 0) continue;
-      filled.height[cw.index(c)] = static_cast<float>(sum / n);
-      filled.state[cw.index(c)] = mapping::HeightState::kOccluded;  // estimated, not seen
+      filled.height[k] = static_cast<float>(sum / n);
+      filled.state[k] = mapping::HeightState::kOccluded;  // estimated, not seen
     }
   }
   return filled;

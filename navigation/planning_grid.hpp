@@ -13,7 +13,9 @@ namespace crossbench::navigation {
 
 struct PlanningGridConfig {
   double resolution_m = 0.1;
-  double fill_radius_m = 0.3;
+  // Two cells at 10 cm. (It read 0.3 m, which the old rounding, floor(0.3 / 0.1) =
+  // floor(2.9999999999999996), made two cells: the value the mission suite was tuned with.)
+  double fill_radius_m = 0.2;
 };
 
 mapping::HeightGrid planning_grid(const mapping::HeightGrid& fine,

@@ -298,10 +298,12 @@ mapping::HeightGrid rough_grid(double resolution, int cells, unsigned seed) {
 TEST(Crossability, ARectangleSweptAtOnceEqualsEveryCellEvaluatedAlone) {
   mapping::CrossabilityLimits wide = kLimits;
   wide.step_window_m = 0.3;  // six cells at 5 cm: the window longer than the profile's tail
+  mapping::CrossabilityLimits wider = kLimits;
+  wider.step_window_m = 0.5;  // at 20 cm, longer than the whole 3-cell profile along an axis
   const struct {
     double resolution;
     mapping::CrossabilityLimits limits;
-  } cases[] = {{0.05, kLimits}, {0.1, kLimits}, {0.05, wide}, {0.2, kLimits}};
+  } cases[] = {{0.05, kLimits}, {0.1, kLimits}, {0.05, wide}, {0.2, kLimits}, {0.2, wider}};
   for (const auto& k : cases) {
     SCOPED_TRACE(testing::Message() << k.resolution << " m, window " << k.limits.step_window_m);
     const auto g = rough_grid(k.resolution, 90, 5);

@@ -9,6 +9,7 @@
 #include "navigation/grid_astar.hpp"
 #include "navigation/ompl_planner.hpp"
 #include "navigation/path_follower.hpp"
+#include "navigation/planning_grid.hpp"
 #include "sim/random_stream.hpp"
 #include "tests/test_support.hpp"
 
@@ -31,6 +32,78 @@ CostMap random_map(std::uint64_t seed, int cells, double lethal_fraction) {
     }
   }
   return map;
+}
+
+TEST(PlanningGrid, PoolsTheHighestSeenHeightAndFillsGapsWithTheMeanOfSeenCellsInReach) {
+  // A fine map whose storage wraps, with seen, occluded and unknown cells and a hole wider
+  // than the fill radius; the coarse grid is checked cell by cell against the definition.
+  mapping::HeightGrid fine(mapping::GridWindow(0.05, 80, Eigen::Vector2d::Zero()));
+  fine.window.move_origin(CellIndex{fine.window.origin().x + 13, fine.window.origin().y - 7},
+                          [](std::size_t) {});
+  const sim::RandomStream random(4, "test.planning_grid");
+  for (int j = 0; j < 80; ++j) {
+    for (int i = 0; i < 80; ++i) {
+      const CellIndex c = fine.window.at(i, j);
+      const std::size_t k = fine.window.index(c);
+      const std::uint64_t n = static_cast<std::uint64_t>(j) * 80 + i;
+      fine.height[k] = static_cast<float>(random.uniform(3 * n) - 0.5);
+      const double u = random.uniform(3 * n + 1);
+      const bool hole = std::abs(i - 50) < 12 && std::abs(j - 30) < 12;  // 1.2 m across
+      fine.state[k] = hole || u < 0.5 ? mapping::HeightState::kUnknown
+                      : u < 0.6       ? mapping::HeightState::kOccluded
+                                      : mapping::HeightState::kKnown;
+    }
+  }
+  const navigation::PlanningGridConfig config{0.1, 0.3};  // three cells
+  const mapping::HeightGrid coarse = navigation::planning_grid(fine, config);
+  const mapping::GridWindow& cw = coarse.window;
+  ASSERT_EQ(cw.cells(), 40);
+  // Pooling by definition: the highest seen fine cell whose centre lies in the coarse cell.
+  std::vector<float> pooled(cw.cell_count(), -1e9f);
+  std::vector<bool> seen(cw.cell_count(), false);
+  for (int j = 0; j < 80; ++j) {
+    for (int i = 0; i < 80; ++i) {
+      const CellIndex f = fine.window.at(i, j);
+      if (fine.state[fine.window.index(f)] != mapping::HeightState::kKnown) continue;
+      const Eigen::Vector2d p = fine.window.centre_of(f);
+      const CellIndex c = cw.cell_of(p.x(), p.y());
+      if (!cw.contains(c)) continue;
+      pooled[cw.index(c)] = std::max(pooled[cw.index(c)], fine.height[fine.window.index(f)]);
+      seen[cw.index(c)] = true;
+    }
+  }
+  int filled = 0, left_unknown = 0;
+  for (int j = 0; j < 40; ++j) {
+    for (int i = 0; i < 40; ++i) {
+      const CellIndex c = cw.at(i, j);
+      const std::size_t k = cw.index(c);
+      if (seen[k]) {
+        EXPECT_EQ(coarse.state[k], mapping::HeightState::kKnown);
+        EXPECT_EQ(coarse.height[k], pooled[k]);
+        continue;
+      }
+      double sum = 0.0;
+      int n = 0;
+      for (int dy = -3; dy <= 3; ++dy) {
+        for (int dx = -3; dx <= 3; ++dx) {
+          const CellIndex q{c.x + dx, c.y + dy};
+          if (dx * dx + dy * dy > 9 || !cw.contains(q) || !seen[cw.index(q)]) continue;
+          sum += pooled[cw.index(q)];
+          ++n;
+        }
+      }
+      if (n == 0) {
+        EXPECT_EQ(coarse.state[k], mapping::HeightState::kUnknown) << i << "," << j;
+        ++left_unknown;
+      } else {
+        EXPECT_EQ(coarse.state[k], mapping::HeightState::kOccluded) << i << "," << j;
+        EXPECT_NEAR(coarse.height[k], sum / n, 1e-6) << i << "," << j;
+        ++filled;
+      }
+    }
+  }
+  EXPECT_GT(filled, 20);       // gaps between seen cells, and the hole's rim
+  EXPECT_GT(left_unknown, 4);  // the hole's middle: nothing seen within 0.3 m
 }
 
 TEST(GridAStar, FindsDijkstrasCostWhileExpandingFewerNodes) {

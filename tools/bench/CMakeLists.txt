@@ -30,3 +30,7 @@ add_executable(registration_bench registration_bench.cpp)
 target_include_directories(registration_bench SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(registration_bench PRIVATE crossbench_tools crossbench_warnings benchmark::benchmark ${OCTOMAP_LIBRARIES})
 target_compile_definitions(registration_bench PRIVATE CROSSBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The stages of one navigator plan; the cell-by-cell crossability is the sweep's baseline.
+add_executable(planning_bench planning_bench.cpp)
+target_link_libraries(planning_bench PRIVATE crossbench_navigation crossbench_warnings benchmark::benchmark)
