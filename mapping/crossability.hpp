@@ -55,8 +55,11 @@ class CrossabilityMap {
   bool pending() const { return !pending_.empty(); }
   void update_all(const HeightGrid& heights);
   Crossing at(CellIndex c, int heading) const {
-    if (!window_.contains(c)) return Crossing::kUnknown;
-    return static_cast<Crossing>((bits_[window_.index(c)] >> (2 * heading)) & 3);
+    return static_cast<Crossing>((bits_at(c) >> (2 * heading)) & 3);
+  }
+  // All eight headings, 2 bits each (heading k in bits 2k and 2k + 1); 0 outside.
+  std::uint16_t bits_at(CellIndex c) const {
+    return window_.contains(c) ? bits_[window_.index(c)] : std::uint16_t{0};
   }
   CrossingSummary summary(CellIndex c) const;
   const GridWindow& window() const { return window_; }

@@ -2,47 +2,61 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 namespace crossbench::mapping {
 
 namespace {
-// Max minus min over a square window of half-width `r` cells, by a row pass and a column
-// pass over window positions; NaN where the window holds an unknown cell.
+// Max minus min over a square window of half-width `r` cells (clipped at the grid's edges),
+// by a row pass and a column pass over window positions; NaN where the window holds an
+// unknown cell. Each pass reads padded rows at 2r + 1 offsets over contiguous memory (the
+// padding neutral: +inf for the min, -inf for the max, seen for the unknown flag).
 std::vector<float> height_range(const HeightGrid& g, int r) {
   const int n = g.window.cells();
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  std::vector<float> lo(g.window.cell_count()), hi(g.window.cell_count());
-  const auto at = [&](int i, int j) { return g.window.index(g.window.at(i, j)); };
-  std::vector<float> row_lo(n * n), row_hi(n * n);
+  const int padded = n + 2 * r;
+  const float inf = std::numeric_limits<float>::infinity();
+  // Padded rows and columns: (n + 2r) x (n + 2r), row-major, the grid at (r, r).
+  const std::size_t cells = static_cast<std::size_t>(padded) * padded;
+  std::vector<float> lo(cells, inf), hi(cells, -inf);
+  std::vector<std::uint8_t> unknown(cells, 0);
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i < n; ++i) {
-      float a = std::numeric_limits<float>::infinity(), b = -a;
-      for (int k = std::max(0, i - r); k <= std::min(n - 1, i + r); ++k) {
-        const std::size_t s = at(k, j);
-        const float h = g.state[s] == HeightState::kUnknown ? nan : g.height[s];
-        if (std::isnan(h)) {
-          a = b = nan;
-          break;
-        }
-        a = std::min(a, h);
-        b = std::max(b, h);
+      const std::size_t s = g.window.index(g.window.at(i, j));
+      const std::size_t d = static_cast<std::size_t>(j + r) * padded + (i + r);
+      if (g.state[s] == HeightState::kUnknown) {
+        unknown[d] = 1;
+      } else {
+        lo[d] = hi[d] = g.height[s];
       }
-      row_lo[j * n + i] = a;
-      row_hi[j * n + i] = b;
     }
   }
-  std::vector<float> range(g.window.cell_count(), nan);
+  // One pass: out[x] = combination of in[x + k * step], k = 0..2r, for every x that has
+  // them all (the others stay neutral).
+  const auto pass = [&](std::ptrdiff_t step) {
+    std::vector<float> lo2(cells, inf), hi2(cells, -inf);
+    std::vector<std::uint8_t> unknown2(cells, 0);
+    const std::ptrdiff_t last = static_cast<std::ptrdiff_t>(cells) - 2 * r * step;
+    for (int k = 0; k <= 2 * r; ++k) {
+      const std::ptrdiff_t o = k * step;
+      for (std::ptrdiff_t x = 0; x < last; ++x) {
+        lo2[x] = std::min(lo2[x], lo[x + o]);
+        hi2[x] = std::max(hi2[x], hi[x + o]);
+        unknown2[x] |= unknown[x + o];
+      }
+    }
+    lo.swap(lo2);
+    hi.swap(hi2);
+    unknown.swap(unknown2);
+  };
+  pass(1);       // rows: x now stands for the window starting at x
+  pass(padded);  // columns: the square whose lower-left corner is x
+  std::vector<float> range(g.window.cell_count());
+  const float nan = std::numeric_limits<float>::quiet_NaN();
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i < n; ++i) {
-      float a = std::numeric_limits<float>::infinity(), b = -a;
-      bool unknown = false;
-      for (int k = std::max(0, j - r); k <= std::min(n - 1, j + r) && !unknown; ++k) {
-        const float ka = row_lo[k * n + i], kb = row_hi[k * n + i];
-        unknown = std::isnan(ka);
-        a = std::min(a, ka);
-        b = std::max(b, kb);
-      }
-      range[at(i, j)] = unknown ? nan : b - a;
+      const std::size_t d = static_cast<std::size_t>(j) * padded + i;  // centre (i + r, j + r)
+      range[g.window.index(g.window.at(i, j))] = unknown[d] ? nan : hi[d] - lo[d];
     }
   }
   return range;
