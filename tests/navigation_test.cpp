@@ -106,6 +106,66 @@ TEST(PlanningGrid, PoolsTheHighestSeenHeightAndFillsGapsWithTheMeanOfSeenCellsIn
   EXPECT_GT(left_unknown, 4);  // the hole's middle: nothing seen within 0.3 m
 }
 
+TEST(CostMap, InflationAndCautionFollowTheDistanceToTheNearestHazard) {
+  // Lethal blobs, lone lethal cells and one-way cells on a window whose storage wraps; each
+  // cell is checked against the definitions by brute force over every hazard.
+  mapping::GridWindow w(0.1, 60, Eigen::Vector2d::Zero());
+  w.move_origin(CellIndex{w.origin().x - 17, w.origin().y + 9}, [](std::size_t) {});
+  CostMap map(w);
+  const sim::RandomStream random(8, "test.inflation");
+  std::vector<CellIndex> lethal, hazards;
+  for (int j = 0; j < 60; ++j) {
+    for (int i = 0; i < 60; ++i) {
+      const CellIndex c = w.at(i, j);
+      const double u = random.uniform(static_cast<std::uint64_t>(j) * 60 + i);
+      const bool blob = (i - 20) * (i - 20) + (j - 30) * (j - 30) < 25;
+      if (blob || u < 0.01) {
+        map.set(c, kLethal, 0);
+        lethal.push_back(c);
+        hazards.push_back(c);
+      } else if (u < 0.02) {
+        map.set(c, 0.25f, 0x0F);  // one way only
+        hazards.push_back(c);
+      } else {
+        map.set(c, 0.25f);
+      }
+    }
+  }
+  const double inflation = 0.15, caution = 0.6;
+  const float extra = 1.0f;
+  map.inflate(inflation);
+  map.add_caution(caution, extra);
+  const auto distance = [&](CellIndex c, const std::vector<CellIndex>& to) {
+    double best = 1e9;
+    for (const CellIndex& h : to) best = std::min(best, std::hypot(h.x - c.x, h.y - c.y) * 0.1);
+    return best;
+  };
+  // The inflated cells are lethal, so hazards too: caution is measured from them.
+  int lethal_cells = 0, cautious_cells = 0;
+  for (int j = 0; j < 60; ++j) {
+    for (int i = 0; i < 60; ++i) {
+      const CellIndex c = w.at(i, j);
+      if (distance(c, lethal) <= inflation + 1e-9) hazards.push_back(c);
+    }
+  }
+  for (int j = 0; j < 60; ++j) {
+    for (int i = 0; i < 60; ++i) {
+      const CellIndex c = w.at(i, j);
+      if (distance(c, lethal) <= inflation + 1e-9) {
+        EXPECT_EQ(map.cost(c), kLethal) << i << "," << j;
+        ++lethal_cells;
+        continue;
+      }
+      const double d = distance(c, hazards);
+      const double expected = 0.25 + (d < caution ? extra * (1.0 - d / caution) : 0.0);
+      EXPECT_NEAR(map.cost(c), expected, 1e-5) << i << "," << j;
+      cautious_cells += d < caution;
+    }
+  }
+  EXPECT_GT(lethal_cells, 150);
+  EXPECT_GT(cautious_cells, 1000);
+}
+
 TEST(GridAStar, FindsDijkstrasCostWhileExpandingFewerNodes) {
   std::size_t astar_expanded = 0, dijkstra_expanded = 0;
   int planned = 0;
