@@ -373,17 +373,35 @@ TEST(Cli, TheMountCalibrationMergesTheDoubledWalls) {
   EXPECT_LT(sa1, 0.05);
   EXPECT_LT(sb1, 0.05);
 
-  const fs::path raw = run_dir("mount_raw"), corrected = run_dir("mount_corrected");
-  ASSERT_EQ(run({"run", world, "--out", raw.string()}), 0);
-  ASSERT_EQ(run({"run", world, "--out", corrected.string(), "--set",
-                 "sensors[0].calibration=" + calibration.string()}),
-            0);
-  const double before = wall_rms(raw / "map.pcd"), after = wall_rms(corrected / "map.pcd");
-  std::printf("walls in the point-cloud map: %.1f mm rms, %.1f mm calibrated\n", 1e3 * before,
-              1e3 * after);
+  // The maps are built on the true pose (the ablation flag), so that what blurs the walls is
+  // the sensor alone: on odometry the drift differs from seed to seed by more than the
+  // characteristic does (measured over seeds 1-6: 18-29 mm fault-free). A perfect
+  // calibration takes out the odd harmonics and leaves the even one, which no self-
+  // calibration can see; a run with only that one is the floor. Errors add in squares, so
+  // the calibration must take out at least three quarters of the excess over the floor.
+  // Seeds 1-6 took out 87-100 % (20.5-21.1 mm raw, 17.6-18.5 calibrated, 17.8-18.2 floor).
+  const auto map_of = [&](const std::string& name, std::vector<std::string> extra) {
+    const fs::path out = run_dir(name);
+    std::vector<std::string> args{"run",        world,   "--out",
+                                  out.string(), "--set", "robot.odometry.oracle_pose=true"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    EXPECT_EQ(run(args), 0) << name;
+    return wall_rms(out / "map.pcd");
+  };
+  const double before = map_of("mount_raw", {});
+  const double after =
+      map_of("mount_corrected", {"--set", "sensors[0].calibration=" + calibration.string()});
+  const double floor =
+      map_of("mount_even_only", {"--set", "faults[0].characteristic_deg=[0, 0, 0.23, 0]"});
+  std::printf(
+      "walls in the point-cloud map: %.1f mm rms, %.1f mm calibrated, %.1f mm with the "
+      "even harmonic alone\n",
+      1e3 * before, 1e3 * after, 1e3 * floor);
   ASSERT_GT(before, 0.0);
   ASSERT_GT(after, 0.0);
-  EXPECT_LT(after, 0.9 * before);
+  ASSERT_GT(floor, 0.0);
+  EXPECT_GT(before, 1.05 * floor);  // the odd harmonics double the walls visibly
+  EXPECT_LT(after * after - floor * floor, 0.25 * (before * before - floor * floor));
 }
 
 }  // namespace
