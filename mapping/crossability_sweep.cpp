@@ -121,49 +121,45 @@ void evaluate_band(const HeightGrid& heights, const CrossabilityMap::Rules& rule
     }
     const std::ptrdiff_t first_start = -na * s, first_tail = (na - tail + 1) * s;
     const auto profile_rise = [&](std::ptrdiff_t c) {
-      return std::max(rise[c + first_start], tail_rise[c + first_tail]);
+      return std::max(starts > 0 ? rise[c + first_start] : 0.0, tail_rise[c + first_tail]);
     };
     const auto profile_drop = [&](std::ptrdiff_t c) {
-      return std::max(drop[c + first_start], tail_drop[c + first_tail]);
+      return std::max(starts > 0 ? drop[c + first_start] : 0.0, tail_drop[c + first_tail]);
     };
     const double tan_climb = rules.tan_climb, tan_descent = rules.tan_descent;
     const double tan_roll = rules.tan_roll, up_limit = rules.step_up, down_limit = rules.step_down;
     const std::ptrdiff_t track = nc * perp;
     const std::ptrdiff_t along_first = -(na + 1) * s,
                          across_first = -(nc + 1) * stride[(a + 2) % 4];
-    // Branch-free, so that the compiler can run it over several cells at once.
-    const double scale_along = rules.along_scale[a], scale_across = rules.across_scale[a];
-    const unsigned forward_shift = 2 * a, backward_shift = 2 * (a + 4);
     for (int j = 0; j < height; ++j) {
-      const std::ptrdiff_t row = centre_of(0, j);
-      std::uint16_t* bits = out + static_cast<std::size_t>(j) * width;  // zeroed by the caller
       for (int i = 0; i < width; ++i) {
-        const std::ptrdiff_t c = row + i;
+        const std::ptrdiff_t c = centre_of(i, j);
         // Unknown if a sample of the along, across or either track's profile is.
-        const bool known =
-            !(along_unknown[c + along_first] | across_unknown[c + across_first] |
-              along_unknown[c + track + along_first] | along_unknown[c - track + along_first]);
+        if (along_unknown[c + along_first] || across_unknown[c + across_first] ||
+            along_unknown[c + track + along_first] || along_unknown[c - track + along_first]) {
+          continue;
+        }
         // As evaluate(): the mean heights under the two ends over the baseline.
         const auto slope = [&](std::ptrdiff_t d, int half, double scale) {
           return ((h[c + half * d] + h[c + (half - 1) * d] + h[c + (half - 2) * d]) -
                   (h[c - half * d] + h[c - (half - 1) * d] + h[c - (half - 2) * d])) *
                  scale;
         };
-        const double along = slope(s, na + 1, scale_along);
-        const double across = slope(perp, nc + 1, scale_across);
+        const double along = slope(s, na + 1, rules.along_scale[a]);
+        const double across = slope(perp, nc + 1, rules.across_scale[a]);
         const double r =
             std::max({0.0, profile_rise(c), profile_rise(c + track), profile_rise(c - track)});
         const double d =
             std::max({0.0, profile_drop(c), profile_drop(c + track), profile_drop(c - track)});
-        const bool level = !(std::abs(across) > tan_roll);  // as evaluate(), NaN included
-        const bool forward_ok = level & (along <= tan_climb) & (-along <= tan_descent) &
-                                (r <= up_limit) & (d <= down_limit);
-        const bool backward_ok = level & (-along <= tan_climb) & (along <= tan_descent) &
-                                 (d <= up_limit) & (r <= down_limit);
-        // Traversable is 1, blocked 2, unknown 0.
-        const unsigned code =
-            ((2u - forward_ok) << forward_shift) | ((2u - backward_ok) << backward_shift);
-        bits[i] = static_cast<std::uint16_t>(bits[i] | (known ? code : 0u));
+        const bool rolls = std::abs(across) > tan_roll;
+        const bool forward_ok = !rolls && along <= tan_climb && -along <= tan_descent &&
+                                r <= up_limit && d <= down_limit;
+        const bool backward_ok = !rolls && -along <= tan_climb && along <= tan_descent &&
+                                 d <= up_limit && r <= down_limit;
+        const auto code = [](bool ok) { return static_cast<std::uint16_t>(ok ? 1 : 2); };
+        std::uint16_t& bits = out[static_cast<std::size_t>(j) * width + i];  // zeroed by the caller
+        bits |= static_cast<std::uint16_t>(code(forward_ok) << (2 * a));
+        bits |= static_cast<std::uint16_t>(code(backward_ok) << (2 * (a + 4)));
       }
     }
   }
