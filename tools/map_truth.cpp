@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "mapping/crossability_sweep.hpp"
+
 namespace crossbench::tools {
 
 namespace {
@@ -132,6 +134,11 @@ MapMetrics map_metrics(mapping::MapBuilder& maps, const sim::World& world,
   }
   const mapping::CrossabilityMap& crossability = maps.composite_crossability();
   const mapping::CrossabilityMap::Rules rules(w.resolution(), config.limits);
+  // The true crossability of the whole compared rectangle in one sweep (the same bits as
+  // evaluating each cell alone).
+  std::vector<std::uint16_t> true_crossability;
+  mapping::evaluate_rectangle(truth.top, rules, mapping::CellIndex{lo_x, lo_y}, hi_x - lo_x + 1,
+                              hi_y - lo_y + 1, true_crossability);
   double sum2 = 0.0, sum_abs = 0.0, sum = 0.0, ground2 = 0.0;
   std::size_t decided = 0, agreed = 0;
   for (int y = lo_y; y <= hi_y; ++y) {
@@ -187,7 +194,8 @@ MapMetrics map_metrics(mapping::MapBuilder& maps, const sim::World& world,
           break;
       }
       if (est.state[i] == mapping::HeightState::kUnknown) continue;
-      const std::uint16_t true_bits = mapping::CrossabilityMap::evaluate(truth.top, c, rules);
+      const std::uint16_t true_bits =
+          true_crossability[static_cast<std::size_t>(y - lo_y) * (hi_x - lo_x + 1) + (x - lo_x)];
       for (int h = 0; h < mapping::kHeadings; ++h) {
         const int truth_code = (true_bits >> (2 * h)) & 3;
         if (truth_code == 0) continue;
