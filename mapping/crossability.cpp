@@ -143,7 +143,21 @@ CrossingSummary CrossabilityMap::summary(CellIndex c) const {
 
 void CrossabilityMap::update_all(const HeightGrid& heights) {
   follow(heights);
-  store_rectangle(heights, window_.origin(), window_.cells(), window_.cells());
+  // A cell whose own height is unknown is unknown for every heading (its profiles pass
+  // through it): only the box around the known cells needs evaluating.
+  const GridWindow& w = heights.window;
+  int i0 = w.cells(), j0 = w.cells(), i1 = -1, j1 = -1;
+  for (int j = 0; j < w.cells(); ++j) {
+    for (int i = 0; i < w.cells(); ++i) {
+      if (heights.state[w.index(w.at(i, j))] == HeightState::kUnknown) continue;
+      i0 = std::min(i0, i), i1 = std::max(i1, i);
+      j0 = std::min(j0, j), j1 = std::max(j1, j);
+    }
+  }
+  std::fill(bits_.begin(), bits_.end(), std::uint16_t{0});
+  if (i1 < 0) return;
+  const CellIndex lo = w.at(i0, j0);
+  store_rectangle(heights, lo, i1 - i0 + 1, j1 - j0 + 1);
 }
 
 void CrossabilityMap::store_rectangle(const HeightGrid& heights, CellIndex lo, int width,
