@@ -10,8 +10,8 @@ namespace crossbench::mapping {
 namespace {
 // Max minus min over a square window of half-width `r` cells (clipped at the grid's edges),
 // by a row pass and a column pass over window positions; NaN where the window holds an
-// unknown cell. Each pass reads padded rows at 2r + 1 offsets over contiguous memory (the
-// padding neutral: +inf for the min, -inf for the max, seen for the unknown flag).
+// unknown cell. Each pass doubles runs over contiguous memory, in place (the padding
+// neutral: +inf for the min, -inf for the max, seen for the unknown flag).
 std::vector<float> height_range(const HeightGrid& g, int r) {
   const int n = g.window.cells();
   const int padded = n + 2 * r;
@@ -31,23 +31,25 @@ std::vector<float> height_range(const HeightGrid& g, int r) {
       }
     }
   }
-  // One pass: out[x] = combination of in[x + k * step], k = 0..2r, for every x that has
-  // them all (the others stay neutral).
+  // In place: v[x] becomes the combination of v[x + k * step], k = 0..2r, by doubling runs
+  // (min, max and or allow overlapping runs); entries whose run would leave the padded grid
+  // are left partial, and none of them is read.
   const auto pass = [&](std::ptrdiff_t step) {
-    std::vector<float> lo2(cells, inf), hi2(cells, -inf);
-    std::vector<std::uint8_t> unknown2(cells, 0);
-    const std::ptrdiff_t last = static_cast<std::ptrdiff_t>(cells) - 2 * r * step;
-    for (int k = 0; k <= 2 * r; ++k) {
-      const std::ptrdiff_t o = k * step;
-      for (std::ptrdiff_t x = 0; x < last; ++x) {
-        lo2[x] = std::min(lo2[x], lo[x + o]);
-        hi2[x] = std::max(hi2[x], hi[x + o]);
-        unknown2[x] |= unknown[x + o];
+    const std::ptrdiff_t total = static_cast<std::ptrdiff_t>(cells);
+    const auto combine = [&](std::ptrdiff_t offset) {
+      for (std::ptrdiff_t x = 0; x + offset < total; ++x) {
+        lo[x] = std::min(lo[x], lo[x + offset]);
+        hi[x] = std::max(hi[x], hi[x + offset]);
+        unknown[x] |= unknown[x + offset];
       }
+    };
+    const int length = 2 * r + 1;
+    int have = 1;
+    while (2 * have <= length) {
+      combine(have * step);
+      have *= 2;
     }
-    lo.swap(lo2);
-    hi.swap(hi2);
-    unknown.swap(unknown2);
+    if (have < length) combine((length - have) * step);
   };
   pass(1);       // rows: x now stands for the window starting at x
   pass(padded);  // columns: the square whose lower-left corner is x
