@@ -171,11 +171,6 @@ void CrossabilityMap::store_rectangle(const HeightGrid& heights, CellIndex lo, i
   }
 }
 
-void CrossabilityMap::update(const HeightGrid& heights, std::span<const std::uint32_t> changed) {
-  mark(heights, changed);
-  refresh(heights);
-}
-
 void CrossabilityMap::mark(const HeightGrid& heights, std::span<const std::uint32_t> changed) {
   follow(heights);
   const int reach = rules_.reach;

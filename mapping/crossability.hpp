@@ -45,14 +45,12 @@ constexpr int kHeadings = 8;
 class CrossabilityMap {
  public:
   CrossabilityMap(const GridWindow& window, const CrossabilityLimits& limits);
-  // Re-evaluates every cell whose baselines reach one of the `changed` cells of `heights`,
-  // after following the height grid's window if it scrolled.
-  void update(const HeightGrid& heights, std::span<const std::uint32_t> changed);
-  // The same in two halves: `mark` notes what needs re-evaluation (cheap), `refresh`
-  // evaluates it, so a map that is read rarely is evaluated only when read.
+  // Re-evaluation in two halves, each after following the height grid's window if it
+  // scrolled: `mark` notes every cell whose baselines reach one of the `changed` cells of
+  // `heights` (cheap), `refresh` evaluates them, so a map is evaluated only when read.
   void mark(const HeightGrid& heights, std::span<const std::uint32_t> changed);
   void refresh(const HeightGrid& heights);
-  bool pending() const { return !pending_.empty(); }
+  // Every cell afresh.
   void update_all(const HeightGrid& heights);
   Crossing at(CellIndex c, int heading) const {
     return static_cast<Crossing>((bits_at(c) >> (2 * heading)) & 3);
