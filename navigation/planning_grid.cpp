@@ -46,7 +46,8 @@ mapping::HeightGrid planning_grid(const mapping::HeightGrid& fine,
   // with a margin of the radius; a summed count of known cells skips, in one look, the many
   // cells with none in reach.
   mapping::HeightGrid filled = pooled;
-  const int r = static_cast<int>(std::floor(config.fill_radius_m / res + 1e-9));  // 0.3/0.1 is 3
+  // The 1e-9: 0.3 / 0.1 is 2.9999999999999996 in floating point, and 0.3 m means three cells.
+  const int r = static_cast<int>(std::floor(config.fill_radius_m / res + 1e-9));
   const int dense = cells + 2 * r;
   std::vector<float> height(static_cast<std::size_t>(dense) * dense, 0.f);
   std::vector<std::int32_t> known_sum(static_cast<std::size_t>(dense + 1) * (dense + 1), 0);
