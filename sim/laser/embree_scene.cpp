@@ -138,7 +138,10 @@ EmbreeScene::EmbreeScene(const World& world, const robot::RobotModel& robot)
   s.device = rtcNewDevice("threads=1");
   if (s.device == nullptr) throw std::runtime_error("Embree: cannot create a device");
   s.top = rtcNewScene(s.device);
-  rtcSetSceneFlags(s.top, RTC_SCENE_FLAG_ROBUST);
+  // Dynamic: the top level is committed every physics step (the robot's bodies move); the
+  // flag makes that commit cheaper (laser 5.2-5.3 against 5.5-5.6 ms per simulated second on
+  // the flagship, alternating runs). LOW quality on it as well was slower (6.1-6.3 ms).
+  rtcSetSceneFlags(s.top, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_DYNAMIC);
   // LOW builds 2.5x faster than MEDIUM and traces terrain as fast (measured, DESIGN.md).
   RTCScene statics = s.make_scene(world.static_mesh(), RTC_BUILD_QUALITY_LOW);
   s.static_instance = s.add_instance(statics, {});
