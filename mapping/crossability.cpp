@@ -175,16 +175,42 @@ void CrossabilityMap::mark(const HeightGrid& heights, std::span<const std::uint3
   follow(heights);
   const int reach = rules_.reach;
   // Blocks are marked in a small wrapped grid: every block that overlaps the window has its
-  // own slot, so a flag per slot dedups them without sorting.
+  // own slot, so a flag per slot dedups them without sorting. Only blocks that overlap the
+  // window are marked: one beyond it could share a slot with one inside and hide its mark.
   const int slots = window_.cells() / kBlock + 2;
-  if (pending_slot_.empty()) pending_slot_.assign(static_cast<std::size_t>(slots) * slots, 0);
+  const std::size_t slot_count = static_cast<std::size_t>(slots) * slots;
+  if (pending_slot_.empty()) pending_slot_.assign(slot_count, 0);
+  if (changed_slot_.empty()) changed_slot_.assign(slot_count, 0);
   const auto slot_of = [&](std::int32_t b) { return ((b % slots) + slots) % slots; };
+  const CellIndex o = window_.origin();
+  const std::int32_t first_bx = floor_div(o.x, kBlock),
+                     last_bx = floor_div(o.x + window_.cells() - 1, kBlock);
+  const std::int32_t first_by = floor_div(o.y, kBlock),
+                     last_by = floor_div(o.y + window_.cells() - 1, kBlock);
+  // The blocks that hold a changed cell, once each: many changed cells share a block, and
+  // every cell of a block reaches the same blocks but for its own offset within it.
+  changed_blocks_.clear();
   for (const std::uint32_t s : changed) {
     const CellIndex c = heights.window.cell_at_storage(s);
-    for (std::int32_t by = floor_div(c.y - reach, kBlock); by <= floor_div(c.y + reach, kBlock);
-         ++by) {
-      for (std::int32_t bx = floor_div(c.x - reach, kBlock); bx <= floor_div(c.x + reach, kBlock);
-           ++bx) {
+    const std::int32_t bx = floor_div(c.x, kBlock), by = floor_div(c.y, kBlock);
+    std::uint8_t& flag = changed_slot_[slot_of(by) * slots + slot_of(bx)];
+    if (flag) continue;
+    flag = 1;
+    changed_blocks_.push_back(block_key(bx, by));
+  }
+  for (const std::int64_t key : changed_blocks_) {
+    const std::int32_t cbx = static_cast<std::int32_t>(key >> 32);
+    const std::int32_t cby = static_cast<std::int32_t>(static_cast<std::uint32_t>(key));
+    changed_slot_[slot_of(cby) * slots + slot_of(cbx)] = 0;
+    // The block's cells span [cb * kBlock, cb * kBlock + kBlock - 1]; each reaches `reach`.
+    const std::int32_t by0 = std::max(first_by, floor_div(cby * kBlock - reach, kBlock));
+    const std::int32_t by1 =
+        std::min(last_by, floor_div(cby * kBlock + kBlock - 1 + reach, kBlock));
+    const std::int32_t bx0 = std::max(first_bx, floor_div(cbx * kBlock - reach, kBlock));
+    const std::int32_t bx1 =
+        std::min(last_bx, floor_div(cbx * kBlock + kBlock - 1 + reach, kBlock));
+    for (std::int32_t by = by0; by <= by1; ++by) {
+      for (std::int32_t bx = bx0; bx <= bx1; ++bx) {
         std::uint8_t& flag = pending_slot_[slot_of(by) * slots + slot_of(bx)];
         if (flag) continue;
         flag = 1;

@@ -88,10 +88,12 @@ class CrossabilityMap {
   GridWindow window_;
   CrossabilityLimits limits_;
   Rules rules_;
-  std::vector<std::uint16_t> bits_;         // 2 bits per heading
-  std::vector<std::int64_t> pending_;       // blocks to re-evaluate
-  std::vector<std::uint8_t> pending_slot_;  // per wrapped block slot: marked and pending
-  std::vector<std::uint16_t> rectangle_;    // scratch of store_rectangle
+  std::vector<std::uint16_t> bits_;           // 2 bits per heading
+  std::vector<std::int64_t> pending_;         // blocks to re-evaluate
+  std::vector<std::uint8_t> pending_slot_;    // per wrapped block slot: marked and pending
+  std::vector<std::uint16_t> rectangle_;      // scratch of store_rectangle
+  std::vector<std::int64_t> changed_blocks_;  // scratch of mark: blocks with a changed cell
+  std::vector<std::uint8_t> changed_slot_;    // their flags, as pending_slot_
 };
 
 }  // namespace crossbench::mapping

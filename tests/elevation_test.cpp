@@ -1,6 +1,7 @@
 // The 2.5D elevation and crossability maps against terrain known by construction.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -361,6 +362,47 @@ TEST(Crossability, MarkedCellsAreEvaluatedWhenReadAfterTheWindowScrolled) {
       differ += bits != mapping::CrossabilityMap::evaluate(g, c, kLimits);
     }
   }
+  EXPECT_EQ(differ, 0);
+}
+
+TEST(Crossability, ChangesAtBothEdgesOfTheWindowAreBothEvaluated) {
+  // Posts by the left and the right edge and one by the top: few blocks in a wide box, so
+  // they are evaluated block by block. The left post reaches blocks beyond its edge, whose
+  // slots in the wrapped block grid are those of the blocks by the right edge, which the
+  // right post changes (marking beyond the window let the first hide the second).
+  constexpr int kCells = 240;
+  mapping::HeightGrid g(mapping::GridWindow(0.05, kCells, Eigen::Vector2d::Zero()));
+  for (std::size_t k = 0; k < g.window.cell_count(); ++k) g.state[k] = HeightState::kKnown;
+  mapping::CrossabilityMap map(g.window, kLimits);
+  map.update_all(g);
+  const CellIndex o = g.window.origin();
+  std::vector<std::uint32_t> changed;
+  // 30 cm posts, the left one first: first column, first row, width in cells (4 rows).
+  for (const auto& [x0, y0, w] :
+       {std::array{0, 120, 2}, std::array{kCells - 4, 120, 4}, std::array{118, kCells - 4, 4}}) {
+    for (int j = y0; j < y0 + 4; ++j) {
+      for (int i = x0; i < x0 + w; ++i) {
+        const std::size_t k = g.window.index(CellIndex{o.x + i, o.y + j});
+        g.height[k] = 0.3f;
+        changed.push_back(static_cast<std::uint32_t>(k));
+      }
+    }
+  }
+  map.mark(g, changed);
+  map.refresh(g);
+  int differ = 0, blocked = 0;
+  for (int j = 0; j < kCells; ++j) {
+    for (int i = 0; i < kCells; ++i) {
+      const CellIndex c = g.window.at(i, j);
+      std::uint16_t bits = 0;
+      for (int h = 0; h < mapping::kHeadings; ++h)
+        bits |= static_cast<std::uint16_t>(static_cast<int>(map.at(c, h)) << (2 * h));
+      const std::uint16_t alone = mapping::CrossabilityMap::evaluate(g, c, kLimits);
+      differ += bits != alone;
+      blocked += crossing(alone, kEast) == Crossing::kBlocked;
+    }
+  }
+  EXPECT_GT(blocked, 20);  // the posts are seen
   EXPECT_EQ(differ, 0);
 }
 
