@@ -8,8 +8,7 @@
 namespace crossbench::mapping {
 
 namespace {
-constexpr int kAxis[4][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}};  // headings 0..3; 4..7 opposite
-constexpr int kBlock = 4;                                       // cells per re-evaluation block
+constexpr int kBlock = 4;  // cells per re-evaluation block
 
 std::int64_t block_key(std::int32_t bx, std::int32_t by) {
   return (static_cast<std::int64_t>(bx) << 32) | static_cast<std::uint32_t>(by);
@@ -84,7 +83,7 @@ std::uint16_t CrossabilityMap::evaluate(const HeightGrid& heights, CellIndex c,
   std::uint16_t bits = 0;
   for (int a = 0; a < 4; ++a) {
     const int na = rules.along[a], nc = rules.across[a];
-    const int dx = kAxis[a][0], dy = kAxis[a][1];
+    const int dx = kAxisStep[a][0], dy = kAxisStep[a][1];
     if (!profile(dx, dy, na + 1, along_h) || !profile(-dy, dx, nc + 1, across_h)) {
       continue;  // both headings of the axis stay unknown
     }

@@ -41,6 +41,8 @@ struct CrossabilityLimits {
 enum class Crossing : std::uint8_t { kUnknown = 0, kTraversable = 1, kBlocked = 2 };
 enum class CrossingSummary : std::uint8_t { kUnknown, kAllHeadings, kSomeHeadings, kNoHeading };
 constexpr int kHeadings = 8;
+// The cell step along axis a = 0..3 (headings a and a + 4, which are opposite).
+constexpr int kAxisStep[4][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}};
 
 class CrossabilityMap {
  public:

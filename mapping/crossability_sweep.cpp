@@ -7,8 +7,6 @@
 namespace crossbench::mapping {
 
 namespace {
-constexpr int kAxis[4][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}};  // as in crossability.cpp
-
 double median3(double p, double q, double r) {
   return std::max(std::min(p, q), std::min(std::max(p, q), r));
 }
@@ -65,7 +63,8 @@ void evaluate_band(const HeightGrid& heights, const CrossabilityMap::Rules& rule
   }
   std::ptrdiff_t stride[4];
   for (int a = 0; a < 4; ++a) {
-    stride[a] = kAxis[a][0] + static_cast<std::ptrdiff_t>(kAxis[a][1]) * dw;  // all positive
+    stride[a] =
+        kAxisStep[a][0] + static_cast<std::ptrdiff_t>(kAxisStep[a][1]) * dw;  // all positive
   }
   const auto centre_of = [&](int i, int j) {
     return static_cast<std::ptrdiff_t>(j + margin) * dw + (i + margin);
@@ -77,7 +76,7 @@ void evaluate_band(const HeightGrid& heights, const CrossabilityMap::Rules& rule
   for (auto* v : {&median, &rise, &drop, &tail_rise, &tail_drop}) v->resize(n);
   for (int a = 0; a < 4; ++a) {
     const int na = rules.along[a], nc = rules.across[a], window = rules.window[a];
-    const int dx = kAxis[a][0], dy = kAxis[a][1];
+    const int dx = kAxisStep[a][0], dy = kAxisStep[a][1];
     const std::ptrdiff_t s = stride[a];
     const std::ptrdiff_t perp = -dy + static_cast<std::ptrdiff_t>(dx) * dw;  // (-dy, dx)
     // along_unknown[c - (na + 1) s]: an unknown cell among c - (na + 1) s .. c + (na + 1) s;
@@ -121,10 +120,10 @@ void evaluate_band(const HeightGrid& heights, const CrossabilityMap::Rules& rule
     }
     const std::ptrdiff_t first_start = -na * s, first_tail = (na - tail + 1) * s;
     const auto profile_rise = [&](std::ptrdiff_t c) {
-      return std::max(starts > 0 ? rise[c + first_start] : 0.0, tail_rise[c + first_tail]);
+      return std::max(rise[c + first_start], tail_rise[c + first_tail]);  // rise: -inf if no starts
     };
     const auto profile_drop = [&](std::ptrdiff_t c) {
-      return std::max(starts > 0 ? drop[c + first_start] : 0.0, tail_drop[c + first_tail]);
+      return std::max(drop[c + first_start], tail_drop[c + first_tail]);
     };
     const double tan_climb = rules.tan_climb, tan_descent = rules.tan_descent;
     const double tan_roll = rules.tan_roll, up_limit = rules.step_up, down_limit = rules.step_down;
@@ -171,8 +170,9 @@ void evaluate_rectangle(const HeightGrid& heights, const CrossabilityMap::Rules&
                         CellIndex lo, int width, int height, std::vector<std::uint16_t>& out) {
   out.assign(static_cast<std::size_t>(width) * height, 0);
   if (width <= 0 || height <= 0) return;
-  // In bands of rows, so that a band's arrays stay in the cache through the many passes over
-  // them; each band re-reads a margin of rows above and below, a fair price for that.
+  // In bands of rows, so that the scratch arrays stay small however large the rectangle (a
+  // 100 m composite at 5 cm would need about 200 MB at once). Measured on planning_bench:
+  // bands of 32 or 64 rows run as fast as one band; 16 rows are slower (more margin rows).
   constexpr int kBandRows = 64;
   Scratch scratch;
   for (int y = 0; y < height; y += kBandRows) {
