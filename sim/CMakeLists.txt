@@ -32,3 +32,6 @@ target_include_directories(crossbench_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(crossbench_sim
   PUBLIC crossbench_robot Eigen3::Eigen
   PRIVATE crossbench_warnings PkgConfig::BULLET PNG::PNG embree PkgConfig::TIFF ${GEOTIFF_LIBRARY})
+# The laser's per-return square root inline, without the branch that sets errno (nothing
+# reads errno; the results are the same bits).
+set_source_files_properties(laser/laser_model.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)

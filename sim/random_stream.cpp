@@ -53,10 +53,6 @@ const detail::ZigguratLayers detail::kZigguratLayers = make_ziggurat();
 RandomStream::RandomStream(std::uint64_t seed, std::string_view name)
     : key_(mix(mix(seed) ^ hash_name(name))) {}
 
-double RandomStream::uniform(std::uint64_t index) const {
-  return static_cast<double>(bits(index) >> 11) * 0x1.0p-53;
-}
-
 double RandomStream::gaussian(std::uint64_t index) const {
   // Box-Muller on two uniforms drawn from the even and odd counters of a doubled index.
   const double u1 = 1.0 - uniform(2 * index);  // in (0, 1]: log stays finite

@@ -32,7 +32,10 @@ class RandomStream {
   RandomStream(std::uint64_t seed, std::string_view name);
 
   std::uint64_t bits(std::uint64_t index) const { return detail::mix(key_ ^ detail::mix(index)); }
-  double uniform(std::uint64_t index) const;  // in [0, 1)
+  // In [0, 1): the top 53 bits. Inline, as a laser draws it at every depth jump.
+  double uniform(std::uint64_t index) const {
+    return static_cast<double>(bits(index) >> 11) * 0x1.0p-53;
+  }
   double uniform(std::uint64_t index, double lo, double hi) const {
     return lo + (hi - lo) * uniform(index);
   }

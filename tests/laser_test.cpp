@@ -246,6 +246,57 @@ TEST(Laser, TheTabulatedUtmPatternIsTheComputedOneTurnAfterTurn) {
   EXPECT_LT(worst, 1e-6);  // float rounding; a wrong row or beam would be off by 0.25 deg
 }
 
+TEST(Laser, TheTabulatedSpiralIsTheComputedOneNodAfterNod) {
+  // A stall far in the future switches the table off: every pulse is computed instead.
+  SpiralConfig computed_config;
+  computed_config.rotation_stalls_s = {{1000.0, 1001.0}};
+  auto tabulated = make_spiral(SpiralConfig{});
+  auto computed = make_spiral(computed_config);
+  // Two and a half nod cycles (0.8 s each), in physics steps that cross the table's end.
+  std::vector<Pulse> a, b;
+  for (robot::TimeNs t = 0; t < robot::from_seconds(2.0); t += 6'250'000)
+    tabulated->pulses(t, t + 6'250'000, a);
+  computed->pulses(0, robot::from_seconds(2.0), b);
+  ASSERT_EQ(a.size(), 50000u);
+  ASSERT_EQ(a.size(), b.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].index, i);
+    ASSERT_EQ(a[i].time, b[i].time);
+    worst = std::max(worst,
+                     std::abs(std::remainder(a[i].azimuth - b[i].azimuth, 2 * std::numbers::pi)));
+    worst = std::max(worst, std::abs(static_cast<double>(a[i].elevation - b[i].elevation)));
+  }
+  EXPECT_LT(worst, 1e-5);  // float rounding; a wrong row would be off by 0.18 deg
+}
+
+TEST(Laser, ACsvPatternRepeatsItsRowsNumberedAndTimedOn) {
+  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const auto file = std::filesystem::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / (test + ".csv");
+  std::filesystem::create_directories(file.parent_path());
+  {
+    std::ofstream out(file);
+    out << "time_s,azimuth_deg,elevation_deg\n0,0,0\n0.002,90,-10\n0.003,180,-20\n";
+  }
+  auto pattern = make_csv_pattern(file, 0.005);  // rows at 0, 2 and 3 ms of every 5 ms
+  // 60 windows of 1.7 ms, which cut cycles anywhere: 102 ms, so 20 whole cycles and the
+  // first row of the next.
+  std::vector<Pulse> pulses;
+  for (robot::TimeNs w = 0; w < 60; ++w)
+    pattern->pulses(w * 1'700'000, (w + 1) * 1'700'000, pulses);
+  const robot::TimeNs row_time[] = {0, 2'000'000, 3'000'000};
+  const double row_azimuth[] = {0.0, 90.0 * kDeg, 180.0 * kDeg};
+  ASSERT_EQ(pulses.size(), 61u);
+  for (std::size_t i = 0; i < pulses.size(); ++i) {
+    const std::size_t row = i % 3, cycle = i / 3;
+    ASSERT_EQ(pulses[i].index, i);
+    ASSERT_EQ(pulses[i].beam, row);
+    ASSERT_EQ(pulses[i].time, static_cast<robot::TimeNs>(cycle) * 5'000'000 + row_time[row]);
+    ASSERT_NEAR(pulses[i].azimuth, row_azimuth[row], 1e-6);
+    ASSERT_NEAR(pulses[i].direction[2], std::sin(-10.0 * kDeg * static_cast<double>(row)), 1e-6);
+  }
+}
+
 TEST(Laser, DrivingTowardsAWallSkewsTheSweepAsThePerPulsePosesPredict) {
   sim::WorldConfig config = world_with(sim::FlatTerrain{-5.0}, 60.0, 1.0);
   config.materials[0].reflectivity = 0.9;

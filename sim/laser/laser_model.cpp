@@ -78,8 +78,10 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
                       const Eigen::Isometry3d& T_world_sensor1, const EmbreeScene& scene,
                       int threads, std::vector<robot::LaserReturn>& out) {
   pulses_.clear();
-  config_.pattern->pulses(t0, t1, pulses_);
-  const std::size_t n = pulses_.size();
+  runs_.clear();
+  config_.pattern->pulse_runs(t0, t1, pulses_, runs_);
+  std::size_t n = 0;
+  for (const PulseRun& run : runs_) n += run.count;
   rays_.resize(n);
   if (n == 0) return;
 
@@ -95,19 +97,22 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
   const double per_ns = t1 > t0 ? 1.0 / static_cast<double>(t1 - t0) : 0.0;
   const float near = static_cast<float>(config_.min_range_m);
   const float far = static_cast<float>(config_.max_range_m);
-  if (R0 == R1 && o0 == o1) {
-    // A sensor at rest (a standing robot, the scan command): one pose for all pulses.
-    for (std::size_t i = 0; i < n; ++i) {
-      const Eigen::Vector3f d(pulses_[i].direction[0], pulses_[i].direction[1],
-                              pulses_[i].direction[2]);
-      rays_[i].set(o0, R0 * d, near, far);
+  TracedRay* ray = rays_.data();
+  for (const PulseRun& run : runs_) {
+    const Pulse* const end = run.first + run.count;
+    if (R0 == R1 && o0 == o1) {
+      // A sensor at rest (a standing robot, the scan command): one pose for all pulses.
+      for (const Pulse* p = run.first; p != end; ++p, ++ray) {
+        const Eigen::Vector3f d(p->direction[0], p->direction[1], p->direction[2]);
+        ray->set(o0, R0 * d, near, far);
+      }
+      continue;
     }
-  } else {
-    for (std::size_t i = 0; i < n; ++i) {
-      const Pulse& p = pulses_[i];
-      const float a = static_cast<float>(static_cast<double>(p.time - t0) * per_ns);
-      const Eigen::Vector3f d(p.direction[0], p.direction[1], p.direction[2]);
-      rays_[i].set((1.f - a) * o0 + a * o1, (1.f - a) * (R0 * d) + a * (R1 * d), near, far);
+    for (const Pulse* p = run.first; p != end; ++p, ++ray) {
+      const float a =
+          static_cast<float>(static_cast<double>(p->time + run.time_offset - t0) * per_ns);
+      const Eigen::Vector3f d(p->direction[0], p->direction[1], p->direction[2]);
+      ray->set((1.f - a) * o0 + a * o1, (1.f - a) * (R0 * d) + a * (R1 * d), near, far);
     }
   }
 
@@ -144,58 +149,64 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
   const float jump = static_cast<float>(config_.mixed_pixel_jump_m);
   const bool mixed_pixels = config_.mixed_pixels;
   const double mixed_pixel_probability = config_.mixed_pixel_probability;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Pulse& p = pulses_[i];
-    const TracedRay& ray = rays_[i];
-    robot::LaserReturn& r =
-        out.emplace_back(robot::LaserReturn{p.time, p.azimuth, p.elevation, 0.f, 0.f, p.beam});
-    if (!ray.hit()) continue;
-    const Incidence incidence = lookup.incidence(ray);
-    const std::size_t mi = static_cast<std::size_t>(incidence.material);
-    const MaterialResponse& m = response_[mi];
-    // Both tests below on squares, as |n . d| against cos * |n|: the branches wait for no
-    // square root or division (those then run beside the noise).
-    // Beyond the critical angle the beam slides off; a glittering surface mirrors it away
-    // unless it meets it nearly head on (the tighter of the two cosines per material).
-    const float dot = incidence.abs_dot, norm_sq = incidence.normal_norm_sq;
-    if (dot * dot < m.cos_min_sq * norm_sq) continue;
-    // Lidar equation: the echo falls as reflectivity x cos(incidence) / range^2; the
-    // detector needs what a reference target gives at the declared range. So a target of
-    // reflectivity rho is seen to max_range sqrt(rho cos / ref): 12 m bright, 4 m at 0.1.
-    // Here range^2 ref > max_range^2 rho |n . d| / |n|, squared.
-    const float t = ray.t_far;
-    const float lhs = t * t * reference, rhs = max_range_sq * m.reflectivity * dot;
-    if (lhs * lhs * norm_sq > rhs * rhs) continue;
-    double range = t;
-    // The echo's strength at the true range: rho cos / (ref max(1, range^2)), cos clamped.
-    const float cos_incidence = std::min(1.f, dot / std::sqrt(norm_sq));
-    const float intensity =
-        std::min(1.f, m.reflectivity * cos_incidence * inverse_ref / std::max(1.f, t * t));
-    if (noise)
-      range += (range <= sigma_break ? sigma_near : sigma_far) * noise_.gaussian_ziggurat(p.index);
-    if (range < min_range || range <= 0.0) continue;
-    // Rounding to the nearest step by adding and taking away 2^52 (exact for ranges below
-    // 2^51 steps): two additions, no conversion to integer and back, no libm call.
-    if (quantize) range = ((range * inverse_resolution + 0x1p52) - 0x1p52) * resolution;
-    if (range < min_range || range > max_range) continue;
-    r.range = static_cast<float>(range);
-    r.intensity = intensity;
+  std::size_t i = 0;
+  for (const PulseRun& run : runs_) {
+    for (std::size_t j = 0; j < run.count; ++j, ++i) {
+      const Pulse& p = run.first[j];
+      const std::uint64_t index = p.index + run.index_offset;
+      const TracedRay& ray = rays_[i];
+      robot::LaserReturn& r = out.emplace_back(
+          robot::LaserReturn{p.time + run.time_offset, p.azimuth, p.elevation, 0.f, 0.f, p.beam});
+      if (!ray.hit()) continue;
+      const Incidence incidence = lookup.incidence(ray);
+      const std::size_t mi = static_cast<std::size_t>(incidence.material);
+      const MaterialResponse& m = response_[mi];
+      // Both tests below on squares, as |n . d| against cos * |n|: the branches wait for no
+      // square root or division (those then run beside the noise).
+      // Beyond the critical angle the beam slides off; a glittering surface mirrors it away
+      // unless it meets it nearly head on (the tighter of the two cosines per material).
+      const float dot = incidence.abs_dot, norm_sq = incidence.normal_norm_sq;
+      if (dot * dot < m.cos_min_sq * norm_sq) continue;
+      // Lidar equation: the echo falls as reflectivity x cos(incidence) / range^2; the
+      // detector needs what a reference target gives at the declared range. So a target of
+      // reflectivity rho is seen to max_range sqrt(rho cos / ref): 12 m bright, 4 m at 0.1.
+      // Here range^2 ref > max_range^2 rho |n . d| / |n|, squared.
+      const float t = ray.t_far;
+      const float lhs = t * t * reference, rhs = max_range_sq * m.reflectivity * dot;
+      if (lhs * lhs * norm_sq > rhs * rhs) continue;
+      double range = t;
+      // The echo's strength at the true range: rho cos / (ref max(1, range^2)), cos clamped
+      // at 1 (a direction blended between two poses is a unit vector only to 1e-7): one
+      // square root and one division, which keep the divider busy for most of a return.
+      const float norm = std::sqrt(norm_sq);
+      const float intensity = std::min(
+          1.f, m.reflectivity * inverse_ref * std::min(dot, norm) / (norm * std::max(1.f, t * t)));
+      if (noise)
+        range += (range <= sigma_break ? sigma_near : sigma_far) * noise_.gaussian_ziggurat(index);
+      if (range < min_range || range <= 0.0) continue;
+      // Rounding to the nearest step by adding and taking away 2^52 (exact for ranges below
+      // 2^51 steps): two additions, no conversion to integer and back, no libm call.
+      if (quantize) range = ((range * inverse_resolution + 0x1p52) - 0x1p52) * resolution;
+      if (range < min_range || range > max_range) continue;
+      r.range = static_cast<float>(range);
+      r.intensity = intensity;
 
-    if (!mixed_pixels) continue;
-    // A beam whose footprint straddles a depth jump returns a blend of the two surfaces
-    // (the neighbour as returned, after its own blending: pulses are taken in order).
-    float neighbour;
-    if (i >= stride) {
-      neighbour = out[first + i - stride].range;
-    } else if (tail_.size() >= stride - i) {
-      neighbour = tail_[tail_.size() - (stride - i)];
-    } else {
-      continue;
+      if (!mixed_pixels) continue;
+      // A beam whose footprint straddles a depth jump returns a blend of the two surfaces
+      // (the neighbour as returned, after its own blending: pulses are taken in order).
+      float neighbour;
+      if (i >= stride) {
+        neighbour = out[first + i - stride].range;
+      } else if (tail_.size() >= stride - i) {
+        neighbour = tail_[tail_.size() - (stride - i)];
+      } else {
+        continue;
+      }
+      if (neighbour <= 0.f || std::abs(r.range - neighbour) <= jump) continue;
+      if (mixing_.uniform(2 * index) >= mixed_pixel_probability) continue;
+      const double u = mixing_.uniform(2 * index + 1);
+      r.range = static_cast<float>(neighbour + u * (r.range - neighbour));
     }
-    if (neighbour <= 0.f || std::abs(r.range - neighbour) <= jump) continue;
-    if (mixing_.uniform(2 * p.index) >= mixed_pixel_probability) continue;
-    const double u = mixing_.uniform(2 * p.index + 1);
-    r.range = static_cast<float>(neighbour + u * (r.range - neighbour));
   }
 
   if (config_.mixed_pixels) {

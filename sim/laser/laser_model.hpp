@@ -72,7 +72,8 @@ class LaserModel {
   };
   std::vector<MaterialResponse> response_;
   RandomStream noise_, mixing_;
-  std::vector<Pulse> pulses_;
+  std::vector<Pulse> pulses_;  // the pattern's scratch, for patterns not tabulated
+  std::vector<PulseRun> runs_;
   std::vector<TracedRay> rays_;
   const EmbreeScene* last_scene_ = nullptr;
   // The previous scan's last ranges, so that neighbours across calls are seen too.

@@ -45,6 +45,20 @@ Pulse make_pulse(std::uint64_t index, robot::TimeNs t, double azimuth, double el
   return p;
 }
 
+// Pulses first..end-1 (global numbers) of a pattern whose pulse k is table[k % size],
+// emitted `table_period` later each time round: one run per pass through the table.
+void append_table_runs(const std::vector<Pulse>& table, robot::TimeNs table_period,
+                       std::uint64_t first, std::uint64_t end, std::vector<PulseRun>& runs) {
+  const std::uint64_t size = table.size();
+  std::uint64_t round = first / size, row = first % size;
+  for (std::uint64_t k = first; k < end; row = 0, ++round) {
+    const std::uint64_t count = std::min(end - k, size - row);
+    runs.push_back({table.data() + row, static_cast<std::size_t>(count), round * size,
+                    static_cast<robot::TimeNs>(round) * table_period});
+    k += count;
+  }
+}
+
 class Spiral : public ScanPattern {
  public:
   explicit Spiral(const SpiralConfig& c) : c_(c) {
@@ -62,33 +76,29 @@ class Spiral : public ScanPattern {
         table_.push_back(compute(k));
     }
   }
-  void pulses(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& out) const override {
-    const std::uint64_t first = first_at_or_after(t0, c_.pulse_rate_hz);
-    if (table_.empty()) {
-      for (std::uint64_t k = first; emission_time(k, c_.pulse_rate_hz) < t1; ++k)
-        out.push_back(compute(k));
-      return;
-    }
+  void pulse_runs(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& scratch,
+                  std::vector<PulseRun>& runs) const override {
+    if (table_.empty()) return ScanPattern::pulse_runs(t0, t1, scratch, runs);
     // The tabulated case is the hot one: whole ns per pulse, one division per call.
     const robot::TimeNs period = static_cast<robot::TimeNs>(1e9 / c_.pulse_rate_hz);
-    std::size_t row = first % table_.size();
+    const std::uint64_t first = first_at_or_after(t0, c_.pulse_rate_hz);
     // Pulses first..end-1 leave before t1: end = ceil(t1 / period).
     const auto end =
         t1 <= 0 ? std::uint64_t{0} : static_cast<std::uint64_t>((t1 + period - 1) / period);
-    if (end <= first) return;
-    out.reserve(out.size() + (end - first));
-    for (std::uint64_t k = first; k < end; ++k) {
-      Pulse& p = out.emplace_back(table_[row]);
-      p.index = k;
-      p.time = static_cast<robot::TimeNs>(k) * period;
-      if (++row == table_.size()) row = 0;
-    }
+    append_table_runs(table_, period * static_cast<robot::TimeNs>(table_.size()), first, end, runs);
   }
   robot::TimeNs slice_period() const override {
     return robot::from_seconds(60.0 / c_.rpm / c_.slices_per_revolution);
   }
   robot::TimeNs scan_period() const override {
     return robot::from_seconds(c_.revolutions_per_nod * 60.0 / c_.rpm);
+  }
+
+ protected:
+  void append_pulses(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& out) const override {
+    for (std::uint64_t k = first_at_or_after(t0, c_.pulse_rate_hz);
+         emission_time(k, c_.pulse_rate_hz) < t1; ++k)
+      out.push_back(compute(k));
   }
 
  private:
@@ -153,20 +163,38 @@ class RotatingFan : public ScanPattern {
         lines_per_turn * c.beams <= 4e6 && ns_per_line == std::floor(ns_per_line) &&
         c.mount_stalls_s.empty()) {
       lines_per_turn_ = static_cast<std::uint64_t>(std::llround(lines_per_turn));
+      ns_per_line_ = static_cast<robot::TimeNs>(ns_per_line);
       table_.reserve(lines_per_turn_ * static_cast<std::size_t>(c.beams));
       for (std::uint64_t line = 0; line < lines_per_turn_; ++line) {
-        const double mount0 =
-            kTwoPi * c.mount_rev_per_s * robot::to_seconds(emission_time(line, c.lines_per_second));
+        const robot::TimeNs start = emission_time(line, c.lines_per_second);
+        const double mount0 = kTwoPi * c.mount_rev_per_s * robot::to_seconds(start);
         const double c0 = std::cos(mount0), s0 = std::sin(mount0);
         for (int b = 0; b < c.beams; ++b) {
-          table_.push_back(beam_pulse(b, c0 * advance_cos_[b] - s0 * advance_sin_[b],
-                                      s0 * advance_cos_[b] + c0 * advance_sin_[b]));
+          Pulse& p = table_.emplace_back(beam_pulse(b, c0 * advance_cos_[b] - s0 * advance_sin_[b],
+                                                    s0 * advance_cos_[b] + c0 * advance_sin_[b]));
+          p.index = line * static_cast<std::uint64_t>(c.beams) + static_cast<std::uint64_t>(b);
+          p.time = start + beam_offset_[b];
         }
       }
     }
   }
 
-  void pulses(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& out) const override {
+  void pulse_runs(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& scratch,
+                  std::vector<PulseRun>& runs) const override {
+    if (table_.empty()) return ScanPattern::pulse_runs(t0, t1, scratch, runs);
+    // The hot case: a turn's lines are consecutive rows of the table.
+    append_table_runs(table_, ns_per_line_ * static_cast<robot::TimeNs>(lines_per_turn_),
+                      first_tabulated_at_or_after(t0), first_tabulated_at_or_after(t1), runs);
+  }
+  robot::TimeNs slice_period() const override {
+    return robot::from_seconds(1.0 / c_.lines_per_second);
+  }
+  robot::TimeNs scan_period() const override {
+    return robot::from_seconds(0.5 / c_.mount_rev_per_s);
+  }
+
+ protected:
+  void append_pulses(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& out) const override {
     // The mirror turns once per line; the fan is the `field_of_view` of that turn centred
     // on the head's forward direction, so a line's beams take that fraction of the line.
     std::uint64_t line =
@@ -180,18 +208,6 @@ class RotatingFan : public ScanPattern {
           static_cast<int>(std::lower_bound(beam_offset_.begin(), beam_offset_.end(), t0 - start) -
                            beam_offset_.begin());
       const std::uint64_t first_index = line * static_cast<std::uint64_t>(c_.beams);
-      if (!table_.empty()) {
-        // The hot case: directions, azimuths and elevations read from the table.
-        const Pulse* row = &table_[(line % lines_per_turn_) * static_cast<std::size_t>(c_.beams)];
-        for (; b < c_.beams; ++b) {
-          const robot::TimeNs t = start + beam_offset_[b];
-          if (t >= t1) break;
-          out.push_back(row[b]);
-          out.back().index = first_index + b;
-          out.back().time = t;
-        }
-        continue;
-      }
       // The mount angle at the line's start; each beam adds its own tabulated advance.
       // (While the mount motor stalls, each beam's angle is the motor's own clock's.)
       const double mount0 = kTwoPi * c_.mount_rev_per_s * motor_seconds(start);
@@ -213,14 +229,19 @@ class RotatingFan : public ScanPattern {
       }
     }
   }
-  robot::TimeNs slice_period() const override {
-    return robot::from_seconds(1.0 / c_.lines_per_second);
-  }
-  robot::TimeNs scan_period() const override {
-    return robot::from_seconds(0.5 / c_.mount_rev_per_s);
-  }
 
  private:
+  // The number of the first pulse at or after t, for a tabulated pattern (whole ns per
+  // line): beam offsets are below a line's length, so earlier lines are all before t.
+  std::uint64_t first_tabulated_at_or_after(robot::TimeNs t) const {
+    if (t <= 0) return 0;
+    const auto line = static_cast<std::uint64_t>(t / ns_per_line_);
+    const robot::TimeNs start = static_cast<robot::TimeNs>(line) * ns_per_line_;
+    const auto b = static_cast<std::uint64_t>(
+        std::lower_bound(beam_offset_.begin(), beam_offset_.end(), t - start) -
+        beam_offset_.begin());
+    return line * static_cast<std::uint64_t>(c_.beams) + b;
+  }
   // The time the mount's motor has turned for by t: t less the stalls before it.
   double motor_seconds(robot::TimeNs t) const {
     double s = robot::to_seconds(t);
@@ -259,13 +280,20 @@ class RotatingFan : public ScanPattern {
   // One mount turn of pulses when it repeats exactly, else empty (see the constructor).
   std::vector<Pulse> table_;
   std::uint64_t lines_per_turn_ = 0;
+  robot::TimeNs ns_per_line_ = 0;
 };
 
 class MultiBeam : public ScanPattern {
  public:
   explicit MultiBeam(const MultiBeamConfig& c)
       : c_(c), firing_rate_(c.rev_per_s * kTwoPi / c.azimuth_step) {}
-  void pulses(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& out) const override {
+  robot::TimeNs slice_period() const override {
+    return robot::from_seconds(1.0 / c_.rev_per_s / c_.slices_per_revolution);
+  }
+  robot::TimeNs scan_period() const override { return robot::from_seconds(1.0 / c_.rev_per_s); }
+
+ protected:
+  void append_pulses(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& out) const override {
     for (std::uint64_t f = first_at_or_after(t0, firing_rate_);; ++f) {
       const robot::TimeNs t = emission_time(f, firing_rate_);
       if (t >= t1) break;
@@ -280,10 +308,6 @@ class MultiBeam : public ScanPattern {
       }
     }
   }
-  robot::TimeNs slice_period() const override {
-    return robot::from_seconds(1.0 / c_.rev_per_s / c_.slices_per_revolution);
-  }
-  robot::TimeNs scan_period() const override { return robot::from_seconds(1.0 / c_.rev_per_s); }
 
  private:
   MultiBeamConfig c_;
@@ -296,33 +320,64 @@ class CsvPattern : public ScanPattern {
     robot::TimeNs time;
     float azimuth, elevation;
   };
-  CsvPattern(std::vector<Row> rows, robot::TimeNs period, int slices)
-      : rows_(std::move(rows)), period_(period), slices_(slices) {}
-  void pulses(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& out) const override {
-    const std::uint64_t n = rows_.size();
-    std::uint64_t cycle = t0 <= 0 ? 0 : static_cast<std::uint64_t>(t0 / period_);
-    for (;; ++cycle) {
-      const robot::TimeNs base = static_cast<robot::TimeNs>(cycle) * period_;
-      if (base >= t1) break;
-      for (std::uint64_t r = 0; r < n; ++r) {
-        const robot::TimeNs t = base + rows_[r].time;
-        if (t < t0) continue;
-        if (t >= t1) return;
-        out.push_back(make_pulse(cycle * n + r, t, rows_[r].azimuth, rows_[r].elevation,
-                                 static_cast<std::uint32_t>(r)));
-      }
-    }
+  // The rows repeat every period: they are tabulated once, directions and all.
+  CsvPattern(const std::vector<Row>& rows, robot::TimeNs period, int slices)
+      : period_(period), slices_(slices) {
+    for (std::size_t r = 0; r < rows.size(); ++r)
+      table_.push_back(make_pulse(r, rows[r].time, rows[r].azimuth, rows[r].elevation,
+                                  static_cast<std::uint32_t>(r)));
+  }
+  void pulse_runs(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>&,
+                  std::vector<PulseRun>& runs) const override {
+    append_table_runs(table_, period_, first_pulse_at_or_after(t0), first_pulse_at_or_after(t1),
+                      runs);
   }
   robot::TimeNs slice_period() const override { return period_ / slices_; }
   robot::TimeNs scan_period() const override { return period_; }
 
+ protected:
+  // Never called by pulses(), as pulse_runs() is the table's.
+  void append_pulses(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& out) const override {
+    pulses(t0, t1, out);
+  }
+
  private:
-  std::vector<Row> rows_;
+  // The number of the first pulse at or after t (rows' times lie within [0, period)).
+  std::uint64_t first_pulse_at_or_after(robot::TimeNs t) const {
+    if (t <= 0) return 0;
+    const auto cycle = static_cast<std::uint64_t>(t / period_);
+    const robot::TimeNs within = t - static_cast<robot::TimeNs>(cycle) * period_;
+    const auto row = std::lower_bound(table_.begin(), table_.end(), within,
+                                      [](const Pulse& p, robot::TimeNs v) { return p.time < v; });
+    return cycle * table_.size() + static_cast<std::uint64_t>(row - table_.begin());
+  }
+
+  std::vector<Pulse> table_;  // one period's pulses
   robot::TimeNs period_;
   int slices_;
 };
 
 }  // namespace
+
+void ScanPattern::pulse_runs(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& scratch,
+                             std::vector<PulseRun>& runs) const {
+  const std::size_t at = scratch.size();
+  append_pulses(t0, t1, scratch);
+  if (scratch.size() > at) runs.push_back({scratch.data() + at, scratch.size() - at, 0, 0});
+}
+
+void ScanPattern::pulses(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& out) const {
+  std::vector<Pulse> scratch;
+  std::vector<PulseRun> runs;
+  pulse_runs(t0, t1, scratch, runs);
+  for (const PulseRun& run : runs) {
+    for (std::size_t j = 0; j < run.count; ++j) {
+      Pulse& p = out.emplace_back(run.first[j]);
+      p.index += run.index_offset;
+      p.time += run.time_offset;
+    }
+  }
+}
 
 std::unique_ptr<ScanPattern> make_spiral(const SpiralConfig& config) {
   return std::make_unique<Spiral>(config);
@@ -371,7 +426,7 @@ std::unique_ptr<ScanPattern> make_csv_pattern(const std::filesystem::path& file,
     throw robot::InputError(robot::InputProblem{file.string(), 0, 0, "",
                                                 "period must be longer than the last pulse time"});
   }
-  return std::make_unique<CsvPattern>(std::move(rows), period, std::max(1, slices_per_period));
+  return std::make_unique<CsvPattern>(rows, period, std::max(1, slices_per_period));
 }
 
 }  // namespace crossbench::sim::laser

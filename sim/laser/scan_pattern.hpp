@@ -2,6 +2,7 @@
 // Where a scanner points and when: every pulse has an emission time, an azimuth and an
 // elevation in the sensor frame (x forward, z up), and a beam index. Pulses are numbered
 // from t = 0, so a pulse's number is also the key of its noise.
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -21,14 +22,33 @@ struct Pulse {
   float direction[3] = {1.f, 0.f, 0.f};  // the same as a unit vector in the sensor frame
 };
 
+// Consecutive pulses as stored: pulse j is first[j] emitted `time_offset` later and
+// numbered `index_offset` higher (a repeating pattern stores one period and reuses it).
+struct PulseRun {
+  const Pulse* first = nullptr;
+  std::size_t count = 0;
+  std::uint64_t index_offset = 0;
+  robot::TimeNs time_offset = 0;
+};
+
 class ScanPattern {
  public:
   virtual ~ScanPattern() = default;
-  // Appends the pulses emitted in [t0, t1), in emission order.
-  virtual void pulses(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& out) const = 0;
+  // The pulses emitted in [t0, t1), in emission order, appended to `runs`. A pattern that
+  // repeats hands out runs of its table, with no copy (the laser's hot path); others
+  // append the pulses to `scratch` and hand out one run of them, which stays valid while
+  // `scratch` is not changed.
+  virtual void pulse_runs(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& scratch,
+                          std::vector<PulseRun>& runs) const;
+  // Appends the same pulses, each with its own number and time.
+  void pulses(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& out) const;
   // What the device sends as one packet, and how long one full 3D scan takes.
   virtual robot::TimeNs slice_period() const = 0;
   virtual robot::TimeNs scan_period() const = 0;
+
+ protected:
+  // Appends the pulses emitted in [t0, t1), in emission order, computed one by one.
+  virtual void append_pulses(robot::TimeNs t0, robot::TimeNs t1, std::vector<Pulse>& out) const = 0;
 };
 
 // The seed report's spiral scanner (Table 1): a head spinning at `rpm` while it nods
