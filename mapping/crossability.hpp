@@ -61,6 +61,8 @@ class CrossabilityMap {
   std::uint16_t bits_at(CellIndex c) const {
     return window_.contains(c) ? bits_[window_.index(c)] : std::uint16_t{0};
   }
+  // bits_at() of every cell, by storage index (GridWindow::index).
+  std::span<const std::uint16_t> stored_bits() const { return bits_; }
   CrossingSummary summary(CellIndex c) const;
   const GridWindow& window() const { return window_; }
   const CrossabilityLimits& limits() const { return limits_; }

@@ -20,17 +20,14 @@ std::vector<float> height_range(const HeightGrid& g, int r) {
   const std::size_t cells = static_cast<std::size_t>(padded) * padded;
   std::vector<float> lo(cells, inf), hi(cells, -inf);
   std::vector<std::uint8_t> unknown(cells, 0);
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < n; ++i) {
-      const std::size_t s = g.window.index(g.window.at(i, j));
-      const std::size_t d = static_cast<std::size_t>(j + r) * padded + (i + r);
-      if (g.state[s] == HeightState::kUnknown) {
-        unknown[d] = 1;
-      } else {
-        lo[d] = hi[d] = g.height[s];
-      }
+  g.window.for_each_position([&](int i, int j, std::size_t s) {
+    const std::size_t d = static_cast<std::size_t>(j + r) * padded + (i + r);
+    if (g.state[s] == HeightState::kUnknown) {
+      unknown[d] = 1;
+    } else {
+      lo[d] = hi[d] = g.height[s];
     }
-  }
+  });
   // In place: v[x] becomes the combination of v[x + k * step], k = 0..2r, by doubling runs
   // (min, max and or allow overlapping runs); entries whose run would leave the padded grid
   // are left partial, and none of them is read.
@@ -55,12 +52,10 @@ std::vector<float> height_range(const HeightGrid& g, int r) {
   pass(padded);  // columns: the square whose lower-left corner is x
   std::vector<float> range(g.window.cell_count());
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < n; ++i) {
-      const std::size_t d = static_cast<std::size_t>(j) * padded + i;  // centre (i + r, j + r)
-      range[g.window.index(g.window.at(i, j))] = unknown[d] ? nan : hi[d] - lo[d];
-    }
-  }
+  g.window.for_each_position([&](int i, int j, std::size_t s) {
+    const std::size_t d = static_cast<std::size_t>(j) * padded + i;  // centre (i + r, j + r)
+    range[s] = unknown[d] ? nan : hi[d] - lo[d];
+  });
   return range;
 }
 }  // namespace

@@ -62,7 +62,20 @@ class GridWindow {
   }
   // Global index of the cell at window position (column i, row j), 0 <= i, j < cells.
   CellIndex at(int i, int j) const { return {origin_.x + i, origin_.y + j}; }
-
+  // f(i, j, index(at(i, j))) for every window position (column i, row j): row by row, each
+  // row in two runs split where its storage row wraps, so that whole-grid passes need no
+  // index() per cell.
+  template <typename F>
+  void for_each_position(F&& f) const {
+    const int split = cells_ - origin_col_;
+    for (int j = 0; j < cells_; ++j) {
+      int row = origin_row_ + j;
+      if (row >= cells_) row -= cells_;
+      const std::size_t storage = static_cast<std::size_t>(row) * cells_;
+      for (int i = 0; i < split; ++i) f(i, j, storage + static_cast<std::size_t>(origin_col_ + i));
+      for (int i = split; i < cells_; ++i) f(i, j, storage + static_cast<std::size_t>(i - split));
+    }
+  }
   // Moves the window so that `centre` is in its middle cell; calls `reset(storage_index)` for
   // every cell that leaves (its storage is reused by a cell that enters). Returns whether the
   // window moved.

@@ -2,10 +2,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
+#include <stdexcept>
 
 namespace crossbench::navigation {
 
 namespace {
+// Bits 0, 2, ..., 14 of `pairs` (one per heading) as bits 0..7.
+std::uint8_t gather_pair_bits(std::uint32_t pairs) {
+  pairs = (pairs | (pairs >> 1)) & 0x3333u;
+  pairs = (pairs | (pairs >> 2)) & 0x0F0Fu;
+  pairs = (pairs | (pairs >> 4)) & 0x00FFu;
+  return static_cast<std::uint8_t>(pairs);
+}
+
 // Squared distance, in cells, from every cell of an n x n grid (row-major window positions)
 // to the nearest source cell; exact up to `reach` cells along either axis, and beyond that
 // more than reach^2, which every caller treats as far. Per column the distance to the
@@ -51,19 +61,13 @@ void CostMap::inflate(double radius_m) {
   const int r = static_cast<int>(std::ceil(radius_m / window_.resolution()));
   const double r2 = (radius_m / window_.resolution()) * (radius_m / window_.resolution());
   std::vector<std::uint8_t> lethal(cost_.size(), 0);
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < n; ++i) {
-      lethal[static_cast<std::size_t>(j) * n + i] =
-          std::isinf(cost_[window_.index(window_.at(i, j))]);
-    }
-  }
+  window_.for_each_position([&](int i, int j, std::size_t s) {
+    lethal[static_cast<std::size_t>(j) * n + i] = std::isinf(cost_[s]);
+  });
   const std::vector<std::int32_t> d2 = squared_distances(lethal, n, r);
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < n; ++i) {
-      if (d2[static_cast<std::size_t>(j) * n + i] <= r2)
-        cost_[window_.index(window_.at(i, j))] = kLethal;
-    }
-  }
+  window_.for_each_position([&](int i, int j, std::size_t s) {
+    if (d2[static_cast<std::size_t>(j) * n + i] <= r2) cost_[s] = kLethal;
+  });
 }
 
 void CostMap::add_caution(double radius_m, float cost) {
@@ -74,22 +78,20 @@ void CostMap::add_caution(double radius_m, float cost) {
   // Hazards: lethal cells and cells that some heading may not enter. The extra cost falls
   // with the distance to the nearest one; the largest of the hazards' extras is the nearest's.
   std::vector<std::uint8_t> hazard(cost_.size(), 0);
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < n; ++i) {
-      const std::size_t k = window_.index(window_.at(i, j));
-      hazard[static_cast<std::size_t>(j) * n + i] = std::isinf(cost_[k]) || headings_[k] != 0xFF;
-    }
-  }
+  window_.for_each_position([&](int i, int j, std::size_t s) {
+    hazard[static_cast<std::size_t>(j) * n + i] = std::isinf(cost_[s]) || headings_[s] != 0xFF;
+  });
   const std::vector<std::int32_t> d2 = squared_distances(hazard, n, r);
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < n; ++i) {
-      const std::int32_t q = d2[static_cast<std::size_t>(j) * n + i];
-      const double d = std::sqrt(double(q)) * res;
-      if (d < radius_m) {
-        cost_[window_.index(window_.at(i, j))] += static_cast<float>(cost * (1.0 - d / radius_m));
-      }
-    }
+  // The extra for each squared distance in cells that can occur (up to 2 (r + 1)^2), once.
+  std::vector<float> extra(static_cast<std::size_t>(2 * (r + 1) * (r + 1) + 1), 0.f);
+  for (std::size_t q = 0; q < extra.size(); ++q) {
+    const double d = std::sqrt(double(q)) * res;
+    if (d < radius_m) extra[q] = static_cast<float>(cost * (1.0 - d / radius_m));
   }
+  window_.for_each_position([&](int i, int j, std::size_t s) {
+    const auto q = static_cast<std::size_t>(d2[static_cast<std::size_t>(j) * n + i]);
+    if (q < extra.size()) cost_[s] += extra[q];
+  });
 }
 
 CostMap build_cost_map(const mapping::HeightGrid& heights,
@@ -97,36 +99,34 @@ CostMap build_cost_map(const mapping::HeightGrid& heights,
   CostMap map(heights.window);
   const std::vector<float> drivability = mapping::drivability_cost(heights, config.drivability);
   const mapping::GridWindow& w = heights.window;
-  for (int j = 0; j < w.cells(); ++j) {
-    for (int i = 0; i < w.cells(); ++i) {
-      const mapping::CellIndex c = w.at(i, j);
-      const std::size_t k = w.index(c);
-      std::uint8_t allowed = config.use_crossability ? 0 : 0xFF;
-      int unknown = 0;
-      const std::uint16_t bits = crossability.bits_at(c);
-      for (int h = 0; h < mapping::kHeadings && config.use_crossability; ++h) {
-        const auto x = static_cast<mapping::Crossing>((bits >> (2 * h)) & 3);
-        if (x == mapping::Crossing::kTraversable) allowed |= static_cast<std::uint8_t>(1 << h);
-        if (x == mapping::Crossing::kUnknown) {
-          ++unknown;
-          if (config.unknown == UnknownPolicy::kOptimistic)
-            allowed |= static_cast<std::uint8_t>(1 << h);
-        }
-      }
-      const bool cell_unknown =
-          heights.state[k] == mapping::HeightState::kUnknown || std::isnan(drivability[k]);
-      if (cell_unknown || unknown == mapping::kHeadings) {
-        map.set(c, config.unknown == UnknownPolicy::kOptimistic ? config.unknown_cost : kLethal,
-                allowed);
-      } else if (allowed == 0) {
-        map.set(c, kLethal, 0);
-      } else {
-        // A step the small scale calls lethal may still be driven down: crossability says
-        // which way; the cost only says it is rough.
-        const float sum_weights =
-            static_cast<float>(config.drivability.small.weight + config.drivability.large.weight);
-        map.set(c, std::isinf(drivability[k]) ? sum_weights : drivability[k], allowed);
-      }
+  // Cell by cell in storage order: the three grids share the window, so one index.
+  if (crossability.window().cells() != w.cells() || crossability.window().origin() != w.origin() ||
+      crossability.window().index(w.origin()) != w.index(w.origin()))
+    throw std::invalid_argument("build_cost_map: crossability on another window than the heights");
+  const std::span<const std::uint16_t> bits = crossability.stored_bits();
+  const bool optimistic = config.unknown == UnknownPolicy::kOptimistic;
+  // A step the small scale calls lethal may still be driven down: crossability says which
+  // way; the cost only says it is rough.
+  const float sum_weights =
+      static_cast<float>(config.drivability.small.weight + config.drivability.large.weight);
+  for (std::size_t k = 0; k < w.cell_count(); ++k) {
+    // Two bits per heading: traversable is 01, unknown 00. Each heading's pair folded to one
+    // bit, then the eight bits gathered into a byte.
+    std::uint8_t allowed = 0xFF, unknown = 0;
+    if (config.use_crossability) {
+      const std::uint32_t low = bits[k] & 0x5555u, high = (bits[k] >> 1) & 0x5555u;
+      const std::uint8_t traversable = gather_pair_bits(low & ~high);
+      unknown = gather_pair_bits(~(low | high) & 0x5555u);
+      allowed = optimistic ? traversable | unknown : traversable;
+    }
+    const bool cell_unknown =
+        heights.state[k] == mapping::HeightState::kUnknown || std::isnan(drivability[k]);
+    if (cell_unknown || unknown == 0xFF) {
+      map.set_stored(k, optimistic ? config.unknown_cost : kLethal, allowed);
+    } else if (allowed == 0) {
+      map.set_stored(k, kLethal, 0);
+    } else {
+      map.set_stored(k, std::isinf(drivability[k]) ? sum_weights : drivability[k], allowed);
     }
   }
   map.inflate(config.inflation_radius_m);

@@ -62,8 +62,12 @@ class CostMap {
     return window_.contains(c) && ((headings_[window_.index(c)] >> heading) & 1);
   }
   void set(mapping::CellIndex c, float cost, std::uint8_t headings = 0xFF) {
-    cost_[window_.index(c)] = cost;
-    headings_[window_.index(c)] = headings;
+    set_stored(window_.index(c), cost, headings);
+  }
+  // The same by storage index (GridWindow::index).
+  void set_stored(std::size_t k, float cost, std::uint8_t headings) {
+    cost_[k] = cost;
+    headings_[k] = headings;
   }
   // The footprint: every cell within `radius_m` of a lethal cell becomes lethal.
   void inflate(double radius_m);
