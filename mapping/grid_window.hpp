@@ -62,6 +62,15 @@ class GridWindow {
   }
   // Global index of the cell at window position (column i, row j), 0 <= i, j < cells.
   CellIndex at(int i, int j) const { return {origin_.x + i, origin_.y + j}; }
+  // index(at(i, j)) is storage_row(j) * cells() + storage_column(i), 0 <= i, j < cells.
+  int storage_column(int i) const {
+    const int col = origin_col_ + i;
+    return col >= cells_ ? col - cells_ : col;
+  }
+  int storage_row(int j) const {
+    const int row = origin_row_ + j;
+    return row >= cells_ ? row - cells_ : row;
+  }
   // f(i, j, index(at(i, j))) for every window position (column i, row j): row by row, each
   // row in two runs split where its storage row wraps, so that whole-grid passes need no
   // index() per cell.
@@ -69,9 +78,7 @@ class GridWindow {
   void for_each_position(F&& f) const {
     const int split = cells_ - origin_col_;
     for (int j = 0; j < cells_; ++j) {
-      int row = origin_row_ + j;
-      if (row >= cells_) row -= cells_;
-      const std::size_t storage = static_cast<std::size_t>(row) * cells_;
+      const std::size_t storage = static_cast<std::size_t>(storage_row(j)) * cells_;
       for (int i = 0; i < split; ++i) f(i, j, storage + static_cast<std::size_t>(origin_col_ + i));
       for (int i = split; i < cells_; ++i) f(i, j, storage + static_cast<std::size_t>(i - split));
     }

@@ -27,21 +27,32 @@ mapping::HeightGrid planning_grid(const mapping::HeightGrid& fine,
     return to;
   };
   const std::vector<int> coarse_column = coarse_of(true), coarse_row = coarse_of(false);
-  for (int j = 0; j < fw.cells(); ++j) {
-    if (coarse_row[j] < 0) continue;
-    for (int i = 0; i < fw.cells(); ++i) {
-      if (coarse_column[i] < 0) continue;
-      const std::size_t fi = fw.index(fw.at(i, j));
-      // Only what was seen: an occluded cell's estimate is a bound (the lowest beam over it)
-      // or a guess, and planning on it walls off every shadow; the unknown policy decides.
-      if (fine.state[fi] != mapping::HeightState::kKnown) continue;
-      const std::size_t ci = cw.index(cw.at(coarse_column[i], coarse_row[j]));
-      if (pooled.state[ci] != mapping::HeightState::kKnown || fine.height[fi] > pooled.height[ci]) {
-        pooled.height[ci] = fine.height[fi];
-      }
-      pooled.state[ci] = mapping::HeightState::kKnown;  // seen beats guessed
-    }
+  // The coarse cell's storage index, split as index() is: row base plus column.
+  std::vector<std::size_t> row_base(fw.cells()), column(fw.cells());
+  for (int i = 0; i < fw.cells(); ++i) {
+    if (coarse_row[i] >= 0)
+      row_base[i] = static_cast<std::size_t>(cw.storage_row(coarse_row[i])) * cells;
+    if (coarse_column[i] >= 0)
+      column[i] = static_cast<std::size_t>(cw.storage_column(coarse_column[i]));
   }
+  // Raw pointers: through the vectors, every store to a state (a byte) would make the
+  // compiler reload every vector's data pointer.
+  const mapping::HeightState* const fine_state = fine.state.data();
+  const float* const fine_height = fine.height.data();
+  mapping::HeightState* const pooled_state = pooled.state.data();
+  float* const pooled_height = pooled.height.data();
+  const int* const to_row = coarse_row.data();
+  const int* const to_column = coarse_column.data();
+  fw.for_each_position([&](int i, int j, std::size_t fi) {
+    // Only what was seen: an occluded cell's estimate is a bound (the lowest beam over it)
+    // or a guess, and planning on it walls off every shadow; the unknown policy decides.
+    if (to_row[j] < 0 || to_column[i] < 0) return;
+    if (fine_state[fi] != mapping::HeightState::kKnown) return;
+    const std::size_t ci = row_base[j] + column[i];
+    if (pooled_state[ci] != mapping::HeightState::kKnown || fine_height[fi] > pooled_height[ci])
+      pooled_height[ci] = fine_height[fi];
+    pooled_state[ci] = mapping::HeightState::kKnown;  // seen beats guessed
+  });
   // Fill: unknown cells take the mean of the known cells within the radius. On a dense copy
   // with a margin of the radius; a summed count of known cells skips, in one look, the many
   // cells with none in reach.
@@ -52,15 +63,12 @@ mapping::HeightGrid planning_grid(const mapping::HeightGrid& fine,
   std::vector<float> height(static_cast<std::size_t>(dense) * dense, 0.f);
   std::vector<std::int32_t> known_sum(static_cast<std::size_t>(dense + 1) * (dense + 1), 0);
   std::vector<std::uint8_t> known(static_cast<std::size_t>(dense) * dense, 0);
-  for (int j = 0; j < cells; ++j) {
-    for (int i = 0; i < cells; ++i) {
-      const std::size_t k = cw.index(cw.at(i, j));
-      if (pooled.state[k] == mapping::HeightState::kUnknown) continue;
-      const std::size_t d = static_cast<std::size_t>(j + r) * dense + (i + r);
-      known[d] = 1;
-      height[d] = pooled.height[k];
-    }
-  }
+  cw.for_each_position([&](int i, int j, std::size_t k) {
+    if (pooled.state[k] == mapping::HeightState::kUnknown) return;
+    const std::size_t d = static_cast<std::size_t>(j + r) * dense + (i + r);
+    known[d] = 1;
+    height[d] = pooled.height[k];
+  });
   const auto sum_at = [&](int i, int j) -> std::int32_t& {
     return known_sum[static_cast<std::size_t>(j) * (dense + 1) + i];
   };
@@ -76,29 +84,27 @@ mapping::HeightGrid planning_grid(const mapping::HeightGrid& fine,
       if (dx * dx + dy * dy <= r * r) disc.push_back(static_cast<std::ptrdiff_t>(dy) * dense + dx);
     }
   }
-  for (int j = 0; j < cells; ++j) {
-    for (int i = 0; i < cells; ++i) {
-      const std::size_t k = cw.index(cw.at(i, j));
-      if (pooled.state[k] != mapping::HeightState::kUnknown) continue;
-      // Dense cell (i + r, j + r); its square of half-width r spans dense i .. i + 2r.
-      if (sum_at(i + 2 * r + 1, j + 2 * r + 1) - sum_at(i, j + 2 * r + 1) -
-              sum_at(i + 2 * r + 1, j) + sum_at(i, j) ==
-          0) {
-        continue;
-      }
-      const std::ptrdiff_t d = static_cast<std::ptrdiff_t>(j + r) * dense + (i + r);
-      double sum = 0.0;
-      int n = 0;
-      for (const std::ptrdiff_t o : disc) {
-        if (!known[d + o]) continue;
-        sum += height[d + o];
-        ++n;
-      }
-      if (n == 0) continue;
-      filled.height[k] = static_cast<float>(sum / n);
-      filled.state[k] = mapping::HeightState::kOccluded;  // estimated, not seen
+  cw.for_each_position([&](int i, int j, std::size_t k) {
+    if (pooled.state[k] != mapping::HeightState::kUnknown) return;
+    // Dense cell (i + r, j + r); its square of half-width r spans dense i .. i + 2r.
+    if (sum_at(i + 2 * r + 1, j + 2 * r + 1) - sum_at(i, j + 2 * r + 1) - sum_at(i + 2 * r + 1, j) +
+            sum_at(i, j) ==
+        0) {
+      return;
     }
-  }
+    const std::ptrdiff_t d = static_cast<std::ptrdiff_t>(j + r) * dense + (i + r);
+    double sum = 0.0;
+    int n = 0;
+    // Without a branch: an unknown dense cell's height is 0, and adding +0.0 to the sum
+    // (which starts at +0.0) changes nothing.
+    for (const std::ptrdiff_t o : disc) {
+      sum += height[d + o];
+      n += known[d + o];
+    }
+    if (n == 0) return;
+    filled.height[k] = static_cast<float>(sum / n);
+    filled.state[k] = mapping::HeightState::kOccluded;  // estimated, not seen
+  });
   return filled;
 }
 
