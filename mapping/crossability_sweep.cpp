@@ -94,11 +94,20 @@ void evaluate_band(const HeightGrid& heights, const CrossabilityMap::Rules& rule
     for (std::ptrdiff_t i = s; i + s < n; ++i) median[i] = median3(h[i - s], h[i], h[i + s]);
     const int starts = 2 * na - window + 1;
     const int tail = std::min(window, 2 * na + 1);
-    std::fill(rise.begin(), rise.end(), -std::numeric_limits<double>::infinity());
-    std::fill(drop.begin(), drop.end(), -std::numeric_limits<double>::infinity());
-    if (starts > 0) {
+    // The first offset assigns, the later ones take the max: no -inf fill of whole arrays
+    // first (which was a tenth of the time). Entries the first pass leaves alone (the last
+    // ones, whose runs would leave the array) feed no cell that is read.
+    const double none = -std::numeric_limits<double>::infinity();
+    if (starts > 0 && window > 0) {
       for (int m = 1; m <= window; ++m) {
         const std::ptrdiff_t off = m * s;
+        if (m == 1) {
+          for (std::ptrdiff_t i = 0; i + off < n; ++i) {
+            rise[i] = median[i + off] - median[i];
+            drop[i] = median[i] - median[i + off];
+          }
+          continue;
+        }
         for (std::ptrdiff_t i = 0; i + off < n; ++i) {
           rise[i] = std::max(rise[i], median[i + off] - median[i]);
           drop[i] = std::max(drop[i], median[i] - median[i + off]);
@@ -106,12 +115,24 @@ void evaluate_band(const HeightGrid& heights, const CrossabilityMap::Rules& rule
       }
       combine_runs(rise, s, starts, kMax);
       combine_runs(drop, s, starts, kMax);
+    } else {
+      std::fill(rise.begin(), rise.end(), none);
+      std::fill(drop.begin(), drop.end(), none);
     }
-    std::fill(tail_rise.begin(), tail_rise.end(), -std::numeric_limits<double>::infinity());
-    std::fill(tail_drop.begin(), tail_drop.end(), -std::numeric_limits<double>::infinity());
+    if (tail < 2) {
+      std::fill(tail_rise.begin(), tail_rise.end(), none);
+      std::fill(tail_drop.begin(), tail_drop.end(), none);
+    }
     for (int k = 0; k + 1 < tail; ++k) {
       for (int m = k + 1; m < tail; ++m) {
         const std::ptrdiff_t from = k * s, to = m * s;
+        if (k == 0 && m == 1) {
+          for (std::ptrdiff_t i = 0; i + to < n; ++i) {
+            tail_rise[i] = median[i + to] - median[i + from];
+            tail_drop[i] = median[i + from] - median[i + to];
+          }
+          continue;
+        }
         for (std::ptrdiff_t i = 0; i + to < n; ++i) {
           tail_rise[i] = std::max(tail_rise[i], median[i + to] - median[i + from]);
           tail_drop[i] = std::max(tail_drop[i], median[i + from] - median[i + to]);
