@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <limits>
 #include <numbers>
+#include <span>
 #include <vector>
 
 #include "mapping/crossability.hpp"
@@ -69,6 +70,9 @@ class CostMap {
     cost_[k] = cost;
     headings_[k] = headings;
   }
+  // Every cell's cost and allowed headings, by storage index (GridWindow::index).
+  std::span<const float> stored_costs() const { return cost_; }
+  std::span<const std::uint8_t> stored_headings() const { return headings_; }
   // The footprint: every cell within `radius_m` of a lethal cell becomes lethal.
   void inflate(double radius_m);
   // Cells within `radius_m` of a hazard (lethal, or not every heading allowed) cost up to
