@@ -21,38 +21,58 @@ std::uint8_t gather_pair_bits(std::uint32_t pairs) {
 // more than reach^2, which every caller treats as far. Per column the distance to the
 // nearest source in it (capped at reach + 1), then per row the least dx^2 + dy^2 over the
 // columns within reach, offset by offset over contiguous rows. It replaces painting a disc
-// around every source.
-std::vector<std::int32_t> squared_distances(const std::vector<std::uint8_t>& source, int n,
-                                            int reach) {
+// around every source. T holds up to (reach + 1)^2 + reach^2: 16 bits up to kNarrowReach,
+// where the row passes run twice as many lanes as with 32 bits.
+constexpr int kNarrowReach = 127;
+template <class T>
+std::vector<T> squared_distances(const std::vector<std::uint8_t>& source, int n, int reach) {
   const int far = reach + 1;
   const int padded = n + 2 * reach;
-  std::vector<std::int32_t> column(static_cast<std::size_t>(n) * padded, far * far);
-  for (int i = 0; i < n; ++i) {
-    int last = -far;
-    for (int j = 0; j < n; ++j) {
-      if (source[static_cast<std::size_t>(j) * n + i]) last = j;
-      const int d = std::min(far, j - last);
-      column[static_cast<std::size_t>(j) * padded + reach + i] = d * d;
-    }
-    last = n - 1 + far;
-    for (int j = n - 1; j >= 0; --j) {
-      if (source[static_cast<std::size_t>(j) * n + i]) last = j;
-      const int d = std::min(far, last - j);
-      std::int32_t& q = column[static_cast<std::size_t>(j) * padded + reach + i];
-      q = std::min(q, d * d);
+  std::vector<T> column(static_cast<std::size_t>(n) * padded, static_cast<T>(far * far));
+  // Up the rows and back down, every column at once (contiguous, vectorized): `last` holds
+  // each column's nearest source row so far.
+  std::vector<std::int32_t> last(static_cast<std::size_t>(n), -far);
+  for (int j = 0; j < n; ++j) {
+    const std::uint8_t* from = source.data() + static_cast<std::size_t>(j) * n;
+    T* to = column.data() + static_cast<std::size_t>(j) * padded + reach;
+    for (int i = 0; i < n; ++i) {
+      if (from[i]) last[i] = j;
+      const int d = std::min(far, j - last[i]);
+      to[i] = static_cast<T>(d * d);
     }
   }
-  std::vector<std::int32_t> distance(source.size());
+  std::fill(last.begin(), last.end(), n - 1 + far);
+  for (int j = n - 1; j >= 0; --j) {
+    const std::uint8_t* from = source.data() + static_cast<std::size_t>(j) * n;
+    T* to = column.data() + static_cast<std::size_t>(j) * padded + reach;
+    for (int i = 0; i < n; ++i) {
+      if (from[i]) last[i] = j;
+      const int d = std::min(far, last[i] - j);
+      to[i] = std::min(to[i], static_cast<T>(d * d));
+    }
+  }
+  std::vector<T> distance(source.size());
   for (int j = 0; j < n; ++j) {
-    const std::int32_t* row = column.data() + static_cast<std::size_t>(j) * padded + reach;
-    std::int32_t* out = distance.data() + static_cast<std::size_t>(j) * n;
+    const T* row = column.data() + static_cast<std::size_t>(j) * padded + reach;
+    T* out = distance.data() + static_cast<std::size_t>(j) * n;
     for (int i = 0; i < n; ++i) out[i] = row[i];
     for (int k = 1; k <= reach; ++k) {
+      const T k2 = static_cast<T>(k * k);
       for (int i = 0; i < n; ++i)
-        out[i] = std::min(out[i], k * k + std::min(row[i - k], row[i + k]));
+        out[i] = std::min(out[i], static_cast<T>(k2 + std::min(row[i - k], row[i + k])));
     }
   }
   return distance;
+}
+
+// f(squared_distances(...)) in the narrowest type that holds them.
+template <class F>
+void with_squared_distances(const std::vector<std::uint8_t>& source, int n, int reach, F&& f) {
+  if (reach <= kNarrowReach) {
+    f(squared_distances<std::int16_t>(source, n, reach));
+  } else {
+    f(squared_distances<std::int32_t>(source, n, reach));
+  }
 }
 }  // namespace
 
@@ -64,9 +84,10 @@ void CostMap::inflate(double radius_m) {
   window_.for_each_position([&](int i, int j, std::size_t s) {
     lethal[static_cast<std::size_t>(j) * n + i] = std::isinf(cost_[s]);
   });
-  const std::vector<std::int32_t> d2 = squared_distances(lethal, n, r);
-  window_.for_each_position([&](int i, int j, std::size_t s) {
-    if (d2[static_cast<std::size_t>(j) * n + i] <= r2) cost_[s] = kLethal;
+  with_squared_distances(lethal, n, r, [&](const auto& d2) {
+    window_.for_each_position([&](int i, int j, std::size_t s) {
+      if (d2[static_cast<std::size_t>(j) * n + i] <= r2) cost_[s] = kLethal;
+    });
   });
 }
 
@@ -81,16 +102,17 @@ void CostMap::add_caution(double radius_m, float cost) {
   window_.for_each_position([&](int i, int j, std::size_t s) {
     hazard[static_cast<std::size_t>(j) * n + i] = std::isinf(cost_[s]) || headings_[s] != 0xFF;
   });
-  const std::vector<std::int32_t> d2 = squared_distances(hazard, n, r);
   // The extra for each squared distance in cells that can occur (up to 2 (r + 1)^2), once.
   std::vector<float> extra(static_cast<std::size_t>(2 * (r + 1) * (r + 1) + 1), 0.f);
   for (std::size_t q = 0; q < extra.size(); ++q) {
     const double d = std::sqrt(double(q)) * res;
     if (d < radius_m) extra[q] = static_cast<float>(cost * (1.0 - d / radius_m));
   }
-  window_.for_each_position([&](int i, int j, std::size_t s) {
-    const auto q = static_cast<std::size_t>(d2[static_cast<std::size_t>(j) * n + i]);
-    if (q < extra.size()) cost_[s] += extra[q];
+  with_squared_distances(hazard, n, r, [&](const auto& d2) {
+    window_.for_each_position([&](int i, int j, std::size_t s) {
+      const auto q = static_cast<std::size_t>(d2[static_cast<std::size_t>(j) * n + i]);
+      if (q < extra.size()) cost_[s] += extra[q];
+    });
   });
 }
 
