@@ -146,13 +146,12 @@ void CrossabilityMap::update_all(const HeightGrid& heights) {
   // through it): only the box around the known cells needs evaluating.
   const GridWindow& w = heights.window;
   int i0 = w.cells(), j0 = w.cells(), i1 = -1, j1 = -1;
-  for (int j = 0; j < w.cells(); ++j) {
-    for (int i = 0; i < w.cells(); ++i) {
-      if (heights.state[w.index(w.at(i, j))] == HeightState::kUnknown) continue;
-      i0 = std::min(i0, i), i1 = std::max(i1, i);
-      j0 = std::min(j0, j), j1 = std::max(j1, j);
-    }
-  }
+  const HeightState* const state = heights.state.data();
+  w.for_each_position([&](int i, int j, std::size_t s) {
+    if (state[s] == HeightState::kUnknown) return;
+    i0 = std::min(i0, i), i1 = std::max(i1, i);
+    j0 = std::min(j0, j), j1 = std::max(j1, j);
+  });
   std::fill(bits_.begin(), bits_.end(), std::uint16_t{0});
   if (i1 < 0) return;
   const CellIndex lo = w.at(i0, j0);
@@ -162,11 +161,12 @@ void CrossabilityMap::update_all(const HeightGrid& heights) {
 void CrossabilityMap::store_rectangle(const HeightGrid& heights, CellIndex lo, int width,
                                       int height) {
   evaluate_rectangle(heights, rules_, lo, width, height, rectangle_);
+  const int i0 = lo.x - window_.origin().x, j0 = lo.y - window_.origin().y;
   for (int j = 0; j < height; ++j) {
-    for (int i = 0; i < width; ++i) {
-      bits_[window_.index(CellIndex{lo.x + i, lo.y + j})] =
-          rectangle_[static_cast<std::size_t>(j) * width + i];
-    }
+    const std::size_t row = static_cast<std::size_t>(window_.storage_row(j0 + j)) * window_.cells();
+    const std::uint16_t* from = rectangle_.data() + static_cast<std::size_t>(j) * width;
+    for (int i = 0; i < width; ++i)
+      bits_[row + static_cast<std::size_t>(window_.storage_column(i0 + i))] = from[i];
   }
 }
 
