@@ -143,19 +143,29 @@ CrossingSummary CrossabilityMap::summary(CellIndex c) const {
 void CrossabilityMap::update_all(const HeightGrid& heights) {
   follow(heights);
   // A cell whose own height is unknown is unknown for every heading (its profiles pass
-  // through it): only the box around the known cells needs evaluating.
+  // through it): only the known cells' box needs evaluating, taken per band of rows, as the
+  // known area is a blob (the sensor's reach) rather than a square.
   const GridWindow& w = heights.window;
-  int i0 = w.cells(), j0 = w.cells(), i1 = -1, j1 = -1;
+  const int n = w.cells();
+  std::vector<int> first(static_cast<std::size_t>(n), n), last(static_cast<std::size_t>(n), -1);
   const HeightState* const state = heights.state.data();
   w.for_each_position([&](int i, int j, std::size_t s) {
     if (state[s] == HeightState::kUnknown) return;
-    i0 = std::min(i0, i), i1 = std::max(i1, i);
-    j0 = std::min(j0, j), j1 = std::max(j1, j);
+    first[j] = std::min(first[j], i);
+    last[j] = std::max(last[j], i);
   });
   std::fill(bits_.begin(), bits_.end(), std::uint16_t{0});
-  if (i1 < 0) return;
-  const CellIndex lo = w.at(i0, j0);
-  store_rectangle(heights, lo, i1 - i0 + 1, j1 - j0 + 1);
+  constexpr int kBandRows = 32;
+  for (int j0 = 0; j0 < n; j0 += kBandRows) {
+    const int j1 = std::min(n, j0 + kBandRows);
+    int i0 = n, i1 = -1, k0 = j1, k1 = -1;  // the band's known box: columns i, rows k
+    for (int j = j0; j < j1; ++j) {
+      if (last[j] < 0) continue;
+      i0 = std::min(i0, first[j]), i1 = std::max(i1, last[j]);
+      k0 = std::min(k0, j), k1 = j;
+    }
+    if (i1 >= 0) store_rectangle(heights, w.at(i0, k0), i1 - i0 + 1, k1 - k0 + 1);
+  }
 }
 
 void CrossabilityMap::store_rectangle(const HeightGrid& heights, CellIndex lo, int width,
