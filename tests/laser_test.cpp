@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 
 #include "mapping/mount_calibration.hpp"
@@ -218,6 +219,25 @@ TEST(Laser, RotatingUtmClosesAScanOfAbout43000ReturnsEveryHalfTurn) {
   EXPECT_EQ(pattern->slice_period(), robot::from_seconds(0.025));
 }
 
+// The largest difference in direction, azimuth (as an angle) or elevation between two pulse
+// lists, which must agree pulse for pulse in number, time and beam (a failure otherwise).
+double worst_pulse_difference(const std::vector<Pulse>& a, const std::vector<Pulse>& b) {
+  EXPECT_EQ(a.size(), b.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+    if (a[i].index != b[i].index || a[i].time != b[i].time || a[i].beam != b[i].beam) {
+      ADD_FAILURE() << "pulse " << i << " differs in number, time or beam";
+      return std::numeric_limits<double>::infinity();
+    }
+    for (int k = 0; k < 3; ++k)
+      worst = std::max(worst, std::abs(static_cast<double>(a[i].direction[k] - b[i].direction[k])));
+    worst = std::max(worst,
+                     std::abs(std::remainder(a[i].azimuth - b[i].azimuth, 2 * std::numbers::pi)));
+    worst = std::max(worst, std::abs(static_cast<double>(a[i].elevation - b[i].elevation)));
+  }
+  return worst;
+}
+
 TEST(Laser, TheTabulatedUtmPatternIsTheComputedOneTurnAfterTurn) {
   // A stall far in the future switches the table off: every beam is computed instead.
   RotatingFanConfig computed_config;
@@ -230,19 +250,7 @@ TEST(Laser, TheTabulatedUtmPatternIsTheComputedOneTurnAfterTurn) {
     tabulated->pulses(t, t + 6'250'000, a);
   computed->pulses(0, robot::from_seconds(5.0), b);
   ASSERT_EQ(a.size(), 200u * 1081u);
-  ASSERT_EQ(a.size(), b.size());
-  double worst = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    ASSERT_EQ(a[i].index, b[i].index);
-    ASSERT_EQ(a[i].time, b[i].time);
-    ASSERT_EQ(a[i].beam, b[i].beam);
-    for (int k = 0; k < 3; ++k)
-      worst = std::max(worst, std::abs(static_cast<double>(a[i].direction[k] - b[i].direction[k])));
-    // The azimuth wraps at +-pi: compare it as an angle.
-    worst = std::max(worst,
-                     std::abs(std::remainder(a[i].azimuth - b[i].azimuth, 2 * std::numbers::pi)));
-    worst = std::max(worst, std::abs(static_cast<double>(a[i].elevation - b[i].elevation)));
-  }
+  const double worst = worst_pulse_difference(a, b);
   EXPECT_LT(worst, 1e-6);  // float rounding; a wrong row or beam would be off by 0.25 deg
 }
 
@@ -258,15 +266,7 @@ TEST(Laser, TheTabulatedSpiralIsTheComputedOneNodAfterNod) {
     tabulated->pulses(t, t + 6'250'000, a);
   computed->pulses(0, robot::from_seconds(2.0), b);
   ASSERT_EQ(a.size(), 50000u);
-  ASSERT_EQ(a.size(), b.size());
-  double worst = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    ASSERT_EQ(a[i].index, i);
-    ASSERT_EQ(a[i].time, b[i].time);
-    worst = std::max(worst,
-                     std::abs(std::remainder(a[i].azimuth - b[i].azimuth, 2 * std::numbers::pi)));
-    worst = std::max(worst, std::abs(static_cast<double>(a[i].elevation - b[i].elevation)));
-  }
+  const double worst = worst_pulse_difference(a, b);
   EXPECT_LT(worst, 1e-5);  // float rounding; a wrong row would be off by 0.18 deg
 }
 
