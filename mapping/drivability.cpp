@@ -4,34 +4,40 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <utility>
 
 namespace crossbench::mapping {
 
 namespace {
-// Max minus min over a square window of half-width `r` cells (clipped at the grid's edges),
-// by a row pass and a column pass over window positions; NaN where the window holds an
-// unknown cell. Each pass doubles runs over contiguous memory, in place (the padding
-// neutral: +inf for the min, -inf for the max, seen for the unknown flag).
-std::vector<float> height_range(const HeightGrid& g, int r) {
+// Max minus min over the squares of half-widths r_small <= r_large around every cell
+// (clipped at the grid's edges), NaN where the square holds an unknown cell; in storage
+// order. One padded copy of the grid, then row and column passes that double runs in place
+// over contiguous memory (min, max and or allow overlapping runs; the padding is neutral:
+// +inf for the min, -inf for the max, seen for the unknown flag). The larger squares grow
+// from the smaller ones' runs, so the grid is copied and the first passes run once.
+struct HeightRanges {
+  std::vector<float> small, large;
+};
+HeightRanges height_ranges(const HeightGrid& g, int r_small, int r_large) {
   const int n = g.window.cells();
-  const int padded = n + 2 * r;
+  const int margin = r_large;
+  const int padded = n + 2 * margin;
   const float inf = std::numeric_limits<float>::infinity();
-  // Padded rows and columns: (n + 2r) x (n + 2r), row-major, the grid at (r, r).
+  // (n + 2 margin)^2, row-major, the grid at (margin, margin).
   const std::size_t cells = static_cast<std::size_t>(padded) * padded;
   std::vector<float> lo(cells, inf), hi(cells, -inf);
   std::vector<std::uint8_t> unknown(cells, 0);
   g.window.for_each_position([&](int i, int j, std::size_t s) {
-    const std::size_t d = static_cast<std::size_t>(j + r) * padded + (i + r);
+    const std::size_t d = static_cast<std::size_t>(j + margin) * padded + (i + margin);
     if (g.state[s] == HeightState::kUnknown) {
       unknown[d] = 1;
     } else {
       lo[d] = hi[d] = g.height[s];
     }
   });
-  // In place: v[x] becomes the combination of v[x + k * step], k = 0..2r, by doubling runs
-  // (min, max and or allow overlapping runs); entries whose run would leave the padded grid
-  // are left partial, and none of them is read.
-  const auto pass = [&](std::ptrdiff_t step) {
+  // v[x] becomes the combination of v[x + k step], k = 0..length-1, from runs of `have`:
+  // entries whose run would leave the padded grid are left partial, and none of them is read.
+  const auto pass = [&](std::ptrdiff_t step, int have, int length) {
     const std::ptrdiff_t total = static_cast<std::ptrdiff_t>(cells);
     const auto combine = [&](std::ptrdiff_t offset) {
       for (std::ptrdiff_t x = 0; x + offset < total; ++x) {
@@ -40,23 +46,32 @@ std::vector<float> height_range(const HeightGrid& g, int r) {
         unknown[x] |= unknown[x + offset];
       }
     };
-    const int length = 2 * r + 1;
-    int have = 1;
     while (2 * have <= length) {
       combine(have * step);
       have *= 2;
     }
     if (have < length) combine((length - have) * step);
   };
-  pass(1);       // rows: x now stands for the window starting at x
-  pass(padded);  // columns: the square whose lower-left corner is x
-  std::vector<float> range(g.window.cell_count());
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  g.window.for_each_position([&](int i, int j, std::size_t s) {
-    const std::size_t d = static_cast<std::size_t>(j) * padded + i;  // centre (i + r, j + r)
-    range[s] = unknown[d] ? nan : hi[d] - lo[d];
-  });
-  return range;
+  // The square of half-width r centred on window cell (i, j) starts at padded (i + margin - r,
+  // j + margin - r) once both passes ran.
+  const auto ranges = [&](int r) {
+    std::vector<float> range(g.window.cell_count());
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    g.window.for_each_position([&](int i, int j, std::size_t s) {
+      const std::size_t d = static_cast<std::size_t>(j + margin - r) * padded + (i + margin - r);
+      range[s] = unknown[d] ? nan : hi[d] - lo[d];
+    });
+    return range;
+  };
+  const int small = 2 * r_small + 1, large = 2 * r_large + 1;
+  HeightRanges out;
+  pass(1, 1, small);       // rows: x now stands for the run starting at x
+  pass(padded, 1, small);  // columns: the square whose lower-left corner is x
+  out.small = ranges(r_small);
+  pass(1, small, large);  // the small squares' rows of runs grown to the large width
+  pass(padded, small, large);
+  out.large = ranges(r_large);
+  return out;
 }
 }  // namespace
 
@@ -65,8 +80,13 @@ std::vector<float> drivability_cost(const HeightGrid& heights, const Drivability
   const auto cells = [&](double radius) {
     return std::max(1, static_cast<int>(std::lround(radius / res)));
   };
-  const std::vector<float> small = height_range(heights, cells(config.small.radius_m));
-  const std::vector<float> large = height_range(heights, cells(config.large.radius_m));
+  // Both scales from one pass over the grid; the smaller square's runs grow into the larger.
+  const int r_small = cells(config.small.radius_m), r_large = cells(config.large.radius_m);
+  HeightRanges ranges =
+      height_ranges(heights, std::min(r_small, r_large), std::max(r_small, r_large));
+  if (r_small > r_large) std::swap(ranges.small, ranges.large);
+  const std::vector<float>& small = ranges.small;
+  const std::vector<float>& large = ranges.large;
   std::vector<float> cost(small.size());
   for (std::size_t i = 0; i < cost.size(); ++i) {
     if (std::isnan(small[i])) {

@@ -5,10 +5,12 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <random>
 #include <sstream>
+#include <utility>
 
 #include "mapping/crossability.hpp"
 #include "mapping/crossability_sweep.hpp"
@@ -493,6 +495,59 @@ TEST(Drivability, CostGrowsWithHeightDifferencesAndAStepIsLethal) {
       mapping::drivability_cost(step, config)[step.window.index(CellIndex{0, -5})];
   EXPECT_GT(near_step, 0.2f);
   EXPECT_LT(near_step, 1.0f);
+}
+
+TEST(Drivability, EveryCellsCostIsItsSquaresHeightRangesByDefinition) {
+  // On a wrapped window with unknown cells, against the definition cell by cell: each scale's
+  // range is max - min over the square of its radius clipped at the grid's edges, unknown if
+  // the square holds an unknown cell. Radii 1 and 4 cells (the default), swapped, and equal.
+  const auto g = rough_grid(0.1, 60, 7);
+  const int n = g.window.cells();
+  const auto range = [&](int i, int j, int r) {
+    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+    for (int dj = -r; dj <= r; ++dj) {
+      for (int di = -r; di <= r; ++di) {
+        if (i + di < 0 || i + di >= n || j + dj < 0 || j + dj >= n) continue;
+        const std::size_t k = g.window.index(g.window.at(i + di, j + dj));
+        if (g.state[k] == HeightState::kUnknown) return std::numeric_limits<float>::quiet_NaN();
+        lo = std::min(lo, g.height[k]), hi = std::max(hi, g.height[k]);
+      }
+    }
+    return hi - lo;
+  };
+  const std::pair<double, double> radii[] = {{0.1, 0.4}, {0.4, 0.1}, {0.2, 0.2}};
+  for (const auto& [small_m, large_m] : radii) {
+    SCOPED_TRACE(testing::Message() << small_m << " and " << large_m << " m");
+    mapping::DrivabilityConfig config;
+    config.small.radius_m = small_m;
+    config.large.radius_m = large_m;
+    const std::vector<float> cost = mapping::drivability_cost(g, config);
+    int differ = 0, unknown = 0, lethal = 0;
+    for (int j = 0; j < n; ++j) {
+      for (int i = 0; i < n; ++i) {
+        const float small = range(i, j, static_cast<int>(std::lround(small_m / 0.1)));
+        const float large = range(i, j, static_cast<int>(std::lround(large_m / 0.1)));
+        float expected;
+        if (std::isnan(small)) {
+          expected = small;
+        } else if (small > config.lethal_step_m) {
+          expected = mapping::kLethalCost;
+        } else {
+          const double s = std::min(1.0, small / config.small.full_cost_difference_m);
+          const double l =
+              std::isnan(large) ? s : std::min(1.0, large / config.large.full_cost_difference_m);
+          expected = static_cast<float>(config.small.weight * s + config.large.weight * l);
+        }
+        const float got = cost[g.window.index(g.window.at(i, j))];
+        differ += !(got == expected || (std::isnan(got) && std::isnan(expected)));
+        unknown += std::isnan(expected);
+        lethal += std::isinf(expected);
+      }
+    }
+    EXPECT_EQ(differ, 0);
+    EXPECT_GT(unknown, 20);  // the grid's unknown cells reach the squares around them
+    EXPECT_GT(lethal, 100);  // its spikes and steps
+  }
 }
 
 }  // namespace
