@@ -80,7 +80,7 @@ std::vector<float> drivability_cost(const HeightGrid& heights, const Drivability
   const auto cells = [&](double radius) {
     return std::max(1, static_cast<int>(std::lround(radius / res)));
   };
-  // Both scales from one pass over the grid; the smaller square's runs grow into the larger.
+  // Both scales from one copy of the grid: the smaller squares' runs grow into the larger.
   const int r_small = cells(config.small.radius_m), r_large = cells(config.large.radius_m);
   HeightRanges ranges =
       height_ranges(heights, std::min(r_small, r_large), std::max(r_small, r_large));

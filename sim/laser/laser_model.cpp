@@ -176,8 +176,8 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
       if (lhs * lhs * norm_sq > rhs * rhs) continue;
       double range = t;
       // The echo's strength at the true range: rho cos / (ref max(1, range^2)), cos clamped
-      // at 1 (a direction blended between two poses is a unit vector only to 1e-7): one
-      // square root and one division, which keep the divider busy for most of a return.
+      // at 1 (a direction blended between two poses is a unit vector only to 1e-7), with one
+      // square root and one division: the divider was this loop's hot spot (perf annotate).
       const float norm = std::sqrt(norm_sq);
       const float intensity = std::min(
           1.f, m.reflectivity * inverse_ref * std::min(dot, norm) / (norm * std::max(1.f, t * t)));
