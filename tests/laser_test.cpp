@@ -219,6 +219,15 @@ TEST(Laser, RotatingUtmClosesAScanOfAbout43000ReturnsEveryHalfTurn) {
   EXPECT_EQ(pattern->slice_period(), robot::from_seconds(0.025));
 }
 
+// A pattern's pulses over [0, seconds), asked for one physics step (6.25 ms) at a time, as
+// the simulator asks.
+std::vector<Pulse> in_physics_steps(const ScanPattern& pattern, double seconds) {
+  std::vector<Pulse> pulses;
+  for (robot::TimeNs t = 0; t < robot::from_seconds(seconds); t += 6'250'000)
+    pattern.pulses(t, t + 6'250'000, pulses);
+  return pulses;
+}
+
 // The largest difference in direction, azimuth (as an angle) or elevation between two pulse
 // lists, which must agree pulse for pulse in number, time and beam (a failure otherwise).
 double worst_pulse_difference(const std::vector<Pulse>& a, const std::vector<Pulse>& b) {
@@ -244,10 +253,9 @@ TEST(Laser, TheTabulatedUtmPatternIsTheComputedOneTurnAfterTurn) {
   computed_config.mount_stalls_s = {{1000.0, 1001.0}};
   auto tabulated = make_rotating_fan(RotatingFanConfig{});
   auto computed = make_rotating_fan(computed_config);
-  // Two and a half turns, cut into windows that split lines (as physics steps do).
-  std::vector<Pulse> a, b;
-  for (robot::TimeNs t = 0; t < robot::from_seconds(5.0); t += 6'250'000)
-    tabulated->pulses(t, t + 6'250'000, a);
+  // Two and a half turns, in physics steps, which split lines.
+  const std::vector<Pulse> a = in_physics_steps(*tabulated, 5.0);
+  std::vector<Pulse> b;
   computed->pulses(0, robot::from_seconds(5.0), b);
   ASSERT_EQ(a.size(), 200u * 1081u);
   const double worst = worst_pulse_difference(a, b);
@@ -260,10 +268,9 @@ TEST(Laser, TheTabulatedSpiralIsTheComputedOneNodAfterNod) {
   computed_config.rotation_stalls_s = {{1000.0, 1001.0}};
   auto tabulated = make_spiral(SpiralConfig{});
   auto computed = make_spiral(computed_config);
-  // Two and a half nod cycles (0.8 s each), in physics steps that cross the table's end.
-  std::vector<Pulse> a, b;
-  for (robot::TimeNs t = 0; t < robot::from_seconds(2.0); t += 6'250'000)
-    tabulated->pulses(t, t + 6'250'000, a);
+  // Two and a half nod cycles (0.8 s each), in physics steps, which cross the table's end.
+  const std::vector<Pulse> a = in_physics_steps(*tabulated, 2.0);
+  std::vector<Pulse> b;
   computed->pulses(0, robot::from_seconds(2.0), b);
   ASSERT_EQ(a.size(), 50000u);
   const double worst = worst_pulse_difference(a, b);
