@@ -170,6 +170,7 @@ bool SurfelMap::surfel(int level, const Eigen::Vector3i& cell, Surfel& out) cons
   out.covariance = (c->sum_outer - n * mean_local * mean_local.transpose()) / (n - 1.0) -
                    c->sum_noise * ((n - 1.0) / (n * n));
   out.points = c->count;
+  out.range_variance = c->sum_noise.trace() / n;
   out.level = level;
   out.cell = cell;
   return true;

@@ -38,6 +38,7 @@ struct Surfel {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
   int points = 0;
+  double range_variance = 0.0;  // the mean sigma^2 of its returns' range noise, 0 if not given
   int level = 0;
   Eigen::Vector3i cell = Eigen::Vector3i::Zero();  // global index at its level
 };

@@ -48,31 +48,49 @@ Eigen::Matrix3d plane_covariance(const Eigen::Matrix3d& covariance, double size,
   return es.eigenvectors() * shape.asDiagonal() * es.eigenvectors().transpose();
 }
 
-// A cell that one scan line crosses is a strip, thin in two directions: its own smallest
-// eigenvector is any direction across it. Its normal is then taken from the coarser cell
-// around it, which several lines cross, if that one is flat. (Lab pairs 0.3 m / 5 deg apart:
-// noise-free 0.15-1.0 mm instead of 1.9-2.2; with the UTM's noise 57-128 mm instead of
-// 243-592, which is still far from what the noise allows; see the mapping README.)
+// A cell that one scan line crosses is a strip: its points lie in the line's fan plane, and
+// with range noise (which moves points along their beams, so within that plane) they span it
+// exactly, so its smallest eigenvector is the fan plane's normal, not the surface's. Lines of
+// one pattern from nearby poses are near parallel, so strips matched by that normal pull the
+// scene's lines onto the model's: in the lab, 80 mm along the walls with the UTM's noise. A
+// strip takes its normal from the coarser cell around it when that one is flat and crossed by
+// several lines; otherwise it has none, and it is matched as a point against surfels that do.
 constexpr double kStripSpread = 0.1;     // second spread under this many cells: a strip
 constexpr double kParentFlatness = 0.1;  // the coarser cell's smallest over second eigenvalue
 
-Eigen::Matrix3d strip_aware_covariance(const SurfelMap& map, const Surfel& s, double floor) {
+struct Shape {
+  Eigen::Matrix3d covariance;
+  bool oriented = true;  // false: a strip without a normal, its covariance a point's
+};
+
+bool is_strip(const Eigen::Vector3d& eigenvalues, double size) {
+  return eigenvalues(1) < kStripSpread * kStripSpread * size * size;
+}
+
+Shape strip_aware_shape(const SurfelMap& map, const Surfel& s, double floor) {
   const double size = map.cell_size(s.level);
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(s.covariance);
-  const Eigen::Vector3d ev = es.eigenvalues();
-  if (ev(1) >= kStripSpread * kStripSpread * size * size || s.level + 1 >= map.config().levels)
-    return plane_covariance(s.covariance, size, floor * size);
+  if (!is_strip(es.eigenvalues(), size))
+    return {plane_covariance(s.covariance, size, floor * size)};
+  const double point = floor * size * floor * size;
+  // Without range noise the points lie on the surface, and a strip's own smallest
+  // eigenvector is a fair guess at its normal (the bunny, noise-free scans).
+  const Shape as_point = s.range_variance > 0.0
+                             ? Shape{point * Eigen::Matrix3d::Identity(), false}
+                             : Shape{plane_covariance(s.covariance, size, floor * size)};
   Surfel parent;
-  if (!map.surfel(s.level + 1, map.cell_of(s.level + 1, s.mean), parent))
-    return plane_covariance(s.covariance, size, floor * size);
+  if (s.level + 1 >= map.config().levels ||
+      !map.surfel(s.level + 1, map.cell_of(s.level + 1, s.mean), parent))
+    return as_point;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pe(parent.covariance);
-  if (!(std::max(pe.eigenvalues()(0), 0.0) < kParentFlatness * pe.eigenvalues()(1)))
-    return plane_covariance(s.covariance, size, floor * size);
+  if (is_strip(pe.eigenvalues(), map.cell_size(s.level + 1)) ||
+      !(std::max(pe.eigenvalues()(0), 0.0) < kParentFlatness * pe.eigenvalues()(1)))
+    return as_point;
   const Eigen::Vector3d n = pe.eigenvectors().col(0);
-  const double thickness = std::max(n.dot(s.covariance * n), floor * size * floor * size);
+  const double thickness = std::max(n.dot(s.covariance * n), point);
   const double in_plane = kInPlaneCells * kInPlaneCells * size * size;
-  return thickness * n * n.transpose() +
-         in_plane * (Eigen::Matrix3d::Identity() - n * n.transpose());
+  return {thickness * n * n.transpose() +
+          in_plane * (Eigen::Matrix3d::Identity() - n * n.transpose())};
 }
 
 // One scene-to-model pairing of the current assignment: its weight and the Gaussian it is
@@ -89,7 +107,7 @@ struct Pairing {
 class ModelSurfels {
  public:
   ModelSurfels(const SurfelMap& model, double floor) : model_(model), floor_(floor) {}
-  const Surfel* get(int level, const Eigen::Vector3i& cell) {
+  const Surfel* get(int level, const Eigen::Vector3i& cell, bool* oriented) {
     const std::uint64_t key = (static_cast<std::uint64_t>(level) << 60) ^
                               (static_cast<std::uint64_t>(cell.x() & 0xFFFFF) << 40) ^
                               (static_cast<std::uint64_t>(cell.y() & 0xFFFFF) << 20) ^
@@ -98,14 +116,21 @@ class ModelSurfels {
     if (inserted) {
       Surfel& s = it->second.surfel;
       it->second.valid = model_.surfel(level, cell, s);
-      if (it->second.valid) s.covariance = strip_aware_covariance(model_, s, floor_);
+      if (it->second.valid) {
+        const Shape shape = strip_aware_shape(model_, s, floor_);
+        s.covariance = shape.covariance;
+        it->second.oriented = shape.oriented;
+      }
     }
-    return it->second.valid ? &it->second.surfel : nullptr;
+    if (!it->second.valid) return nullptr;
+    if (oriented) *oriented = it->second.oriented;
+    return &it->second.surfel;
   }
 
  private:
   struct Entry {
     bool valid = false;
+    bool oriented = true;
     Surfel surfel;
   };
   const SurfelMap& model_;
@@ -115,12 +140,17 @@ class ModelSurfels {
 
 // The scene surfels of one coarse-to-fine stage, their covariances as planes: the stage's
 // level whole, and each coarser level where the finer windows do not reach.
-std::vector<Surfel> stage_surfels(const SurfelMap& scene, int stage, double floor) {
-  std::vector<Surfel> out;
+struct SceneSurfel {
+  Surfel surfel;
+  bool oriented = true;
+};
+std::vector<SceneSurfel> stage_surfels(const SurfelMap& scene, int stage, double floor) {
+  std::vector<SceneSurfel> out;
   for (int l = stage; l < scene.config().levels; ++l) {
     for (Surfel s : scene.surfels(l, l != stage)) {
-      s.covariance = strip_aware_covariance(scene, s, floor);
-      out.push_back(s);
+      const Shape shape = strip_aware_shape(scene, s, floor);
+      s.covariance = shape.covariance;
+      out.push_back({s, shape.oriented});
     }
   }
   return out;
@@ -132,13 +162,14 @@ class Registration {
       : model_(model), cache_(model, config.covariance_floor), config_(config) {}
 
   // E-step: the soft assignment of every scene surfel under the pose T.
-  std::vector<Pairing> assign(const std::vector<Surfel>& scene, const Eigen::Isometry3d& T,
+  std::vector<Pairing> assign(const std::vector<SceneSurfel>& scene, const Eigen::Isometry3d& T,
                               double annealing, int& matched) {
     std::vector<Pairing> pairings;
     matched = 0;
     const Eigen::Matrix3d R = T.linear();
     for (int i = 0; i < static_cast<int>(scene.size()); ++i) {
-      const Surfel& s = scene[static_cast<std::size_t>(i)];
+      const Surfel& s = scene[static_cast<std::size_t>(i)].surfel;
+      const bool scene_oriented = scene[static_cast<std::size_t>(i)].oriented;
       const Eigen::Vector3d p = T * s.mean;
       const double size = model_.cell_size(s.level);
       const Eigen::Matrix3d scene_cov = R * s.covariance * R.transpose();
@@ -148,8 +179,11 @@ class Registration {
       for (int dz = -1; dz <= 1; ++dz)
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
-            const Surfel* m = cache_.get(s.level, centre + Eigen::Vector3i(dx, dy, dz));
-            if (!m) continue;
+            bool model_oriented = true;
+            const Surfel* m =
+                cache_.get(s.level, centre + Eigen::Vector3i(dx, dy, dz), &model_oriented);
+            // Two strips without normals: neither says which way the surface faces.
+            if (!m || !(scene_oriented || model_oriented)) continue;
             const double blur = annealing * size;
             const Eigen::Matrix3d cov =
                 m->covariance + scene_cov + blur * blur * Eigen::Matrix3d::Identity();
@@ -184,13 +218,13 @@ class Registration {
   }
 
   // The M-step's objective and its Gauss-Newton system under a fixed assignment.
-  static double cost(const std::vector<Surfel>& scene, const std::vector<Pairing>& pairings,
+  static double cost(const std::vector<SceneSurfel>& scene, const std::vector<Pairing>& pairings,
                      const Eigen::Isometry3d& T, Matrix6* H = nullptr, Vector6* g = nullptr) {
     double c = 0.0;
     if (H) H->setZero();
     if (g) g->setZero();
     for (const Pairing& pr : pairings) {
-      const Eigen::Vector3d p = T * scene[static_cast<std::size_t>(pr.scene)].mean;
+      const Eigen::Vector3d p = T * scene[static_cast<std::size_t>(pr.scene)].surfel.mean;
       const Eigen::Vector3d d = p - pr.model_mean;
       const Eigen::Vector3d Wd = pr.information * d;
       c += pr.weight * d.dot(Wd);
@@ -235,7 +269,7 @@ SurfelRegistrationResult register_surfels(const SurfelMap& scene, const SurfelMa
   const int first_stage = config.coarse_to_fine ? levels - 1 : 0;
   Matrix6 H = Matrix6::Zero();
   for (int stage = first_stage; stage >= 0; --stage) {
-    const std::vector<Surfel> surfels = stage_surfels(scene, stage, config.covariance_floor);
+    const std::vector<SceneSurfel> surfels = stage_surfels(scene, stage, config.covariance_floor);
     result.surfels = static_cast<int>(surfels.size());
     // A stage of a handful of surfels cannot fix six degrees of freedom: a coarse level that
     // holds a small object whole is skipped rather than allowed to turn it over.
