@@ -68,6 +68,8 @@ bool Navigator::keep_current(const CostMap& map, const GridPath& fresh, const Ei
                                              current_cells_.end());
   const auto rest_cost = grid_path_cost(map, rest);
   if (!rest_cost) return false;  // blocked now: replace it
+  // Forbidden now, by a turn through a heading that the new map forbids: replace it.
+  if (turns_through_forbidden(map, rest, heading_bin(yaw_of(odometry_.T_odom_base)))) return false;
   const double on = (w.centre_of(rest.back()) - target).norm();
   // A path that stops short of the target is kept only while plenty of it is left ahead.
   if (on > 2.0 * w.resolution() && rest.size() * w.resolution() < kMinRestM) return false;
@@ -102,9 +104,19 @@ bool Navigator::plan(const Eigen::Vector2d& goal, robot::TimeNs now) {
       for (std::size_t i = 1; i < path->poses.size(); ++i)
         points.push_back(path->poses[i].head<2>());
     }
-  } else if (const auto path = plan_grid_path(map, w.cell_of(here.x(), here.y()),
-                                              w.cell_of(target.x(), target.y()))) {
+  } else if (auto path = plan_grid_path(map, w.cell_of(here.x(), here.y()),
+                                        w.cell_of(target.x(), target.y()))) {
     found = true;
+    // Where the 8-connected path would turn the robot through a heading its cell forbids (a
+    // zigzag across a slope), plan again with the heading as state; with no such path, the
+    // 8-connected one stands.
+    const int heading = heading_bin(yaw_of(odometry_.T_odom_base));
+    if (turns_through_forbidden(map, path->cells, heading)) {
+      ++stats_.heading_plans;
+      auto turned = plan_heading_path(map, path->cells.front(), heading, path->cells.back(),
+                                      config_.turn_cost_m);
+      if (turned) path = std::move(turned);
+    }
     kept = keep_current(map, *path, here, target);
     if (!kept) {
       current_cells_ = path->cells;

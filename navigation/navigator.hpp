@@ -34,6 +34,9 @@ struct NavigatorConfig {
   // target), or if the current path turned lethal or forbidden: otherwise a robot weaves
   // between near-equal plans as small map changes tip the balance.
   double switch_fraction = 0.85;
+  // A turn in place by 45 deg, as metres of driving, where the planner keeps the heading as
+  // state (see plan_heading_path): about the arc a wheel of a 0.5 m track sweeps.
+  double turn_cost_m = 0.2;
   // Planning fails this many times in a row: the goal is declared unreachable.
   int failures_before_unreachable = 5;
   // The scanners' health from their data: degraded, drive at this fraction of the speed;
@@ -47,6 +50,7 @@ struct NavigatorStats {
   std::size_t plans = 0;
   std::size_t kept = 0;  // plans that kept the current path (not better enough)
   std::size_t failed_plans = 0;
+  std::size_t heading_plans = 0;  // plans made again with the heading as state
   // Wall-clock figures only; never used to decide anything.
   double maps_cpu_s = 0.0;      // scans and odometry into the maps, composites brought up
   double planning_cpu_s = 0.0;  // planning grid, cost map, planner

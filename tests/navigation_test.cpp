@@ -246,6 +246,56 @@ CostMap ramp_map(bool one_way) {
   return map;
 }
 
+TEST(GridAStar, WithFreeTurnsTheHeadingSearchFindsTheGridSearchsCost) {
+  // Every heading allowed and turns free: every 8-connected path can be driven, so keeping
+  // the heading as state must not change the optimum.
+  int planned = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    CostMap map = random_map(seed, 60, 0.2);
+    const auto& w = map.window();
+    const CellIndex start = w.at(3, 5), goal = w.at(55, 50);
+    map.set(start, 0.f);
+    map.set(goal, 0.f);
+    const auto grid = navigation::plan_grid_path(map, start, goal);
+    const auto turned = navigation::plan_heading_path(map, start, 3, goal, 0.0);
+    ASSERT_EQ(grid.has_value(), turned.has_value()) << seed;
+    if (!grid) continue;
+    ++planned;
+    EXPECT_NEAR(turned->cost, grid->cost, 1e-9) << seed;
+    EXPECT_EQ(turned->cells.front(), start);
+    EXPECT_EQ(turned->cells.back(), goal);
+  }
+  EXPECT_GE(planned, 4);
+}
+
+TEST(GridAStar, TheHeadingSearchNeverTurnsThroughAForbiddenHeading) {
+  // The ramp that may be driven heading north or south only, crossed from (-2.5, -3) to
+  // (2.5, 3) by a robot facing north-east. The 8-connected path climbs it heading north but
+  // turns north-east in its last row, on the ramp; the heading search leaves it heading
+  // north and turns beyond.
+  const CostMap map = ramp_map(true);
+  const auto& w = map.window();
+  const CellIndex start = w.cell_of(-2.5, -3.0), goal = w.cell_of(2.5, 3.0);
+  const auto grid = navigation::plan_grid_path(map, start, goal);
+  ASSERT_TRUE(grid);
+  EXPECT_TRUE(navigation::turns_through_forbidden(map, grid->cells, 1));
+  const auto turned = navigation::plan_heading_path(map, start, 1, goal, 0.2);
+  ASSERT_TRUE(turned);
+  EXPECT_FALSE(navigation::turns_through_forbidden(map, turned->cells, 1));
+  EXPECT_EQ(turned->cells.front(), start);
+  EXPECT_EQ(turned->cells.back(), goal);
+  EXPECT_GE(turned->cost, grid->cost);
+  for (std::size_t i = 1; i < turned->cells.size(); ++i) {
+    const CellIndex a = turned->cells[i - 1], b = turned->cells[i];
+    const bool on_ramp = std::abs(w.centre_of(a).y()) <= 1.0 || std::abs(w.centre_of(b).y()) <= 1.0;
+    if (on_ramp) {
+      EXPECT_TRUE(a.x == b.x && b.y == a.y + 1) << i;  // north, one row at a time
+    }
+  }
+  // A robot on the ramp facing east may not turn there at all: no path.
+  EXPECT_FALSE(navigation::plan_heading_path(map, w.cell_of(0.0, 0.0), 0, goal, 0.2));
+}
+
 // Headings (0..7) in which the path moves while on the ramp.
 std::set<int> headings_on_ramp(const navigation::OmplPath& path) {
   std::set<int> seen;

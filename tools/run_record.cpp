@@ -196,6 +196,7 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
         {"plans", p.plans},
         {"kept_current_path", p.kept},
         {"failed_plans", p.failed_plans},
+        {"heading_plans", p.heading_plans},
         {"mean_plan_ms", p.plans > 0 ? 1e3 * p.planning_cpu_s / p.plans : 0.0},
         {"last_planned_path_m", p.last_path_length_m},
     };
