@@ -41,10 +41,19 @@ SurfelMap::SurfelMap(const SurfelMapConfig& config, const Eigen::Vector3d& centr
   recentre(centre);
 }
 
+namespace {
+// floor() for the cell indices: on plain SSE2 std::floor is a libm call (no roundsd), and
+// the indices of every point and beam end at every level go through here. Equal to it
+// wherever the index fits an int.
+int floor_to_int(double v) {
+  const int i = static_cast<int>(v);
+  return i - static_cast<int>(v < static_cast<double>(i));
+}
+}  // namespace
+
 Eigen::Vector3i SurfelMap::cell_of(int level, const Eigen::Vector3d& p) const {
   const double inv = levels_[static_cast<std::size_t>(level)].inverse_size;
-  return {static_cast<int>(std::floor(p.x() * inv)), static_cast<int>(std::floor(p.y() * inv)),
-          static_cast<int>(std::floor(p.z() * inv))};
+  return {floor_to_int(p.x() * inv), floor_to_int(p.y() * inv), floor_to_int(p.z() * inv)};
 }
 
 bool SurfelMap::in_window(int level, const Eigen::Vector3i& cell) const {
@@ -67,6 +76,7 @@ void SurfelMap::recentre(const Eigen::Vector3d& centre) {
         cell_of(l, centre) - Eigen::Vector3i::Constant(config_.half_cells);
     if (origin == lv.origin && !lv.cells.empty()) continue;
     lv.origin = origin;
+    lv.origin_slot = {wrap(origin.x(), side_), wrap(origin.y(), side_), wrap(origin.z(), side_)};
     // What left the window is forgotten, so that it cannot come back when the window does.
     // The slot table and the cells' storage stay; only the departed cells are emptied.
     for (Cell& c : lv.cells)
@@ -85,17 +95,10 @@ void SurfelMap::reset(Cell& cell, const Eigen::Vector3i& key) {
   cell.points.clear();
 }
 
-std::size_t SurfelMap::slot_of(const Eigen::Vector3i& cell) const {
-  return (static_cast<std::size_t>(wrap(cell.z(), side_)) * side_ +
-          static_cast<std::size_t>(wrap(cell.y(), side_))) *
-             side_ +
-         static_cast<std::size_t>(wrap(cell.x(), side_));
-}
-
 const SurfelMap::Cell* SurfelMap::find(int level, const Eigen::Vector3i& cell) const {
   if (!in_window(level, cell)) return nullptr;
   const Level& lv = levels_[static_cast<std::size_t>(level)];
-  const std::int32_t i = lv.slot[slot_of(cell)];
+  const std::int32_t i = lv.slot[slot_of(lv, side_, cell)];
   if (i < 0) return nullptr;
   const Cell& c = lv.cells[static_cast<std::size_t>(i)];
   return c.key == cell ? &c : nullptr;  // a stale slot belongs to a cell that left
@@ -133,7 +136,7 @@ void SurfelMap::add(Cell& cell, const Eigen::Vector3d& centre, const Eigen::Vect
 
 SurfelMap::Cell& SurfelMap::claim(int level, const Eigen::Vector3i& key) {
   Level& lv = levels_[static_cast<std::size_t>(level)];
-  std::int32_t& slot = lv.slot[slot_of(key)];
+  std::int32_t& slot = lv.slot[slot_of(lv, side_, key)];
   if (slot < 0) {
     slot = static_cast<std::int32_t>(lv.cells.size());
     lv.cells.emplace_back();

@@ -72,6 +72,9 @@ class SurfelMap {
   // moved away leaves the map. Only cells that exist (were ever hit) keep log-odds: free
   // space costs nothing. (3D DDA, surfel_occupancy.cpp.)
   void insert_scan(const std::vector<ScanBeam>& beams);
+  // The occupancy half of insert_scan alone (hits and misses, no points), for a scan whose
+  // points are already in.
+  void update_occupancy(const std::vector<ScanBeam>& beams);
   float log_odds(int level, const Eigen::Vector3i& cell) const;
   bool occupied(int level, const Eigen::Vector3i& cell) const {
     return log_odds(level, cell) > 0.f;
@@ -100,21 +103,32 @@ class SurfelMap {
     Eigen::Matrix3d sum_noise = Eigen::Matrix3d::Zero();  // of sigma^2 beam beam^T
     int count = 0;
     float log_odds = 0.f;
-    std::uint32_t next = 0;  // ring buffer write position once full
+    std::uint32_t next = 0;      // ring buffer write position once full
+    std::uint32_t hit_scan = 0;  // the last scan that hit it (update_occupancy's count)
     std::vector<Eigen::Vector3f> points;
   };
   struct Level {
     double size = 0.0;
     double inverse_size = 0.0;
     Eigen::Vector3i origin = Eigen::Vector3i::Zero();  // global index of the window's lower corner
+    Eigen::Vector3i origin_slot = Eigen::Vector3i::Zero();  // the origin's slot per axis
     std::vector<std::int32_t> slot;  // (2R)^3 storage slots -> index into cells, -1 when empty
     std::vector<Cell> cells;
   };
 
-  std::size_t slot_of(const Eigen::Vector3i& cell) const;
+  // The storage slot of a cell in the level's window (no division: the window spans one
+  // period of the wrap).
+  static std::size_t slot_of(const Level& level, int side, const Eigen::Vector3i& cell) {
+    std::size_t slot = 0;
+    for (int a = 2; a >= 0; --a) {
+      int s = cell[a] - level.origin[a] + level.origin_slot[a];
+      if (s >= side) s -= side;
+      slot = slot * static_cast<std::size_t>(side) + static_cast<std::size_t>(s);
+    }
+    return slot;
+  }
   Cell& claim(int level, const Eigen::Vector3i& key);  // the cell, created or reset if stale
-  void traverse_misses(int level, const Eigen::Vector3d& from, const Eigen::Vector3d& to,
-                       const std::vector<std::uint64_t>& hit_cells);
+  void traverse_misses(int level, const Eigen::Vector3d& from, const Eigen::Vector3d& to);
   const Cell* find(int level, const Eigen::Vector3i& cell) const;
   Eigen::Vector3d centre_of(int level, const Eigen::Vector3i& cell) const;
   void reset(Cell& cell, const Eigen::Vector3i& key);
@@ -124,6 +138,7 @@ class SurfelMap {
   SurfelMapConfig config_;
   int side_ = 0;  // 2R
   std::vector<Level> levels_;
+  std::uint32_t scans_ = 0;  // update_occupancy calls, which stamp the cells they hit
 };
 
 }  // namespace crossbench::mapping

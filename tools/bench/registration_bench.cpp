@@ -121,16 +121,35 @@ void BM_Pcl(benchmark::State& state, mapping::PclMethod method) {
 }
 
 // The beam-based occupancy update of one whole scan (about 21k returns) into a map that
-// already holds it, beside OctoMap's insertPointCloud of the same returns from the same origin
-// at the finest cell size.
-void BM_SurfelOccupancy(benchmark::State& state) {
-  const ScanPair& p = pair(false);
+// already holds it, at all three levels, beside OctoMap's insertPointCloud of the same
+// returns from the same origin at the finest cell size (one level); both update occupancy
+// only. BM_SurfelScanInsert is the whole insert_scan, the points' statistics included.
+mapping::SurfelMap map_holding(const std::vector<mapping::ScanBeam>& beams, const ScanPair& p) {
   mapping::SurfelMapConfig config;
   config.finest_cell_m = 0.25;
-  std::vector<mapping::ScanBeam> beams;
-  for (const auto& q : p.model) beams.push_back({p.origin, q, 0.0});
   mapping::SurfelMap map(config, p.centre);
   map.insert_scan(beams);
+  return map;
+}
+
+std::vector<mapping::ScanBeam> model_beams(const ScanPair& p) {
+  std::vector<mapping::ScanBeam> beams;
+  for (const auto& q : p.model) beams.push_back({p.origin, q, 0.0});
+  return beams;
+}
+
+void BM_SurfelOccupancy(benchmark::State& state) {
+  const ScanPair& p = pair(false);
+  const std::vector<mapping::ScanBeam> beams = model_beams(p);
+  mapping::SurfelMap map = map_holding(beams, p);
+  for (auto _ : state) map.update_occupancy(beams);
+  state.counters["returns"] = static_cast<double>(beams.size());
+}
+
+void BM_SurfelScanInsert(benchmark::State& state) {
+  const ScanPair& p = pair(false);
+  const std::vector<mapping::ScanBeam> beams = model_beams(p);
+  mapping::SurfelMap map = map_holding(beams, p);
   for (auto _ : state) map.insert_scan(beams);
   state.counters["returns"] = static_cast<double>(beams.size());
 }
@@ -152,6 +171,7 @@ void BM_OctoMapInsert(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_SurfelOccupancy)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SurfelScanInsert)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OctoMapInsert)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Surfel)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK_CAPTURE(BM_Pcl, icp, mapping::PclMethod::icp)
