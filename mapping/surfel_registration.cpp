@@ -187,18 +187,19 @@ class Registration {
             const double blur = annealing * size;
             const Eigen::Matrix3d cov =
                 m->covariance + scene_cov + blur * blur * Eigen::Matrix3d::Identity();
-            const Eigen::LLT<Eigen::Matrix3d> llt(cov);
-            if (llt.info() != Eigen::Success) continue;
+            // A sum of positive semi-definite shapes and the floor: positive definite, so its
+            // closed-form 3x3 inverse (no factorization) is safe.
+            const double det = cov.determinant();
+            if (!(det > 0.0)) continue;
+            const Eigen::Matrix3d information = cov.inverse();
             const Eigen::Vector3d d = p - m->mean;
-            const double mahalanobis = d.dot(llt.solve(d));
-            const Eigen::Matrix3d L = llt.matrixL();
-            const double sqrt_det = L(0, 0) * L(1, 1) * L(2, 2);
+            const double mahalanobis = d.dot(information * d);
             const double density =
-                std::exp(-0.5 * mahalanobis) / (std::pow(2.0 * M_PI, 1.5) * sqrt_det);
+                std::exp(-0.5 * mahalanobis) / (std::pow(2.0 * M_PI, 1.5) * std::sqrt(det));
             Pairing pairing;
             pairing.scene = i;
             pairing.model_mean = m->mean;
-            pairing.information = llt.solve(Eigen::Matrix3d::Identity());
+            pairing.information = information;
             pairing.weight = density;
             pairings.push_back(pairing);
             total += density;
