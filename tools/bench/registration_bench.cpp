@@ -87,22 +87,41 @@ void report_error(benchmark::State& state, const Eigen::Isometry3d& estimate,
   state.counters["err_deg"] = Eigen::AngleAxisd(E.linear()).angle() * 180 / M_PI;
 }
 
-void BM_Surfel(benchmark::State& state) {
-  const ScanPair& p = pair(state.range(0) != 0);
+mapping::SurfelMap model_map(const ScanPair& p) {
   mapping::SurfelMapConfig config;
   config.finest_cell_m = 0.25;
+  mapping::SurfelMap model(config, p.centre);
+  for (std::size_t i = 0; i < p.model.size(); ++i)
+    model.insert(p.model[i], p.model_beams[i], p.sigma_m);
+  return model;
+}
+
+// The new scan's own map (statistics only) and its registration to the model, from the
+// identity.
+Eigen::Isometry3d register_scene(const ScanPair& p, const mapping::SurfelMap& model) {
+  mapping::SurfelMapConfig config = model.config();
+  config.max_points_per_cell = 0;
+  mapping::SurfelMap scene(config, p.centre);
+  for (std::size_t i = 0; i < p.scene.size(); ++i)
+    scene.insert(p.scene[i], p.scene_beams[i], p.sigma_m);
+  return mapping::register_surfels(scene, model, Eigen::Isometry3d::Identity()).T_model_scene;
+}
+
+// Both maps built in the timing, as the PCL methods get both clouds.
+void BM_Surfel(benchmark::State& state) {
+  const ScanPair& p = pair(state.range(0) != 0);
   Eigen::Isometry3d estimate = Eigen::Isometry3d::Identity();
-  for (auto _ : state) {
-    mapping::SurfelMap model(config, p.centre);
-    for (std::size_t i = 0; i < p.model.size(); ++i)
-      model.insert(p.model[i], p.model_beams[i], p.sigma_m);
-    mapping::SurfelMapConfig scene_config = config;
-    scene_config.max_points_per_cell = 0;
-    mapping::SurfelMap scene(scene_config, p.centre);
-    for (std::size_t i = 0; i < p.scene.size(); ++i)
-      scene.insert(p.scene[i], p.scene_beams[i], p.sigma_m);
-    estimate = mapping::register_surfels(scene, model, Eigen::Isometry3d::Identity()).T_model_scene;
-  }
+  for (auto _ : state) estimate = register_scene(p, model_map(p));
+  report_error(state, estimate, p.T_model_scene);
+}
+
+// What each new scan costs in the loop, where the model is the local map that is there
+// already: the scan's own map and its registration.
+void BM_SurfelPerScan(benchmark::State& state) {
+  const ScanPair& p = pair(state.range(0) != 0);
+  const mapping::SurfelMap model = model_map(p);
+  Eigen::Isometry3d estimate = Eigen::Isometry3d::Identity();
+  for (auto _ : state) estimate = register_scene(p, model);
   report_error(state, estimate, p.T_model_scene);
 }
 
@@ -174,6 +193,7 @@ BENCHMARK(BM_SurfelOccupancy)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SurfelScanInsert)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OctoMapInsert)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Surfel)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_SurfelPerScan)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK_CAPTURE(BM_Pcl, icp, mapping::PclMethod::icp)
     ->Arg(0)
     ->Arg(1)
