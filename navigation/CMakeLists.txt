@@ -8,6 +8,7 @@ add_library(crossbench_navigation
   path_follower.cpp
   sensor_health.cpp
   planning_grid.cpp
+  prior_route.cpp
 )
 target_include_directories(crossbench_navigation PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(ompl REQUIRED)

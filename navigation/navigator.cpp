@@ -76,6 +76,27 @@ bool Navigator::keep_current(const CostMap& map, const GridPath& fresh, const Ei
   return fresh.cost >= config_.switch_fraction * (*rest_cost + on);
 }
 
+namespace {
+// Where a route first leaves the square of half-width `half` about `centre` (to a
+// centimetre), or its end if it never does.
+Eigen::Vector2d leaving_point(const std::vector<Eigen::Vector2d>& route,
+                              const Eigen::Vector2d& centre, double half) {
+  const auto inside = [&](const Eigen::Vector2d& p) {
+    return std::max(std::abs(p.x() - centre.x()), std::abs(p.y() - centre.y())) <= half;
+  };
+  for (std::size_t i = 1; i < route.size(); ++i) {
+    if (inside(route[i])) continue;
+    Eigen::Vector2d in = route[i - 1], out = route[i];
+    while ((out - in).norm() > 0.01) {
+      const Eigen::Vector2d mid = 0.5 * (in + out);
+      (inside(mid) ? in : out) = mid;
+    }
+    return in;
+  }
+  return route.back();
+}
+}  // namespace
+
 bool Navigator::plan(const Eigen::Vector2d& goal, robot::TimeNs now) {
   timed(stats_.maps_cpu_s, [&] { maps_.update_composites(); });
   const auto t0 = std::chrono::steady_clock::now();
@@ -93,6 +114,10 @@ bool Navigator::plan(const Eigen::Vector2d& goal, robot::TimeNs now) {
   const Eigen::Vector2d d = goal - centre;
   const double reach = std::max(std::abs(d.x()), std::abs(d.y()));
   if (reach > half) target = centre + d * (half / reach);
+  if (reach > half && config_.prior) {
+    if (const auto route = config_.prior->route(here, goal))
+      target = leaving_point(*route, centre, half);
+  }
   std::vector<Eigen::Vector2d> points{here};
   double length = 0.0;
   bool found = false, kept = false;

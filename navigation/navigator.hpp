@@ -7,6 +7,7 @@
 // planned to towards the map's edge on the line to it (unknown ground is optimistic by default).
 // Waypoints are visited in order.
 #include <Eigen/Core>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -16,6 +17,7 @@
 #include "navigation/ompl_planner.hpp"
 #include "navigation/path_follower.hpp"
 #include "navigation/planning_grid.hpp"
+#include "navigation/prior_route.hpp"
 #include "navigation/sensor_health.hpp"
 #include "robot/autonomy.hpp"
 
@@ -23,6 +25,9 @@ namespace crossbench::navigation {
 
 struct NavigatorConfig {
   PlanningGridConfig grid;
+  // A coarse prior map of the field, if the mission gives one: a goal beyond the local map is
+  // then approached along the prior's route, not along the straight line.
+  std::shared_ptr<const PriorRoute> prior;
   // nullopt: grid A*; else an OMPL planner on the same cost map. With OMPL every plan
   // replaces the path (the hysteresis below compares grid paths).
   std::optional<OmplPlannerConfig> ompl;

@@ -10,6 +10,7 @@
 #include "navigation/ompl_planner.hpp"
 #include "navigation/path_follower.hpp"
 #include "navigation/planning_grid.hpp"
+#include "navigation/prior_route.hpp"
 #include "sim/random_stream.hpp"
 #include "tests/test_support.hpp"
 
@@ -294,6 +295,40 @@ TEST(GridAStar, TheHeadingSearchNeverTurnsThroughAForbiddenHeading) {
   }
   // A robot on the ramp facing east may not turn there at all: no path.
   EXPECT_FALSE(navigation::plan_heading_path(map, w.cell_of(0.0, 0.0), 0, goal, 0.2));
+}
+
+// A 40 m prior map at 1 m cells, flat, with a ridge 0.6 m high and 4 m wide across it at
+// x = -2..2, from the south edge up to y = `ridge_to_y`.
+mapping::HeightGrid ridge_prior(double ridge_to_y) {
+  mapping::HeightGrid prior(mapping::GridWindow(1.0, 40, Eigen::Vector2d::Zero()));
+  const auto& w = prior.window;
+  w.for_each_position([&](int i, int j, std::size_t s) {
+    const Eigen::Vector2d c = w.centre_of(w.at(i, j));
+    prior.height[s] = std::abs(c.x()) < 2.0 && c.y() < ridge_to_y ? 0.6f : 0.f;
+    prior.state[s] = mapping::HeightState::kKnown;
+  });
+  return prior;
+}
+
+TEST(PriorRoute, GoesThroughTheRidgesGapAndNeverOverIt) {
+  const navigation::PriorRoute prior(ridge_prior(10.0), mapping::CrossabilityLimits{},
+                                     navigation::CostMapConfig{});
+  const Eigen::Vector2d from(-15, -10), goal(15, -10);
+  const auto route = prior.route(from, goal);
+  ASSERT_TRUE(route);
+  EXPECT_EQ(route->front(), from);
+  EXPECT_EQ(route->back(), goal);
+  bool through_gap = false;
+  for (const Eigen::Vector2d& p : *route) {
+    EXPECT_FALSE(std::abs(p.x()) < 2.0 && p.y() < 10.0) << p.transpose();
+    through_gap = through_gap || (std::abs(p.x()) < 2.0 && p.y() > 10.0);
+  }
+  EXPECT_TRUE(through_gap);
+  // The ridge across the whole map: no way; a goal off the map: no route.
+  const navigation::PriorRoute closed(ridge_prior(100.0), mapping::CrossabilityLimits{},
+                                      navigation::CostMapConfig{});
+  EXPECT_FALSE(closed.route(from, goal));
+  EXPECT_FALSE(prior.route(from, Eigen::Vector2d(50, 0)));
 }
 
 // Headings (0..7) in which the path moves while on the ramp.

@@ -52,6 +52,7 @@ add_library(crossbench_tools
   picture_drawing.cpp
   point_cloud_file.cpp
   preview_command.cpp
+  prior_map.cpp
   progress.cpp
   provenance.cpp
   run_command.cpp

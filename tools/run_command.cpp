@@ -15,6 +15,7 @@
 #include "tools/mapped_autonomy.hpp"
 #include "tools/optimal_path.hpp"
 #include "tools/point_cloud_file.hpp"
+#include "tools/prior_map.hpp"
 #include "tools/progress.hpp"
 #include "tools/run_record.hpp"
 #include "tools/run_report.hpp"
@@ -176,6 +177,10 @@ int run_command(const RunOptions& options) {
       nc.follow.max_yaw_rate = scenario.controller.max_yaw_rate;
       nc.follow.slow_down_distance_m = scenario.controller.slow_down_distance_m;
       nc.cost.inflation_radius_m = inflation_radius(scenario.robot);
+      if (scenario.prior_map_cell_m > 0.0)
+        nc.prior = std::make_shared<const navigation::PriorRoute>(
+            prior_map_from_terrain(world->terrain(), scenario.prior_map_cell_m),
+            scenario.mapping.limits, nc.cost);
       navigator.emplace(nc, *maps);
     } else {
       mapped.emplace(controller, *maps);

@@ -32,7 +32,7 @@ class ScenarioParser {
     s.simulation.seed = s.seed;
     read_world(root.map("world"), s.world);
     read_robot(root.map("robot"), s);
-    read_mission(root.map("mission"), s.simulation.mission, s.navigator);
+    read_mission(root.map("mission"), s.simulation.mission, s.navigator, s.prior_map_cell_m);
     read_verdicts(root.map("verdicts"), s.simulation.verdicts);
     read_simulation(root.map("simulation"), s.simulation);
     s.autonomy = root.choice("autonomy", "go_to_goal", {"go_to_goal", "navigator"});
@@ -347,7 +347,7 @@ class ScenarioParser {
   }
 
   void read_mission(MapReader m, sim::MissionConfig& mission,
-                    navigation::NavigatorConfig& navigator) {
+                    navigation::NavigatorConfig& navigator, double& prior_map_cell_m) {
     if (m.has("goal")) {
       MapReader goal = m.map("goal");
       mission.waypoints.emplace_back(goal.number("x", 0.0), goal.number("y", 0.0));
@@ -364,6 +364,11 @@ class ScenarioParser {
     mission.time_limit_s = m.number("time_limit_s", mission.time_limit_s, Range::between(0.1, 1e6));
     navigator.recovery_timeout_s =
         m.number("recovery_timeout_s", navigator.recovery_timeout_s, Range::positive());
+    if (m.has("prior_map")) {
+      MapReader prior = m.map("prior_map");
+      prior_map_cell_m = prior.number("cell_m", 2.0, Range::between(0.2, 100.0));
+      prior.finish();
+    }
     m.finish();
   }
 

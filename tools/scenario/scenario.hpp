@@ -60,6 +60,9 @@ struct Scenario {
   // The navigator's planning (`planner:`); its follower's limits come from `controller`, its
   // footprint from the robot.
   navigation::NavigatorConfig navigator;
+  // `mission.prior_map.cell_m`: the navigator is given the terrain at this cell size as a
+  // coarse prior map (0: no prior map).
+  double prior_map_cell_m = 0.0;
   Expectations expect;
   std::string resolved_yaml;  // the scenario as run: overrides applied, defaults filled in
 };
