@@ -23,12 +23,16 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
 
 // The surfel's covariance as a plane, as generalized ICP models every local patch: its
 // normal keeps the measured thickness (at least `floor`), and both in-plane directions get a
-// standard deviation of kInPlaneCells cells, so that only the distance along the normal
+// standard deviation of kInPlaneCells cells, so that mostly the distance along the normal
 // counts. A surfel's mean within its plane depends on where in the cell the scan happened to
 // sample, and a scanner's pattern travels with the sensor: with the measured in-plane spread
-// the floor held two UTM scans 0.3 m apart at 8-12 cm from their true offset in the lab,
-// with 1 cell about as much on open terrain; with 10 cells 2 mm in the lab (tests/surfel_test).
-constexpr double kInPlaneCells = 10.0;
+// the floor held two UTM scans 0.3 m apart at 8-12 cm from their true offset in the lab, and
+// 1 cell leaves 2-9 mm. Wider is not better: a Gaussian spread far beyond the 3x3x3
+// neighbourhood is thin there, so the uniform outlier term takes over the pairs whose noisy
+// means sit a little off, and the fit gets much noisier. With 10 cells two noisy scans of a
+// corner ended 11-35 mm off, with 3 cells 2-5 mm (tests/surfel_test); noise-free lab pairs
+// 0.2-1.1 mm and 0.4-0.7 mm.
+constexpr double kInPlaneCells = 3.0;
 
 // Deterministic annealing: each level's first assignments blur every Gaussian by a fraction
 // of the cell (isotropic), shrinking geometrically, so that matches far off along a normal

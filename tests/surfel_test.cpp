@@ -314,6 +314,61 @@ TEST_F(LabScans, RegistrationFromTheIdentityRecoversAKnownOffsetWithoutNoise) {
   }
 }
 
+// Vertical fan lines from a sensor 1.1 m over a floor, in a corner of two walls (y = 3.1 and
+// x = 4.1), with the UTM's 3 cm range noise along each beam: a fan every 3 deg of azimuth
+// from `first_deg`, beams every 0.5 deg of elevation, out to 8 m. The surfaces lie off the
+// cells' borders (a surface on a border is split by the noise into two surfels biased either
+// way: mapping README).
+std::vector<Return> corner_fan_lines(double first_deg, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.03);
+  std::vector<Return> out;
+  for (double az = first_deg; az < 360.0; az += 3.0) {
+    for (double el = -60.0; el <= 60.0; el += 0.5) {
+      const Eigen::Vector3d d(std::cos(el * kDeg) * std::cos(az * kDeg),
+                              std::cos(el * kDeg) * std::sin(az * kDeg), std::sin(el * kDeg));
+      double range = 8.0;
+      if (d.z() < 0) range = std::min(range, -1.1 / d.z());
+      if (d.y() > 0) range = std::min(range, 3.1 / d.y());
+      if (d.x() > 0) range = std::min(range, 4.1 / d.x());
+      if (range >= 8.0 || d.z() * range > 1.5) continue;  // out of reach, over the walls
+      out.push_back({(range + noise(rng)) * d, d, 0.03});
+    }
+  }
+  return out;
+}
+
+TEST(SurfelRegistration, WithRangeNoiseTwoScansOfACornerRegisterWithinTheNoisesBound) {
+  // Both scans from the same pose, so the truth is the identity; the scene's fan lines fall
+  // halfway between the model's. The bound: a surfel's mean is known along its normal to
+  // 3 cm / sqrt(10) = 9.5 mm at worst (10 returns), each direction is fixed by at least 20
+  // surfels (checked below) on both maps, so one standard deviation is under
+  // 9.5 * sqrt(2 / 20) = 3 mm and three come to 1 cm; over the 3 m the surfels spread, 1 cm
+  // is 0.2 deg. With surfels spread in-plane by 10 cells instead of 3 these pairs ended 11-35
+  // mm off (mapping/surfel_registration.cpp).
+  SurfelMapConfig c;
+  c.finest_cell_m = 0.25;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    SurfelMap model(c), scene(c);
+    for (const auto& r : corner_fan_lines(0.0, seed)) model.insert(r.point, r.beam, r.sigma_m);
+    for (const auto& r : corner_fan_lines(1.5, seed + 100))
+      scene.insert(r.point, r.beam, r.sigma_m);
+    // Surfels on each surface: the wall x = 4.1, the wall y = 3.1, the floor z = -1.1.
+    int facing[3] = {0, 0, 0};
+    const double plane[3] = {4.1, 3.1, -1.1};
+    for (const auto& s : scene.all_surfels())
+      for (int a = 0; a < 3; ++a) facing[a] += std::abs(s.mean[a] - plane[a]) < 0.05;
+    ASSERT_GE(std::min({facing[0], facing[1], facing[2]}), 20) << seed;
+    const auto result = mapping::register_surfels(scene, model, Eigen::Isometry3d::Identity());
+    const auto e = error_of(result.T_model_scene, Eigen::Isometry3d::Identity());
+    std::printf("seed %d: %d surfels (%d, %d, %d on the walls and floor), error %.2f mm %.3f deg\n",
+                static_cast<int>(seed), result.surfels, facing[0], facing[1], facing[2],
+                1e3 * e.translation_m, e.rotation_deg);
+    EXPECT_LT(e.translation_m, 0.01) << seed;
+    EXPECT_LT(e.rotation_deg, 0.2) << seed;
+  }
+}
+
 }  // namespace
 }  // namespace crossbench::test
 namespace crossbench::test {
