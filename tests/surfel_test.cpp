@@ -342,7 +342,7 @@ TEST(SurfelRegistration, WithRangeNoiseTwoScansOfACornerRegisterWithinTheNoisesB
   // Both scans from the same pose, so the truth is the identity; the scene's fan lines fall
   // halfway between the model's. The bound: a surfel's mean is known along its normal to
   // 3 cm / sqrt(10) = 9.5 mm at worst (10 returns), each direction is fixed by at least 20
-  // surfels (checked below) on both maps, so one standard deviation is under
+  // surfels on each map (checked below on the scene's), so one standard deviation is under
   // 9.5 * sqrt(2 / 20) = 3 mm and three come to 1 cm; over the 3 m the surfels spread, 1 cm
   // is 0.2 deg. With surfels spread in-plane by 10 cells instead of 3 these pairs ended 11-35
   // mm off (mapping/surfel_registration.cpp).
@@ -354,15 +354,15 @@ TEST(SurfelRegistration, WithRangeNoiseTwoScansOfACornerRegisterWithinTheNoisesB
     for (const auto& r : corner_fan_lines(1.5, seed + 100))
       scene.insert(r.point, r.beam, r.sigma_m);
     // Surfels on each surface: the wall x = 4.1, the wall y = 3.1, the floor z = -1.1.
-    int facing[3] = {0, 0, 0};
+    int on_surface[3] = {0, 0, 0};
     const double plane[3] = {4.1, 3.1, -1.1};
     for (const auto& s : scene.all_surfels())
-      for (int a = 0; a < 3; ++a) facing[a] += std::abs(s.mean[a] - plane[a]) < 0.05;
-    ASSERT_GE(std::min({facing[0], facing[1], facing[2]}), 20) << seed;
+      for (int a = 0; a < 3; ++a) on_surface[a] += std::abs(s.mean[a] - plane[a]) < 0.05;
+    ASSERT_GE(std::min({on_surface[0], on_surface[1], on_surface[2]}), 20) << seed;
     const auto result = mapping::register_surfels(scene, model, Eigen::Isometry3d::Identity());
     const auto e = error_of(result.T_model_scene, Eigen::Isometry3d::Identity());
     std::printf("seed %d: %d surfels (%d, %d, %d on the walls and floor), error %.2f mm %.3f deg\n",
-                static_cast<int>(seed), result.surfels, facing[0], facing[1], facing[2],
+                static_cast<int>(seed), result.surfels, on_surface[0], on_surface[1], on_surface[2],
                 1e3 * e.translation_m, e.rotation_deg);
     EXPECT_LT(e.translation_m, 0.01) << seed;
     EXPECT_LT(e.rotation_deg, 0.2) << seed;
