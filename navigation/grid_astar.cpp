@@ -22,6 +22,25 @@ struct Open {
   std::uint32_t index;
   bool operator>(const Open& o) const { return f > o.f || (f == o.f && g < o.g); }
 };
+using OpenList = std::priority_queue<Open, std::vector<Open>, std::greater<Open>>;
+
+// Takes the best node not yet closed off the open list into `top`, closes and counts it;
+// false when the list is empty.
+bool next_to_expand(OpenList& open, std::vector<std::uint8_t>& closed, std::size_t& expanded,
+                    Open& top) {
+  while (!open.empty()) {
+    top = open.top();
+    open.pop();
+    if (closed[top.index]) continue;
+    closed[top.index] = 1;
+    ++expanded;
+    return true;
+  }
+  return false;
+}
+
+// A step's length in cells along heading k: diagonals are sqrt(2).
+double step_length(int k) { return k % 2 ? std::sqrt(2.0) : 1.0; }
 
 // The map in window order with a border of cells that allow nothing: a step is one offset,
 // with no window test or storage index per neighbour.
@@ -77,7 +96,7 @@ std::optional<GridPath> plan_grid_path(const CostMap& map, mapping::CellIndex st
   std::vector<double> g(n, std::numeric_limits<double>::infinity());
   std::vector<std::int32_t> parent(n, -1);
   std::vector<std::uint8_t> closed(n, 0);
-  std::priority_queue<Open, std::vector<Open>, std::greater<Open>> open;
+  OpenList open;
   const auto h = [&](mapping::CellIndex c) {
     return options.dijkstra ? 0.0 : octile(c, goal) * res;
   };
@@ -86,12 +105,8 @@ std::optional<GridPath> plan_grid_path(const CostMap& map, mapping::CellIndex st
   g[s] = 0.0;
   open.push({h(start), 0.0, s});
   GridPath path;
-  while (!open.empty()) {
-    const Open top = open.top();
-    open.pop();
-    if (closed[top.index]) continue;
-    closed[top.index] = 1;
-    ++path.expanded;
+  Open top;
+  while (next_to_expand(open, closed, path.expanded, top)) {
     if (top.index == t) break;
     if (options.max_expansions > 0 && path.expanded >= options.max_expansions) return std::nullopt;
     const mapping::CellIndex c = m.cell(top.index);
@@ -101,7 +116,7 @@ std::optional<GridPath> plan_grid_path(const CostMap& map, mapping::CellIndex st
       const float step_cost = cost[qi];
       if (std::isinf(step_cost)) continue;
       if (closed[qi]) continue;
-      const double step = (k % 2 ? std::sqrt(2.0) : 1.0) * res * (1.0 + step_cost);
+      const double step = step_length(k) * res * (1.0 + step_cost);
       const double gq = top.g + step;
       if (gq < g[qi]) {
         g[qi] = gq;
@@ -133,7 +148,7 @@ std::optional<GridPath> plan_heading_path(const CostMap& map, mapping::CellIndex
   std::vector<double> g(n, std::numeric_limits<double>::infinity());
   std::vector<std::int32_t> parent(n, -1);
   std::vector<std::uint8_t> closed(n, 0);
-  std::priority_queue<Open, std::vector<Open>, std::greater<Open>> open;
+  OpenList open;
   const auto h = [&](std::uint32_t p) {
     return options.dijkstra ? 0.0 : octile(m.cell(p), goal) * res;
   };
@@ -152,12 +167,8 @@ std::optional<GridPath> plan_heading_path(const CostMap& map, mapping::CellIndex
       open.push({gq + h(to_cell), gq, to});
     }
   };
-  while (!open.empty()) {
-    const Open top = open.top();
-    open.pop();
-    if (closed[top.index]) continue;
-    closed[top.index] = 1;
-    ++path.expanded;
+  Open top;
+  while (next_to_expand(open, closed, path.expanded, top)) {
     const std::uint32_t p = top.index / 8;
     const int k = static_cast<int>(top.index % 8);
     if (p == t_cell) {
@@ -168,8 +179,8 @@ std::optional<GridPath> plan_heading_path(const CostMap& map, mapping::CellIndex
     // Ahead, along the heading.
     const auto q = static_cast<std::uint32_t>(p + m.offset[k]);
     if (((m.allowed[q] >> k) & 1) && !std::isinf(m.cost[q]))
-      relax(top, q * 8 + static_cast<std::uint32_t>(k),
-            (k % 2 ? std::sqrt(2.0) : 1.0) * res * (1.0 + m.cost[q]), q);
+      relax(top, q * 8 + static_cast<std::uint32_t>(k), step_length(k) * res * (1.0 + m.cost[q]),
+            q);
     // A turn in place by 45 deg either way, into a heading this cell allows.
     for (const int turn : {1, 7}) {
       const int k2 = (k + turn) % 8;
@@ -228,7 +239,7 @@ std::optional<double> grid_path_cost(const CostMap& map,
     if (k < 0 || !map.allows(cells[i], k)) return std::nullopt;
     const float cost = map.cost(cells[i]);
     if (std::isinf(cost)) return std::nullopt;
-    total += (k % 2 ? std::sqrt(2.0) : 1.0) * res * (1.0 + cost);
+    total += step_length(k) * res * (1.0 + cost);
   }
   return total;
 }

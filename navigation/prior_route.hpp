@@ -24,7 +24,6 @@ class PriorRoute {
   // and `goal` last); nullopt when either lies outside it or the prior shows no way.
   std::optional<std::vector<Eigen::Vector2d>> route(const Eigen::Vector2d& from,
                                                     const Eigen::Vector2d& goal) const;
-  const CostMap& cost_map() const { return map_; }
 
  private:
   CostMap map_;
