@@ -24,6 +24,7 @@ add_library(crossbench_mapping
   surfel_map.cpp
   surfel_occupancy.cpp
   surfel_registration.cpp
+  surfel_slam.cpp
 )
 target_include_directories(crossbench_mapping PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(crossbench_mapping

@@ -1,5 +1,6 @@
 #include "mapping/surfel_map.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -228,6 +229,29 @@ std::size_t SurfelMap::cells_with_points(int level) const {
   for (const Cell& c : levels_[static_cast<std::size_t>(level)].cells)
     if (c.count > 0 && find(level, c.key) == &c) ++n;
   return n;
+}
+
+SurfelMap SurfelMap::statistics_copy() const {
+  SurfelMapConfig config = config_;
+  config.max_points_per_cell = 0;
+  SurfelMap out(config);
+  for (int l = 0; l < config_.levels; ++l) {
+    const Level& from = levels_[static_cast<std::size_t>(l)];
+    Level& to = out.levels_[static_cast<std::size_t>(l)];
+    to.origin = from.origin;
+    to.origin_slot = from.origin_slot;
+    std::fill(to.slot.begin(), to.slot.end(), -1);
+    to.cells.clear();
+    for (const Cell& c : from.cells) {
+      if (c.count < config_.min_surfel_points || find(l, c.key) != &c) continue;
+      Cell& copy = out.claim(l, c.key);
+      copy.sum = c.sum;
+      copy.sum_outer = c.sum_outer;
+      copy.sum_noise = c.sum_noise;
+      copy.count = c.count;
+    }
+  }
+  return out;
 }
 
 }  // namespace crossbench::mapping

@@ -93,6 +93,10 @@ class SurfelMap {
   std::vector<Eigen::Vector3f> all_points() const;
   std::size_t cells_with_points(int level) const;
 
+  // The same windows holding only the cells with a surfel, their statistics without points
+  // and occupancy (max_points_per_cell 0): what a key view keeps for registration.
+  SurfelMap statistics_copy() const;
+
  private:
   struct Cell {
     Eigen::Vector3i key = Eigen::Vector3i::Constant(INT32_MIN);

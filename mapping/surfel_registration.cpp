@@ -250,6 +250,25 @@ class Registration {
   const SurfelRegistrationConfig& config_;
 };
 
+// The prior's term r^T L r, r = (t - t0, rotation vector of R R0^T), and its Gauss-Newton
+// system under a left perturbation, added to H and g.
+double prior_cost(const Eigen::Isometry3d& T, const Eigen::Isometry3d& T0, const Matrix6& L,
+                  Matrix6* H = nullptr, Vector6* g = nullptr) {
+  if (L.isZero()) return 0.0;
+  Vector6 r;
+  r.head<3>() = T.translation() - T0.translation();
+  const Eigen::AngleAxisd a(T.linear() * T0.linear().transpose());
+  r.tail<3>() = a.angle() * a.axis();
+  if (H) {
+    Matrix6 J = Matrix6::Identity();
+    J.topRightCorner<3, 3>() = -skew(T.translation());
+    const Matrix6 JtL = J.transpose() * L;
+    H->noalias() += JtL * J;
+    g->noalias() += JtL * r;
+  }
+  return r.dot(L * r);
+}
+
 Eigen::Isometry3d apply(const Vector6& delta, const Eigen::Isometry3d& T) {
   const Eigen::Vector3d phi = delta.tail<3>();
   const double angle = phi.norm();
@@ -288,14 +307,18 @@ SurfelRegistrationResult register_surfels(const SurfelMap& scene, const SurfelMa
           registration.assign(surfels, result.T_model_scene, annealing, result.matched);
       if (pairings.empty()) break;
       Vector6 g;
-      const double before = Registration::cost(surfels, pairings, result.T_model_scene, &H, &g);
+      const double before =
+          Registration::cost(surfels, pairings, result.T_model_scene, &H, &g) +
+          prior_cost(result.T_model_scene, initial_T_model_scene, config.prior_information, &H, &g);
       // Levenberg-Marquardt on the fixed assignment: damp until the step lowers the cost.
       for (int attempt = 0; attempt < 10; ++attempt) {
         Matrix6 A = H;
         A.diagonal() += lambda * H.diagonal().cwiseMax(1e-12);
         const Vector6 delta = A.ldlt().solve(-g);
         const Eigen::Isometry3d candidate = apply(delta, result.T_model_scene);
-        if (Registration::cost(surfels, pairings, candidate) <= before) {
+        if (Registration::cost(surfels, pairings, candidate) +
+                prior_cost(candidate, initial_T_model_scene, config.prior_information) <=
+            before) {
           result.T_model_scene = candidate;
           lambda = std::max(lambda * 0.3, 1e-9);
           level_converged = annealing < 1e-3 &&

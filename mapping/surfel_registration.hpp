@@ -21,6 +21,12 @@ struct SurfelRegistrationConfig {
   double converged_translation_m = 1e-5;  // a step smaller than both ends a level
   double converged_rotation_rad = 1e-5;
   bool coarse_to_fine = true;  // false: all levels from the start
+  // A Gaussian prior on the pose, centred on the initial one: its information over a left
+  // perturbation (translation, rotation) in the model's frame; zero for none (the mapping
+  // paper's registration). On open ground the surfels are mostly level planes, which leave
+  // the horizontal position and the heading to a few rocks: without the odometry's word on
+  // those, a scan slid by metres and tens of degrees along that near-null space.
+  Eigen::Matrix<double, 6, 6> prior_information = Eigen::Matrix<double, 6, 6>::Zero();
 };
 
 struct SurfelRegistrationResult {

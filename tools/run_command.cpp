@@ -10,6 +10,7 @@
 #include "robot/input_error.hpp"
 #include "sim/world.hpp"
 #include "tools/go_to_goal.hpp"
+#include "tools/localized_autonomy.hpp"
 #include "tools/map_pictures.hpp"
 #include "tools/map_truth.hpp"
 #include "tools/mapped_autonomy.hpp"
@@ -186,9 +187,17 @@ int run_command(const RunOptions& options) {
       mapped.emplace(controller, *maps);
     }
   }
-  robot::Autonomy& autonomy = navigator ? static_cast<robot::Autonomy&>(*navigator)
-                              : mapped  ? static_cast<robot::Autonomy&>(*mapped)
-                                        : controller;
+  robot::Autonomy& stack = navigator ? static_cast<robot::Autonomy&>(*navigator)
+                           : mapped  ? static_cast<robot::Autonomy&>(*mapped)
+                                     : controller;
+  std::optional<mapping::SurfelSlam> slam;
+  if (scenario.localization == "slam") {
+    mapping::SurfelSlamConfig config = scenario.slam;
+    config.scan_period_s =
+        robot::to_seconds(scenario.simulation.lasers.front().pattern->scan_period());
+    slam.emplace(config, scenario.robot, sensor_mounts(scenario).front());
+  }
+  LocalizedAutonomy autonomy(stack, slam ? &*slam : nullptr, dir / "trajectory_est.tum");
   TrajectoryRecorder recorder(dir);
   Progress progress(scenario.simulation.mission.time_limit_s, stderr);
   ProgressObserver observer(recorder, options.quiet ? nullptr : &progress);
@@ -198,6 +207,7 @@ int run_command(const RunOptions& options) {
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   recorder.close();
+  autonomy.close();
   if (!options.quiet) progress.finish(outcome.sim_time);
 
   RunSummary summary;
@@ -229,7 +239,8 @@ int run_command(const RunOptions& options) {
         optimal_path_length(*world, scenario.simulation.start_xy_yaw.head<2>(),
                             scenario.simulation.mission.waypoints, scenario.mapping.limits, cost);
   }
-  summary.localization = evaluate_localization(dir, "odometry.tum");
+  summary.localization = evaluate_localization(dir, "trajectory_est.tum");
+  if (slam) summary.slam = slam->stats();
   summary.expect = check_expectations(scenario.expect, summary.result, outcome,
                                       summary.optimal_path_m, summary.faults);
   write_summary(dir, summary);  // first without the maps: an error below still leaves a record

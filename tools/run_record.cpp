@@ -102,6 +102,16 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
                           {{"translation_m", stats(s.localization->rpe.translation_m)},
                            {"rotation_deg", stats(s.localization->rpe.rotation_deg)}}}};
   }
+  if (s.slam) {
+    const auto& k = *s.slam;
+    j["slam"] = {{"scans", k.scans},
+                 {"registered", k.registered},
+                 {"rejected", k.rejected},
+                 {"key_poses", k.key_poses},
+                 {"edges", k.edges},
+                 {"rejected_edges", k.rejected_edges},
+                 {"optimizations", k.optimizations}};
+  }
   if (!s.health_events.empty()) {
     j["sensor_health"] = json::array();
     for (const auto& e : s.health_events) {
@@ -172,10 +182,12 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
     // Wall-clock compute per simulated second, component by component (figures only).
     const auto& c = s.outcome.compute;
     const double per = s.sim_time_s > 0.0 ? 1e3 / s.sim_time_s : 0.0;
-    j["compute_ms_per_sim_s"] = {{"physics", c.physics_s * per},
-                                 {"laser", c.laser_s * per},
-                                 {"localization", c.localization_s * per},
-                                 {"autonomy", c.autonomy_s * per}};
+    j["compute_ms_per_sim_s"] = {
+        {"physics", c.physics_s * per},
+        {"laser", c.laser_s * per},
+        {"localization", (c.localization_s + (s.slam ? s.slam->cpu_s : 0.0)) * per},
+        {"autonomy", c.autonomy_s * per}};
+    if (s.slam) j["compute_ms_per_sim_s"]["slam"] = s.slam->cpu_s * per;  // in both above
     if (s.planning) {  // the navigator's share of `autonomy`
       j["compute_ms_per_sim_s"]["maps"] = s.planning->maps_cpu_s * per;
       j["compute_ms_per_sim_s"]["planning"] = s.planning->planning_cpu_s * per;

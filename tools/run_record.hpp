@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "mapping/surfel_slam.hpp"
 #include "navigation/navigator.hpp"
 #include "robot/input_error.hpp"
 #include "sim/simulator.hpp"
@@ -51,6 +52,7 @@ struct RunSummary {
     RpeResult rpe;         // over 1 m of travel
   };
   std::optional<Localization> localization;
+  std::optional<mapping::SurfelSlamStats> slam;  // with localization.method: slam
   std::vector<FaultRecord> faults;                     // the scenario's faults, what they did
   std::vector<navigation::HealthEvent> health_events;  // the navigator's view of its scanners
 };

@@ -39,6 +39,8 @@ class ScenarioParser {
     autonomy_node_ = root.at("autonomy");
     read_controller(root.map("controller"), s.controller);
     read_mapping(root.map("mapping"), s.mapping);
+    if (root.has("localization")) localization_node_ = root.at("localization");
+    read_localization(root.map("localization"), s);
     read_planner(root.map("planner"), s.navigator);
     if (s.navigator.ompl) s.navigator.ompl->seed = static_cast<std::uint32_t>(s.seed);
     if (root.has("expect")) read_expect(root.map("expect"), s.expect);
@@ -61,6 +63,10 @@ class ScenarioParser {
       g.calibration = calibrations_[i];
       s.sensor_geometry.push_back(g);
     }
+    if (s.localization == "slam" && s.simulation.lasers.empty()) {
+      d_.error(localization_node_, "localization.method",
+               "SLAM needs a scanner: add one under sensors");
+    }
     if (s.autonomy == "navigator" && s.simulation.lasers.empty()) {
       d_.error(autonomy_node_, "autonomy", "the navigator needs a scanner: add one under sensors");
     }
@@ -69,6 +75,7 @@ class ScenarioParser {
 
  private:
   YAML::Node autonomy_node_;
+  YAML::Node localization_node_;
   fs::path relative(const std::string& path) const {
     const fs::path p(path);
     return p.is_absolute() ? p : dir_ / p;
@@ -568,6 +575,25 @@ class ScenarioParser {
     step_window_ = m.optional_number("step_window_m", Range::between(0.01, 2.0));
     c.point_map_voxel_m =
         m.number("point_map_voxel_m", c.point_map_voxel_m, Range::between(0.0, 10.0));
+    m.finish();
+  }
+
+  void read_localization(MapReader m, Scenario& s) {
+    s.localization = m.choice("method", "odometry", {"odometry", "slam"});
+    mapping::SurfelSlamConfig& c = s.slam;
+    c.local_map.finest_cell_m =
+        m.number("finest_cell_m", c.local_map.finest_cell_m, Range::between(0.05, 5.0));
+    c.key_pose_distance_m =
+        m.number("key_pose_distance_m", c.key_pose_distance_m, Range::between(0.1, 100.0));
+    c.edge_radius_m = m.number("edge_radius_m", c.edge_radius_m, Range::between(0.0, 100.0));
+    c.prediction_sigma_m =
+        m.number("prediction_sigma_m", c.prediction_sigma_m, Range::between(1e-4, 10.0));
+    c.prediction_sigma_heading_rad =
+        m.angle_deg("prediction_sigma_heading_deg", c.prediction_sigma_heading_rad / kDeg,
+                    Range::between(1e-3, 90.0));
+    c.prediction_sigma_tilt_rad =
+        m.angle_deg("prediction_sigma_tilt_deg", c.prediction_sigma_tilt_rad / kDeg,
+                    Range::between(1e-3, 90.0));
     m.finish();
   }
 

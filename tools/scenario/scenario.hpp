@@ -9,6 +9,7 @@
 
 #include "mapping/map_builder.hpp"
 #include "mapping/mount_calibration.hpp"
+#include "mapping/surfel_slam.hpp"
 #include "navigation/navigator.hpp"
 #include "robot/robot_model.hpp"
 #include "sim/simulator.hpp"
@@ -63,6 +64,10 @@ struct Scenario {
   // `mission.prior_map.cell_m`: the navigator is given the terrain at this cell size as a
   // coarse prior map (0: no prior map).
   double prior_map_cell_m = 0.0;
+  // `localization.method`: "odometry" (wheel odometry fused with the IMU) or "slam" (the
+  // surfel SLAM corrects it from the first scanner's 3D scans).
+  std::string localization = "odometry";
+  mapping::SurfelSlamConfig slam;
   Expectations expect;
   std::string resolved_yaml;  // the scenario as run: overrides applied, defaults filled in
 };

@@ -1,0 +1,214 @@
+#include "mapping/surfel_slam.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "mapping/scan_deskew.hpp"
+
+namespace crossbench::mapping {
+
+namespace {
+
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
+
+double angle_of(const Eigen::Isometry3d& T) { return Eigen::AngleAxisd(T.linear()).angle(); }
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d S;
+  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return S;
+}
+
+// A registration's covariance is over a left perturbation (translation, rotation) of
+// T_model_scene in the model's frame. The edge T_a_b = A * T_model_scene * B (A = T_a_model)
+// is perturbed on the left by Ad(A) of it; the pose graph's residual of T_a_b against its
+// measurement M is (t - t_M, 2 vec(q_M q^-1)), to first order J = [[I, -[t_M]x], [0, -I]]
+// times that perturbation.
+Matrix6 edge_information(const Matrix6& registration_covariance, const Eigen::Isometry3d& A,
+                         const Eigen::Isometry3d& measured) {
+  Matrix6 adjoint = Matrix6::Zero();
+  adjoint.topLeftCorner<3, 3>() = A.linear();
+  adjoint.topRightCorner<3, 3>() = skew(A.translation()) * A.linear();
+  adjoint.bottomRightCorner<3, 3>() = A.linear();
+  Matrix6 J = Matrix6::Identity();
+  J.topRightCorner<3, 3>() = -skew(measured.translation());
+  J.bottomRightCorner<3, 3>() = -Eigen::Matrix3d::Identity();
+  const Matrix6 M = J * adjoint;
+  Matrix6 covariance = M * registration_covariance * M.transpose();
+  covariance = 0.5 * (covariance + covariance.transpose());
+  Matrix6 information = covariance.inverse();
+  return 0.5 * (information + information.transpose());
+}
+
+Matrix6 diagonal_information(double sigma_m, double sigma_rad) {
+  Matrix6 information = Matrix6::Zero();
+  information.diagonal().head<3>().setConstant(1.0 / (sigma_m * sigma_m));
+  information.diagonal().tail<3>().setConstant(1.0 / (sigma_rad * sigma_rad));
+  return information;
+}
+
+bool positive_definite(const Matrix6& m) {
+  return m.allFinite() && m.isApprox(m.transpose()) && m.llt().info() == Eigen::Success;
+}
+
+}  // namespace
+
+SurfelSlam::SurfelSlam(const SurfelSlamConfig& config, const robot::RobotModel& robot,
+                       const SensorMount& mount)
+    : config_(config),
+      mount_(mount),
+      self_filter_(robot, config.self_filter_margin_m,
+                   config.self_filter_margin_m + 3.0 * mount.range_sigma_m),
+      local_map_(config.local_map) {
+  if (!(config.scan_period_s > 0.0) || !(config.key_pose_distance_m > 0.0) ||
+      !(config.edge_radius_m >= 0.0) || !(config.max_range_m > 0.0))
+    throw std::invalid_argument(
+        "surfel slam: scan_period_s, key_pose_distance_m and max_range_m must be positive");
+}
+
+void SurfelSlam::on_odometry(const robot::Odometry& odometry) {
+  StampedPose pose;
+  pose.stamp = odometry.stamp;
+  pose.T_map_base = odometry.T_odom_base;
+  odometry_.add(pose);
+}
+
+void SurfelSlam::on_laser_scan(const robot::LaserScan& scan) {
+  if (scan.frame != mount_.name || scan.returns.empty()) return;
+  const auto start = std::chrono::steady_clock::now();
+  const robot::TimeNs period = robot::from_seconds(config_.scan_period_s);
+  for (const robot::LaserReturn& r : scan.returns) {
+    if (scan_start_ < 0) scan_start_ = r.stamp;
+    if (r.stamp - scan_start_ >= period) {
+      close_scan();
+      returns_.clear();
+      scan_start_ = r.stamp;
+    }
+    if (!(r.range > 0.f) || r.range > config_.max_range_m) continue;
+    const double ce = std::cos(r.elevation);
+    const Eigen::Vector3d p_sensor =
+        double(r.range) *
+        Eigen::Vector3d(ce * std::cos(r.azimuth), ce * std::sin(r.azimuth), std::sin(r.elevation));
+    // As the maps do: the range noise puts some returns off the body just outside it.
+    if (self_filter_.is_robot(mount_.T_base_sensor * p_sensor,
+                              self_filter_.margin() + 3.0 * mount_.range_sigma_m))
+      continue;
+    returns_.push_back(r);
+  }
+  stats_.cpu_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void SurfelSlam::close_scan() {
+  if (returns_.empty() || odometry_.empty()) return;
+  const robot::TimeNs reference = returns_.back().stamp;
+  const auto deskewed =
+      deskew_scan(returns_, odometry_, mount_.T_base_sensor, reference, mount_.range_sigma_m);
+  if (!deskewed || deskewed->beams.empty()) return;
+  ++stats_.scans;
+  const Eigen::Isometry3d T_odom_sensor = deskewed->T_map_sensor;
+  const Eigen::Isometry3d prediction = T_local_odom_ * T_odom_sensor;
+  Eigen::Isometry3d T_local_sensor = prediction;
+  if (started_) {
+    // The scan's own map, in its sensor frame, statistics only.
+    SurfelMapConfig scene_config = config_.local_map;
+    scene_config.max_points_per_cell = 0;
+    SurfelMap scene(scene_config);
+    for (const ScanBeam& b : deskewed->beams)
+      scene.insert(b.point, (b.point - b.origin).normalized(), b.sigma_m);
+    SurfelRegistrationConfig registration = config_.registration;
+    registration.prior_information =
+        diagonal_information(config_.prediction_sigma_m, config_.prediction_sigma_tilt_rad);
+    registration.prior_information(5, 5) =
+        1.0 / (config_.prediction_sigma_heading_rad * config_.prediction_sigma_heading_rad);
+    const SurfelRegistrationResult r =
+        register_surfels(scene, local_map_, prediction, registration);
+    const Eigen::Isometry3d correction = prediction.inverse() * r.T_model_scene;
+    if (r.surfels > 0 && r.matched >= config_.min_matched_fraction * r.surfels &&
+        correction.translation().norm() <= config_.max_correction_m &&
+        angle_of(correction) <= config_.max_correction_rad) {
+      T_local_sensor = r.T_model_scene;
+      ++stats_.registered;
+    } else {
+      ++stats_.rejected;
+    }
+  }
+  T_local_odom_ = T_local_sensor * T_odom_sensor.inverse();
+
+  std::vector<ScanBeam> beams = deskewed->beams;
+  for (ScanBeam& b : beams) {
+    b.origin = T_local_sensor * b.origin;
+    b.point = T_local_sensor * b.point;
+  }
+  local_map_.recentre(T_local_sensor.translation());
+  local_map_.insert_scan(beams);
+
+  const Eigen::Isometry3d T_local_base = T_local_odom_ * *odometry_.T_map_base(reference);
+  if (!started_ || (T_local_base.translation() - keys_.back().T_local_base.translation()).norm() >=
+                       config_.key_pose_distance_m)
+    add_key_view(T_local_base);
+  started_ = true;
+  update_correction();
+}
+
+void SurfelSlam::add_key_view(const Eigen::Isometry3d& T_local_base) {
+  // The graph's guess: the latest key pose's correction carried over.
+  const Eigen::Isometry3d T_map_key =
+      keys_.empty()
+          ? T_local_base
+          : graph_.pose(keys_.back().node) * keys_.back().T_local_base.inverse() * T_local_base;
+  KeyView key{T_local_base, local_map_.statistics_copy(), graph_.add_node(T_map_key)};
+  ++stats_.key_poses;
+  SurfelRegistrationConfig edge_registration = config_.registration;
+  edge_registration.prior_information =
+      diagonal_information(config_.edge_prior_sigma_m, config_.edge_prior_sigma_rad);
+  const std::size_t previous = keys_.size();  // keys_[previous - 1] is the previous key
+  for (std::size_t i = 0; i < previous; ++i) {
+    const KeyView& old = keys_[i];
+    const Eigen::Isometry3d T_old_key_graph = graph_.pose(old.node).inverse() * T_map_key;
+    const bool is_previous = i + 1 == previous;
+    if (!is_previous && T_old_key_graph.translation().norm() > config_.edge_radius_m) continue;
+    // Both views are in the local frame of their own time; the graph says how those differ.
+    const Eigen::Isometry3d initial =
+        old.T_local_base * T_old_key_graph * key.T_local_base.inverse();
+    const SurfelRegistrationResult r =
+        register_surfels(key.view, old.view, initial, edge_registration);
+    const Eigen::Isometry3d correction = initial.inverse() * r.T_model_scene;
+    PoseGraphEdge edge;
+    edge.from = old.node;
+    edge.to = key.node;
+    edge.T_from_to = old.T_local_base.inverse() * r.T_model_scene * key.T_local_base;
+    const bool good = r.surfels > 0 && r.matched >= config_.min_matched_fraction * r.surfels &&
+                      correction.translation().norm() <= config_.max_edge_correction_m &&
+                      angle_of(correction) <= config_.max_edge_correction_rad;
+    if (good)
+      edge.information = edge_information(r.covariance, old.T_local_base.inverse(), edge.T_from_to);
+    if (!good || !positive_definite(edge.information)) {
+      ++stats_.rejected_edges;
+      if (!is_previous) continue;
+      // The graph must stay connected: the local map's own relative pose, loosely.
+      edge.T_from_to = old.T_local_base.inverse() * key.T_local_base;
+      edge.information =
+          diagonal_information(config_.fallback_edge_sigma_m, config_.fallback_edge_sigma_rad);
+    }
+    graph_.add_edge(edge);
+    ++stats_.edges;
+  }
+  keys_.push_back(std::move(key));
+  if (keys_.size() > 1) {
+    graph_.optimize();
+    ++stats_.optimizations;
+  }
+}
+
+void SurfelSlam::update_correction() {
+  const KeyView& key = keys_.back();
+  T_map_odom_ = graph_.pose(key.node) * key.T_local_base.inverse() * T_local_odom_;
+}
+
+std::vector<Eigen::Isometry3d> SurfelSlam::key_poses() const {
+  std::vector<Eigen::Isometry3d> out;
+  for (const KeyView& k : keys_) out.push_back(graph_.pose(k.node));
+  return out;
+}
+
+}  // namespace crossbench::mapping

@@ -1,0 +1,121 @@
+#pragma once
+// The mapping paper's allocentric SLAM on robot messages: each closed 3D scan of one scanner
+// is deskewed with the odometry, registered (surfel registration, from the odometry's
+// prediction) to a local multiresolution map, and inserted there at the registered pose.
+// Every `key_pose_distance_m` of travel the local map's surfels are kept as a key view with
+// the key pose; each new key view is registered to the views of the previous key pose and of
+// every key pose within `edge_radius_m`, those registrations become edges of an SE(3) pose
+// graph, and the graph is optimized. The robot's pose is its registered pose against the
+// local map, carried through the latest key pose's correction by the graph: a loop that
+// closes on an old key view takes the drift out of the pose the robot drives on.
+//
+// The local map lives in its own frame ("local"), which starts as the odometry frame and
+// drifts as the registrations do; the graph's frame ("map") is the local frame corrected.
+#include <Eigen/Geometry>
+
+#include <optional>
+#include <vector>
+
+#include "mapping/pose_buffer.hpp"
+#include "mapping/pose_graph.hpp"
+#include "mapping/scan_projection.hpp"
+#include "mapping/self_filter.hpp"
+#include "mapping/surfel_map.hpp"
+#include "mapping/surfel_registration.hpp"
+#include "robot/messages.hpp"
+
+namespace crossbench::mapping {
+
+struct SurfelSlamConfig {
+  SurfelMapConfig local_map;  // the mapping paper's: 3 levels of 2R = 32 cells
+  SurfelRegistrationConfig registration;
+  double scan_period_s = 1.0;          // a 3D scan closes after this much of one scanner
+  double key_pose_distance_m = 2.5;    // the mapping paper's key pose spacing
+  double edge_radius_m = 4.0;          // key views closer than this get an edge
+  double max_range_m = 30.0;           // returns beyond are not used
+  double self_filter_margin_m = 0.05;  // returns this close to the robot's body are dropped
+  // The prior on each scan's registration: the odometry's prediction, with this uncertainty
+  // (one sigma per 3D scan). The surfels of level ground say little about the horizontal
+  // position or the heading: two noise-free half-rotation scans of the planetary field from
+  // one pose registered 2.9 m and 23 deg apart without it. Over one scan the wheels and the
+  // gyro are good to a centimetre and a tenth of a degree (the flagship's odometry drifts
+  // 0.3 % of the distance). Its tilt comes from a filtered accelerometer that is off by a
+  // degree or two on rough ground, so that is held loosely and the scans correct it.
+  double prediction_sigma_m = 0.01;
+  double prediction_sigma_heading_rad = 0.002;
+  double prediction_sigma_tilt_rad = 0.05;
+  // The same for the key views' registrations, around the graph's relative pose: loose, so
+  // that a loop closes across a drift, but there for the views of level ground.
+  double edge_prior_sigma_m = 0.5;
+  double edge_prior_sigma_rad = 0.1;
+  // A registration whose final stage matched fewer scene surfels than this fraction is not
+  // trusted: the scan is placed by odometry, and an edge is not added.
+  double min_matched_fraction = 0.5;
+  // A scan's registration that moves the odometry's prediction further than this is a false
+  // match; so is a key views' registration that moves the graph's relative pose further than
+  // the edge's limits (a loop may close on an old view after metres of drift).
+  double max_correction_m = 0.5;
+  double max_correction_rad = 0.1;
+  double max_edge_correction_m = 1.5;
+  double max_edge_correction_rad = 0.2;
+  // The uncertainty given to the edge to the previous key pose when its registration is not
+  // trusted (the local map's own relative pose stands in): one sigma.
+  double fallback_edge_sigma_m = 0.05;
+  double fallback_edge_sigma_rad = 0.01;
+};
+
+struct SurfelSlamStats {
+  int scans = 0;       // 3D scans closed
+  int registered = 0;  // of them, placed by registration
+  int rejected = 0;    // registrations not trusted (the scan placed by odometry)
+  int key_poses = 0;
+  int edges = 0;
+  int rejected_edges = 0;
+  int optimizations = 0;
+  double cpu_s = 0.0;  // wall time in on_laser_scan (figures only)
+};
+
+class SurfelSlam {
+ public:
+  // `mount`: the scanner whose 3D scans drive SLAM (the others are ignored).
+  SurfelSlam(const SurfelSlamConfig& config, const robot::RobotModel& robot,
+             const SensorMount& mount);
+
+  void on_odometry(const robot::Odometry& odometry);
+  void on_laser_scan(const robot::LaserScan& scan);
+
+  // The correction from the odometry frame into the map frame: the robot's estimate is
+  // T_map_odom() * T_odom_base. Identity until the first 3D scan.
+  const Eigen::Isometry3d& T_map_odom() const { return T_map_odom_; }
+  const SurfelSlamStats& stats() const { return stats_; }
+  // The key poses in the map frame, as the graph has them now.
+  std::vector<Eigen::Isometry3d> key_poses() const;
+  const SurfelMap& local_map() const { return local_map_; }
+
+ private:
+  struct KeyView {
+    Eigen::Isometry3d T_local_base;  // the key pose in the local frame when it was taken
+    SurfelMap view;                  // the local map's statistics then, in the local frame
+    int node = 0;
+  };
+  void close_scan();
+  void add_key_view(const Eigen::Isometry3d& T_local_base);
+  void update_correction();
+
+  SurfelSlamConfig config_;
+  SensorMount mount_;
+  SelfFilter self_filter_;
+  PoseBuffer odometry_;
+  std::vector<robot::LaserReturn> returns_;  // of the 3D scan being gathered
+  robot::TimeNs scan_start_ = -1;
+  SurfelMap local_map_;
+  bool started_ = false;
+  // The local frame against the odometry frame, from the last 3D scan's registration.
+  Eigen::Isometry3d T_local_odom_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_map_odom_ = Eigen::Isometry3d::Identity();
+  std::vector<KeyView> keys_;
+  PoseGraph graph_;
+  SurfelSlamStats stats_;
+};
+
+}  // namespace crossbench::mapping
