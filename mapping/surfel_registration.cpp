@@ -289,6 +289,7 @@ SurfelRegistrationResult register_surfels(const SurfelMap& scene, const SurfelMa
   SurfelRegistrationResult result;
   result.T_model_scene = initial_T_model_scene;
   Registration registration(model, config);
+  const Eigen::Isometry3d prior_mean = config.prior_mean.value_or(initial_T_model_scene);
   const int levels = std::min(scene.config().levels, model.config().levels);
   const int first_stage = config.coarse_to_fine ? levels - 1 : 0;
   Matrix6 H = Matrix6::Zero();
@@ -309,7 +310,7 @@ SurfelRegistrationResult register_surfels(const SurfelMap& scene, const SurfelMa
       Vector6 g;
       const double before =
           Registration::cost(surfels, pairings, result.T_model_scene, &H, &g) +
-          prior_cost(result.T_model_scene, initial_T_model_scene, config.prior_information, &H, &g);
+          prior_cost(result.T_model_scene, prior_mean, config.prior_information, &H, &g);
       // Levenberg-Marquardt on the fixed assignment: damp until the step lowers the cost.
       for (int attempt = 0; attempt < 10; ++attempt) {
         Matrix6 A = H;
@@ -317,7 +318,7 @@ SurfelRegistrationResult register_surfels(const SurfelMap& scene, const SurfelMa
         const Vector6 delta = A.ldlt().solve(-g);
         const Eigen::Isometry3d candidate = apply(delta, result.T_model_scene);
         if (Registration::cost(surfels, pairings, candidate) +
-                prior_cost(candidate, initial_T_model_scene, config.prior_information) <=
+                prior_cost(candidate, prior_mean, config.prior_information) <=
             before) {
           result.T_model_scene = candidate;
           lambda = std::max(lambda * 0.3, 1e-9);

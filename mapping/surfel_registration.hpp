@@ -8,6 +8,8 @@
 // Levels run coarse to fine, so that the basin of convergence is that of the coarsest cells.
 #include <Eigen/Geometry>
 
+#include <optional>
+
 #include "mapping/surfel_map.hpp"
 
 namespace crossbench::mapping {
@@ -27,6 +29,8 @@ struct SurfelRegistrationConfig {
   // the horizontal position and the heading to a few rocks: without the odometry's word on
   // those, a scan slid by metres and tens of degrees along that near-null space.
   Eigen::Matrix<double, 6, 6> prior_information = Eigen::Matrix<double, 6, 6>::Zero();
+  // Where the prior is centred, when not on the initial pose.
+  std::optional<Eigen::Isometry3d> prior_mean;
 };
 
 struct SurfelRegistrationResult {

@@ -1,5 +1,6 @@
 #include "mapping/surfel_slam.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -40,11 +41,27 @@ Matrix6 edge_information(const Matrix6& registration_covariance, const Eigen::Is
   return 0.5 * (information + information.transpose());
 }
 
-Matrix6 diagonal_information(double sigma_m, double sigma_rad) {
-  Matrix6 information = Matrix6::Zero();
-  information.diagonal().head<3>().setConstant(1.0 / (sigma_m * sigma_m));
-  information.diagonal().tail<3>().setConstant(1.0 / (sigma_rad * sigma_rad));
-  return information;
+// Over (x y z roll pitch yaw) of a pose about the level: horizontal, vertical, tilt, heading.
+Matrix6 pose_information(double horizontal_m, double vertical_m, double tilt_rad,
+                         double heading_rad) {
+  Eigen::Matrix<double, 6, 1> sigma;
+  sigma << horizontal_m, horizontal_m, vertical_m, tilt_rad, tilt_rad, heading_rad;
+  return sigma.cwiseProduct(sigma).cwiseInverse().asDiagonal();
+}
+
+// `pose` with its roll and pitch replaced by those of `attitude` (Z-Y-X angles).
+Eigen::Isometry3d levelled(const Eigen::Isometry3d& pose, const Eigen::Isometry3d& attitude) {
+  const Eigen::Matrix3d& R = pose.linear();
+  const Eigen::Matrix3d& A = attitude.linear();
+  const double yaw = std::atan2(R(1, 0), R(0, 0));
+  const double pitch = std::asin(std::clamp(-A(2, 0), -1.0, 1.0));
+  const double roll = std::atan2(A(2, 1), A(2, 2));
+  Eigen::Isometry3d out = pose;
+  out.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                  Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                  Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+                     .toRotationMatrix();
+  return out;
 }
 
 bool positive_definite(const Matrix6& m) {
@@ -105,6 +122,7 @@ void SurfelSlam::close_scan() {
       deskew_scan(returns_, odometry_, mount_.T_base_sensor, reference, mount_.range_sigma_m);
   if (!deskewed || deskewed->beams.empty()) return;
   ++stats_.scans;
+  ++scans_since_key_;
   const Eigen::Isometry3d T_odom_sensor = deskewed->T_map_sensor;
   const Eigen::Isometry3d prediction = T_local_odom_ * T_odom_sensor;
   Eigen::Isometry3d T_local_sensor = prediction;
@@ -116,10 +134,12 @@ void SurfelSlam::close_scan() {
     for (const ScanBeam& b : deskewed->beams)
       scene.insert(b.point, (b.point - b.origin).normalized(), b.sigma_m);
     SurfelRegistrationConfig registration = config_.registration;
+    // The prior keeps the prediction's position and heading, but takes the tilt from the
+    // odometry's own, which the accelerometer ties to gravity (see the config).
+    registration.prior_mean = levelled(prediction, T_odom_sensor);
     registration.prior_information =
-        diagonal_information(config_.prediction_sigma_m, config_.prediction_sigma_tilt_rad);
-    registration.prior_information(5, 5) =
-        1.0 / (config_.prediction_sigma_heading_rad * config_.prediction_sigma_heading_rad);
+        pose_information(config_.prediction_sigma_m, config_.prediction_sigma_vertical_m,
+                         config_.prediction_sigma_tilt_rad, config_.prediction_sigma_heading_rad);
     const SurfelRegistrationResult r =
         register_surfels(scene, local_map_, prediction, registration);
     const Eigen::Isometry3d correction = prediction.inverse() * r.T_model_scene;
@@ -156,22 +176,40 @@ void SurfelSlam::add_key_view(const Eigen::Isometry3d& T_local_base) {
       keys_.empty()
           ? T_local_base
           : graph_.pose(keys_.back().node) * keys_.back().T_local_base.inverse() * T_local_base;
-  KeyView key{T_local_base, local_map_.statistics_copy(), graph_.add_node(T_map_key)};
+  const double travelled =
+      keys_.empty()
+          ? 0.0
+          : keys_.back().travelled_m +
+                (T_local_base.translation() - keys_.back().T_local_base.translation()).norm();
+  KeyView key{T_local_base, local_map_.statistics_copy(), graph_.add_node(T_map_key), travelled};
   ++stats_.key_poses;
-  SurfelRegistrationConfig edge_registration = config_.registration;
-  edge_registration.prior_information =
-      diagonal_information(config_.edge_prior_sigma_m, config_.edge_prior_sigma_rad);
-  const std::size_t previous = keys_.size();  // keys_[previous - 1] is the previous key
-  for (std::size_t i = 0; i < previous; ++i) {
-    const KeyView& old = keys_[i];
+  if (!keys_.empty()) {
+    const KeyView& previous = keys_.back();
+    PoseGraphEdge edge;
+    edge.from = previous.node;
+    edge.to = key.node;
+    edge.T_from_to = previous.T_local_base.inverse() * key.T_local_base;
+    const double n = std::sqrt(std::max(1, scans_since_key_));
+    edge.information =
+        pose_information(n * config_.prediction_sigma_m, config_.chain_sigma_vertical_m,
+                         config_.chain_sigma_tilt_rad, n * config_.prediction_sigma_heading_rad);
+    graph_.add_edge(edge);
+    ++stats_.edges;
+  }
+  SurfelRegistrationConfig loop_registration = config_.registration;
+  loop_registration.prior_information =
+      pose_information(config_.edge_prior_sigma_m, config_.edge_prior_sigma_m,
+                       config_.edge_prior_sigma_rad, config_.edge_prior_sigma_rad);
+  bool closed = false;
+  for (const KeyView& old : keys_) {
+    if (travelled - old.travelled_m < config_.min_loop_travel_m) continue;
     const Eigen::Isometry3d T_old_key_graph = graph_.pose(old.node).inverse() * T_map_key;
-    const bool is_previous = i + 1 == previous;
-    if (!is_previous && T_old_key_graph.translation().norm() > config_.edge_radius_m) continue;
+    if (T_old_key_graph.translation().norm() > config_.edge_radius_m) continue;
     // Both views are in the local frame of their own time; the graph says how those differ.
     const Eigen::Isometry3d initial =
         old.T_local_base * T_old_key_graph * key.T_local_base.inverse();
     const SurfelRegistrationResult r =
-        register_surfels(key.view, old.view, initial, edge_registration);
+        register_surfels(key.view, old.view, initial, loop_registration);
     const Eigen::Isometry3d correction = initial.inverse() * r.T_model_scene;
     PoseGraphEdge edge;
     edge.from = old.node;
@@ -184,17 +222,17 @@ void SurfelSlam::add_key_view(const Eigen::Isometry3d& T_local_base) {
       edge.information = edge_information(r.covariance, old.T_local_base.inverse(), edge.T_from_to);
     if (!good || !positive_definite(edge.information)) {
       ++stats_.rejected_edges;
-      if (!is_previous) continue;
-      // The graph must stay connected: the local map's own relative pose, loosely.
-      edge.T_from_to = old.T_local_base.inverse() * key.T_local_base;
-      edge.information =
-          diagonal_information(config_.fallback_edge_sigma_m, config_.fallback_edge_sigma_rad);
+      continue;
     }
     graph_.add_edge(edge);
     ++stats_.edges;
+    ++stats_.loop_edges;
+    closed = true;
   }
   keys_.push_back(std::move(key));
-  if (keys_.size() > 1) {
+  scans_since_key_ = 0;
+  // Without a loop edge the new node sits where its chain edge puts it: nothing to optimize.
+  if (closed) {
     graph_.optimize();
     ++stats_.optimizations;
   }

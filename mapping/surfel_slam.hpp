@@ -3,9 +3,10 @@
 // is deskewed with the odometry, registered (surfel registration, from the odometry's
 // prediction) to a local multiresolution map, and inserted there at the registered pose.
 // Every `key_pose_distance_m` of travel the local map's surfels are kept as a key view with
-// the key pose; each new key view is registered to the views of the previous key pose and of
-// every key pose within `edge_radius_m`, those registrations become edges of an SE(3) pose
-// graph, and the graph is optimized. The robot's pose is its registered pose against the
+// the key pose. Key poses are nodes of an SE(3) pose graph: each is tied to the previous one
+// by the local map's relative pose, and each new key view is registered to the older views
+// (their data gone from the local map) within `edge_radius_m`; those registrations are loop
+// edges, and the graph is optimized after them. The robot's pose is its registered pose against the
 // local map, carried through the latest key pose's correction by the graph: a loop that
 // closes on an old key view takes the drift out of the pose the robot drives on.
 //
@@ -39,29 +40,36 @@ struct SurfelSlamConfig {
   // position or the heading: two noise-free half-rotation scans of the planetary field from
   // one pose registered 2.9 m and 23 deg apart without it. Over one scan the wheels and the
   // gyro are good to a centimetre and a tenth of a degree (the flagship's odometry drifts
-  // 0.3 % of the distance). Its tilt comes from a filtered accelerometer that is off by a
-  // degree or two on rough ground, so that is held loosely and the scans correct it.
-  double prediction_sigma_m = 0.01;
+  // 0.3 % of the distance). The prior's tilt is the odometry's own, which a filtered
+  // accelerometer ties to gravity (about a degree off on rough ground), not the one carried
+  // from the last scan: nothing else levels the local map. Its height is held loosely: the
+  // ground's surfels fix it. (Flagship, tilt sigma 3 / 1 / 0.5 deg: ATE 5.0 / 3.4 / 3.4 cm
+  // against the odometry's 4.5 / 3.2 / 3.3 in the same runs.)
+  double prediction_sigma_m = 0.01;  // horizontal
   double prediction_sigma_heading_rad = 0.002;
-  double prediction_sigma_tilt_rad = 0.05;
-  // The same for the key views' registrations, around the graph's relative pose: loose, so
-  // that a loop closes across a drift, but there for the views of level ground.
+  double prediction_sigma_vertical_m = 0.05;
+  double prediction_sigma_tilt_rad = 0.0175;
+  // The edge to the previous key pose is the local map's own relative pose (both views are
+  // of the same local map, so registering them would only repeat it): horizontally and in
+  // heading the predictions' sigmas over the scans between, vertically and in tilt these.
+  double chain_sigma_vertical_m = 0.02;
+  double chain_sigma_tilt_rad = 0.003;
+  // Older key views (at least this much travel back, so that their data has left the local
+  // map) within `edge_radius_m` are registered for loop edges, from the graph's relative
+  // pose under this loose prior, so that a loop closes across a drift.
+  double min_loop_travel_m = 16.0;
   double edge_prior_sigma_m = 0.5;
   double edge_prior_sigma_rad = 0.1;
   // A registration whose final stage matched fewer scene surfels than this fraction is not
-  // trusted: the scan is placed by odometry, and an edge is not added.
+  // trusted: the scan is placed by odometry, and a loop edge is not added.
   double min_matched_fraction = 0.5;
   // A scan's registration that moves the odometry's prediction further than this is a false
-  // match; so is a key views' registration that moves the graph's relative pose further than
-  // the edge's limits (a loop may close on an old view after metres of drift).
+  // match; so is a loop registration that moves the graph's relative pose further than the
+  // edge's limits (a loop may close on an old view after metres of drift).
   double max_correction_m = 0.5;
   double max_correction_rad = 0.1;
   double max_edge_correction_m = 1.5;
   double max_edge_correction_rad = 0.2;
-  // The uncertainty given to the edge to the previous key pose when its registration is not
-  // trusted (the local map's own relative pose stands in): one sigma.
-  double fallback_edge_sigma_m = 0.05;
-  double fallback_edge_sigma_rad = 0.01;
 };
 
 struct SurfelSlamStats {
@@ -69,8 +77,9 @@ struct SurfelSlamStats {
   int registered = 0;  // of them, placed by registration
   int rejected = 0;    // registrations not trusted (the scan placed by odometry)
   int key_poses = 0;
-  int edges = 0;
-  int rejected_edges = 0;
+  int edges = 0;  // to the previous key pose and loop edges
+  int loop_edges = 0;
+  int rejected_edges = 0;  // loop registrations not trusted
   int optimizations = 0;
   double cpu_s = 0.0;  // wall time in on_laser_scan (figures only)
 };
@@ -97,6 +106,7 @@ class SurfelSlam {
     Eigen::Isometry3d T_local_base;  // the key pose in the local frame when it was taken
     SurfelMap view;                  // the local map's statistics then, in the local frame
     int node = 0;
+    double travelled_m = 0.0;  // from the first key pose, key to key
   };
   void close_scan();
   void add_key_view(const Eigen::Isometry3d& T_local_base);
@@ -110,6 +120,7 @@ class SurfelSlam {
   robot::TimeNs scan_start_ = -1;
   SurfelMap local_map_;
   bool started_ = false;
+  int scans_since_key_ = 0;
   // The local frame against the odometry frame, from the last 3D scan's registration.
   Eigen::Isometry3d T_local_odom_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d T_map_odom_ = Eigen::Isometry3d::Identity();

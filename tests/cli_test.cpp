@@ -80,13 +80,15 @@ TEST(Cli, DefaultMissionSucceedsAndWritesTheRunDirectory) {
   EXPECT_NEAR(qx * qx + qy * qy + qz * qz + qw * qw, 1.0, 1e-5);
   EXPECT_FALSE(read(dir / "odometry.tum").empty());
 
-  // The summary's localization accuracy is what `crossbench eval` computes from the files.
+  // The summary's localization accuracy is what `crossbench eval` computes from the files:
+  // of trajectory_est.tum, the pose the autonomy used (here the odometry's).
   ASSERT_TRUE(s.contains("localization"));
+  EXPECT_EQ(s["localization"]["estimate"], "trajectory_est.tum");
   const double ate = s["localization"]["ate_m"]["rmse"];
   EXPECT_GT(ate, 0.0);
   const std::string json_file = (dir / "ate.json").string();
   const std::string eval = kBinary + " eval ate --gt '" + (dir / "trajectory_gt.tum").string() +
-                           "' --est '" + (dir / "odometry.tum").string() + "' --json > '" +
+                           "' --est '" + (dir / "trajectory_est.tum").string() + "' --json > '" +
                            json_file + "'";
   ASSERT_EQ(std::system(eval.c_str()), 0);
   EXPECT_DOUBLE_EQ(nlohmann::json::parse(read(json_file))["translation"]["rmse"].get<double>(),
@@ -210,6 +212,32 @@ TEST(Cli, SameSeedGivesByteIdenticalTrajectoriesWithOneOrTwoThreads) {
   EXPECT_EQ(sa["reason"], sb["reason"]);
   EXPECT_EQ(sa["sim_time_s"], sb["sim_time_s"]);
   EXPECT_NE(ta.substr(0, 400), read(c / "trajectory_gt.tum").substr(0, 400));  // another terrain
+}
+
+// The flagship with the surfel SLAM as the navigator's localization: the mission still
+// passes, byte-identical with one or two threads, and the estimate stays within a fifth of
+// the goal's 0.5 m tolerance. (Measured: ATE 3.4 cm, the odometry's 3.2; with registrations
+// that slide, as without the prior on position and heading, 27 cm, and the mission times
+// out.)
+TEST(Cli, TheFlagshipWithSlamPassesDeterministicallyAndKeepsItsEstimateClose) {
+  const fs::path a = run_dir("slam_a"), b = run_dir("slam_b");
+  ASSERT_EQ(run({"run", kWorld, "--out", a.string(), "--threads", "1", "--set",
+                 "localization.method=slam"}),
+            0);
+  ASSERT_EQ(run({"run", kWorld, "--out", b.string(), "--threads", "2", "--set",
+                 "localization.method=slam"}),
+            0);
+  EXPECT_EQ(read(a / "trajectory_gt.tum"), read(b / "trajectory_gt.tum"));
+  EXPECT_EQ(read(a / "trajectory_est.tum"), read(b / "trajectory_est.tum"));
+  const auto s = summary(a);
+  EXPECT_TRUE(s["expect"]["passed"].get<bool>());
+  EXPECT_EQ(s["localization"]["estimate"], "trajectory_est.tum");
+  EXPECT_LT(s["localization"]["ate_m"]["rmse"].get<double>(), 0.1);
+  // One 3D scan per simulated second, nearly all placed by registration.
+  const int scans = s["slam"]["scans"].get<int>();
+  EXPECT_GE(scans, static_cast<int>(s["sim_time_s"].get<double>()) - 2);
+  EXPECT_GE(s["slam"]["registered"].get<int>(), scans - 2);
+  EXPECT_GE(s["slam"]["key_poses"].get<int>(), 5);  // 16 m at one per 2.5 m
 }
 
 TEST(Cli, TimeLimitIsAFailureWithExitCodeOne) {

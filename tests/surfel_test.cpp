@@ -420,6 +420,55 @@ TEST(SurfelRegistration, RecoversAKnownTransformOfTheBunnyOntoItself) {
   EXPECT_LT(e.rotation_deg, 1.0);
 }
 
+// Both halves of one rotation of the UTM-30 over the planetary field, from one pose: each
+// half sees the ground through other parts of the fan, and level ground's surfels leave the
+// position along it and the heading to a few rocks. The SLAM holds those with the odometry's
+// prediction as a prior (1 cm, 0.1 deg); tilt and height stay loose, for the ground to fix.
+TEST(SurfelRegistration, APriorOnPositionAndHeadingHoldsTwoHalvesOfAFieldScanTogether) {
+  const auto scenario = tools::load_scenario(source_dir() + "/worlds/default.yaml");
+  const sim::World world = sim::World::build(scenario.world, scenario.seed);
+  sim::laser::EmbreeScene scene(world, scenario.robot);
+  scene.update(0, Eigen::Isometry3d(Eigen::Translation3d(0, 0, -100)),
+               std::vector<double>(scenario.robot.wheels.size(), 0.0));
+  sim::laser::LaserConfig config = sim::laser::rotating_utm30();
+  config.noise = config.quantize = config.mixed_pixels = false;
+  const Eigen::Isometry3d T(Eigen::Translation3d(-4, 1, world.terrain().height(-4, 1) + 0.8));
+  std::vector<SurfelMap> halves;
+  for (int k = 0; k < 2; ++k) {
+    sim::laser::LaserModel laser(config, world.materials(), sim::Material{}, 1);
+    std::vector<robot::LaserReturn> returns;
+    const robot::TimeNs period = config.pattern->scan_period();
+    laser.scan(k * period, (k + 1) * period, T, T, scene, 1, returns);
+    const std::vector<sim::laser::Ray> rays = laser.last_rays();
+    SurfelMap map(SurfelMapConfig{}, Eigen::Vector3d::Zero());  // the SLAM's: 0.5 m cells
+    for (std::size_t i = 0; i < returns.size(); ++i) {
+      if (returns[i].range <= 0.f) continue;
+      const Eigen::Vector3d p =
+          (rays[i].origin + returns[i].range * rays[i].direction).cast<double>();
+      map.insert(T.inverse() * p, rays[i].direction.cast<double>(), 0.0);
+    }
+    halves.push_back(std::move(map));
+  }
+  mapping::SurfelRegistrationConfig with_prior;
+  Eigen::Matrix<double, 6, 1> sigma;
+  sigma << 0.01, 0.01, 0.05, 0.0175, 0.0175, 0.002;
+  with_prior.prior_information = sigma.cwiseProduct(sigma).cwiseInverse().asDiagonal();
+  const auto held =
+      mapping::register_surfels(halves[1], halves[0], Eigen::Isometry3d::Identity(), with_prior);
+  // What the prior holds, position and heading, within its own sigmas. The halves also
+  // disagree in roll, by 0.18 deg noise-free (each sees one side of the robot through the
+  // fan's back, steep beams only, and 0.5 m cells of curved ground have their means where
+  // they were sampled): a known limit, in the mapping README, held to 0.3 deg here.
+  const Eigen::AngleAxisd rotation(held.T_model_scene.linear());
+  EXPECT_LT(held.T_model_scene.translation().norm(), 0.01);
+  EXPECT_LT(std::abs(rotation.angle() * rotation.axis().z()) / kDeg, 0.05);
+  EXPECT_LT(rotation.angle() / kDeg, 0.3);
+  // Without the prior the same pair slides (2.9 m and 23 deg when measured): the test's pair
+  // is one that needs it.
+  const auto slid = mapping::register_surfels(halves[1], halves[0], Eigen::Isometry3d::Identity());
+  EXPECT_GT(error_of(slid.T_model_scene, Eigen::Isometry3d::Identity()).translation_m, 0.3);
+}
+
 TEST(PclBaseline, IcpSetUpAsPclsOwnTestReproducesItsBunnyMatrix) {
   // PCL's test/registration: bun0 onto bun4, point-to-point ICP, correspondences within
   // 0.05, 50 iterations, transformation epsilon 1e-8, from the identity. Its matrix is a local

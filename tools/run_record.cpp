@@ -109,6 +109,7 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
                  {"rejected", k.rejected},
                  {"key_poses", k.key_poses},
                  {"edges", k.edges},
+                 {"loop_edges", k.loop_edges},
                  {"rejected_edges", k.rejected_edges},
                  {"optimizations", k.optimizations}};
   }

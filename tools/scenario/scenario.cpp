@@ -591,6 +591,8 @@ class ScenarioParser {
     c.prediction_sigma_heading_rad =
         m.angle_deg("prediction_sigma_heading_deg", c.prediction_sigma_heading_rad / kDeg,
                     Range::between(1e-3, 90.0));
+    c.prediction_sigma_vertical_m = m.number(
+        "prediction_sigma_vertical_m", c.prediction_sigma_vertical_m, Range::between(1e-4, 10.0));
     c.prediction_sigma_tilt_rad =
         m.angle_deg("prediction_sigma_tilt_deg", c.prediction_sigma_tilt_rad / kDeg,
                     Range::between(1e-3, 90.0));
