@@ -48,7 +48,7 @@ struct SurfelSlamConfig {
   double prediction_sigma_m = 0.01;  // horizontal
   double prediction_sigma_heading_rad = 0.002;
   double prediction_sigma_vertical_m = 0.05;
-  double prediction_sigma_tilt_rad = 0.0175;
+  double prediction_sigma_tilt_rad = 0.017453292519943295;  // 1 deg
   // The edge to the previous key pose is the local map's own relative pose (both views are
   // of the same local map, so registering them would only repeat it): horizontally and in
   // heading the predictions' sigmas over the scans between, vertically and in tilt these.

@@ -216,9 +216,9 @@ TEST(Cli, SameSeedGivesByteIdenticalTrajectoriesWithOneOrTwoThreads) {
 
 // The flagship with the surfel SLAM as the navigator's localization: the mission still
 // passes, byte-identical with one or two threads, and the estimate stays within a fifth of
-// the goal's 0.5 m tolerance. (Measured: ATE 3.4 cm, the odometry's 3.2; with registrations
-// that slide, as without the prior on position and heading, 27 cm, and the mission times
-// out.)
+// the goal's 0.5 m tolerance. (Measured: ATE 3.4 cm, the odometry's 3.2 in the same run;
+// with registrations that slide, as without the prior on position and heading, 27 cm, and
+// the mission times out.)
 TEST(Cli, TheFlagshipWithSlamPassesDeterministicallyAndKeepsItsEstimateClose) {
   const fs::path a = run_dir("slam_a"), b = run_dir("slam_b");
   ASSERT_EQ(run({"run", kWorld, "--out", a.string(), "--threads", "1", "--set",
