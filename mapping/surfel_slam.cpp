@@ -84,6 +84,7 @@ SurfelSlam::SurfelSlam(const SurfelSlamConfig& config, const robot::RobotModel& 
 }
 
 void SurfelSlam::on_odometry(const robot::Odometry& odometry) {
+  if (first_odometry_ < 0) first_odometry_ = odometry.stamp;
   StampedPose pose;
   pose.stamp = odometry.stamp;
   pose.T_map_base = odometry.T_odom_base;
@@ -118,6 +119,9 @@ void SurfelSlam::on_laser_scan(const robot::LaserScan& scan) {
 void SurfelSlam::close_scan() {
   if (returns_.empty() || odometry_.empty()) return;
   const robot::TimeNs reference = returns_.back().stamp;
+  if (first_odometry_ < 0 ||
+      reference - first_odometry_ < robot::from_seconds(config_.start_delay_s))
+    return;
   const auto deskewed =
       deskew_scan(returns_, odometry_, mount_.T_base_sensor, reference, mount_.range_sigma_m);
   if (!deskewed || deskewed->beams.empty()) return;
@@ -239,8 +243,17 @@ void SurfelSlam::add_key_view(const Eigen::Isometry3d& T_local_base) {
 }
 
 void SurfelSlam::update_correction() {
+  // Gravity's up in the local frame, as the odometry tells it scan by scan, averaged over the
+  // last kLevelScans: the local map keeps the tilt of its first scans (the odometry's tilt
+  // filter is still settling when the rover sets off), and the map frame takes it out.
+  constexpr double kLevelScans = 30.0;
+  const Eigen::Vector3d up = T_local_odom_.linear() * Eigen::Vector3d::UnitZ();
+  ++level_samples_;
+  up_in_local_ += (up - up_in_local_) / std::min(static_cast<double>(level_samples_), kLevelScans);
+  const Eigen::Isometry3d level(
+      Eigen::Quaterniond::FromTwoVectors(up_in_local_, Eigen::Vector3d::UnitZ()));
   const KeyView& key = keys_.back();
-  T_map_odom_ = graph_.pose(key.node) * key.T_local_base.inverse() * T_local_odom_;
+  T_map_odom_ = level * graph_.pose(key.node) * key.T_local_base.inverse() * T_local_odom_;
 }
 
 std::vector<Eigen::Isometry3d> SurfelSlam::key_poses() const {

@@ -11,7 +11,8 @@
 // closes on an old key view takes the drift out of the pose the robot drives on.
 //
 // The local map lives in its own frame ("local"), which starts as the odometry frame and
-// drifts as the registrations do; the graph's frame ("map") is the local frame corrected.
+// drifts as the registrations do; the graph's frame ("map") is the local frame corrected,
+// and levelled by gravity's up as the odometry's tilt gives it, averaged over many scans.
 #include <Eigen/Geometry>
 
 #include <optional>
@@ -30,7 +31,11 @@ namespace crossbench::mapping {
 struct SurfelSlamConfig {
   SurfelMapConfig local_map;  // the mapping paper's: 3 levels of 2R = 32 cells
   SurfelRegistrationConfig registration;
-  double scan_period_s = 1.0;          // a 3D scan closes after this much of one scanner
+  double scan_period_s = 1.0;  // a 3D scan closes after this much of one scanner
+  // The first scans wait this long after the first odometry: they set the local map's tilt,
+  // and the odometry's tilt filter is still settling when the rover sets off (2 deg off at
+  // 1 s on the flagship, whose start is on a 3 deg slope).
+  double start_delay_s = 3.0;
   double key_pose_distance_m = 2.5;    // the mapping paper's key pose spacing
   double edge_radius_m = 4.0;          // key views closer than this get an edge
   double max_range_m = 30.0;           // returns beyond are not used
@@ -118,12 +123,15 @@ class SurfelSlam {
   PoseBuffer odometry_;
   std::vector<robot::LaserReturn> returns_;  // of the 3D scan being gathered
   robot::TimeNs scan_start_ = -1;
+  robot::TimeNs first_odometry_ = -1;
   SurfelMap local_map_;
   bool started_ = false;
   int scans_since_key_ = 0;
   // The local frame against the odometry frame, from the last 3D scan's registration.
   Eigen::Isometry3d T_local_odom_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d T_map_odom_ = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d up_in_local_ = Eigen::Vector3d::UnitZ();  // gravity's, averaged
+  int level_samples_ = 0;
   std::vector<KeyView> keys_;
   PoseGraph graph_;
   SurfelSlamStats stats_;

@@ -216,7 +216,7 @@ TEST(Cli, SameSeedGivesByteIdenticalTrajectoriesWithOneOrTwoThreads) {
 
 // The flagship with the surfel SLAM as the navigator's localization: the mission still
 // passes, byte-identical with one or two threads, and the estimate stays within a fifth of
-// the goal's 0.5 m tolerance. (Measured: ATE 3.4 cm, the odometry's 3.2 in the same run;
+// the goal's 0.5 m tolerance. (Measured: ATE 3.9 cm, the odometry's 3.8 in the same run;
 // with registrations that slide, as without the prior on position and heading, 27 cm, and
 // the mission times out.)
 TEST(Cli, TheFlagshipWithSlamPassesDeterministicallyAndKeepsItsEstimateClose) {
@@ -233,9 +233,9 @@ TEST(Cli, TheFlagshipWithSlamPassesDeterministicallyAndKeepsItsEstimateClose) {
   EXPECT_TRUE(s["expect"]["passed"].get<bool>());
   EXPECT_EQ(s["localization"]["estimate"], "trajectory_est.tum");
   EXPECT_LT(s["localization"]["ate_m"]["rmse"].get<double>(), 0.1);
-  // One 3D scan per simulated second, nearly all placed by registration.
+  // One 3D scan per simulated second after the 3 s start delay, nearly all registered.
   const int scans = s["slam"]["scans"].get<int>();
-  EXPECT_GE(scans, static_cast<int>(s["sim_time_s"].get<double>()) - 2);
+  EXPECT_GE(scans, static_cast<int>(s["sim_time_s"].get<double>()) - 3 - 2);
   EXPECT_GE(s["slam"]["registered"].get<int>(), scans - 2);
   EXPECT_GE(s["slam"]["key_poses"].get<int>(), 5);  // 16 m at one per 2.5 m
 }
