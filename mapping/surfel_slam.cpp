@@ -122,8 +122,8 @@ void SurfelSlam::close_scan() {
   if (first_odometry_ < 0 ||
       reference - first_odometry_ < robot::from_seconds(config_.start_delay_s))
     return;
-  const auto deskewed =
-      deskew_scan(returns_, odometry_, mount_.T_base_sensor, reference, mount_.range_sigma_m);
+  const auto deskewed = deskew_scan(returns_, odometry_, mount_.T_base_sensor, reference,
+                                    config_.model_range_noise ? mount_.range_sigma_m : 0.0);
   if (!deskewed || deskewed->beams.empty()) return;
   ++stats_.scans;
   ++scans_since_key_;

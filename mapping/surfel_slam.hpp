@@ -36,6 +36,10 @@ struct SurfelSlamConfig {
   // and the odometry's tilt filter is still settling when the rover sets off (2 deg off at
   // 1 s on the flagship, whose start is on a 3 deg slope).
   double start_delay_s = 3.0;
+  // Whether the surfel maps take the scanner's range noise out of their covariances (and
+  // match noisy strips as points). On the field it biased the height: the sequence benchmark
+  // (tools/bench/sequence_bench) ends 156 mm high after 24 scans with it, 13 mm low without.
+  bool model_range_noise = false;
   double key_pose_distance_m = 2.5;    // the mapping paper's key pose spacing
   double edge_radius_m = 4.0;          // key views closer than this get an edge
   double max_range_m = 30.0;           // returns beyond are not used

@@ -216,7 +216,7 @@ TEST(Cli, SameSeedGivesByteIdenticalTrajectoriesWithOneOrTwoThreads) {
 
 // The flagship with the surfel SLAM as the navigator's localization: the mission still
 // passes, byte-identical with one or two threads, and the estimate stays within a fifth of
-// the goal's 0.5 m tolerance. (Measured: ATE 3.9 cm, the odometry's 3.8 in the same run;
+// the goal's 0.5 m tolerance. (Measured: ATE 3.7 cm, the odometry's 2.7 in the same run;
 // with registrations that slide, as without the prior on position and heading, 27 cm, and
 // the mission times out.)
 TEST(Cli, TheFlagshipWithSlamPassesDeterministicallyAndKeepsItsEstimateClose) {

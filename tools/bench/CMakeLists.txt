@@ -31,6 +31,11 @@ target_include_directories(registration_bench SYSTEM PRIVATE ${OCTOMAP_INCLUDE_D
 target_link_libraries(registration_bench PRIVATE crossbench_tools crossbench_warnings benchmark::benchmark ${OCTOMAP_LIBRARIES})
 target_compile_definitions(registration_bench PRIVATE CROSSBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# Scan-to-map odometry on one simulated sequence: surfel registration beside PCL's methods.
+add_executable(sequence_bench sequence_bench.cpp)
+target_link_libraries(sequence_bench PRIVATE crossbench_tools crossbench_warnings benchmark::benchmark)
+target_compile_definitions(sequence_bench PRIVATE CROSSBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 # The stages of one navigator plan; the cell-by-cell crossability is the sweep's baseline.
 add_executable(planning_bench planning_bench.cpp)
 target_link_libraries(planning_bench PRIVATE crossbench_navigation crossbench_warnings benchmark::benchmark)

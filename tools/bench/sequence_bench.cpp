@@ -1,0 +1,248 @@
+// Scan-to-map odometry on one sequence, method by method: 25 half-rotation scans of the
+// rotating UTM-30 (with its range noise) along a 15 m curve over the planetary field, the
+// sensor 0.8 m over the ground and still during each scan, so that only registration
+// differs. Every method starts each scan from the previous estimate moved by a drifting
+// odometry (2 % long, 0.3 deg of heading per scan) and registers it to its own map of the
+// scans it placed so far: surfel registration to the local multiresolution map (with and
+// without the SLAM's prior on the prediction, and with or without the range noise taken out of
+// the surfels), PCL's ICP, GICP and NDT to a 0.1 m voxel map of the registered points. Counters:
+// time per scan (registration and map update), ATE (RMS position error, the first pose anchored),
+// the final error, and the odometry's own.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <unordered_map>
+
+#include "mapping/pcl_registration.hpp"
+#include "mapping/surfel_map.hpp"
+#include "mapping/surfel_registration.hpp"
+#include "sim/laser/embree_scene.hpp"
+#include "sim/laser/laser_model.hpp"
+#include "sim/world.hpp"
+#include "tools/bench/bench_main.hpp"
+#include "tools/scenario/scenario.hpp"
+
+namespace {
+
+using namespace crossbench;
+
+constexpr int kScans = 25;
+constexpr double kStepM = 0.6;  // per scan: 0.6 m/s, one half rotation a second
+
+struct Scan {
+  std::vector<Eigen::Vector3d> points;  // sensor frame
+  std::vector<Eigen::Vector3d> beams;   // unit directions, sensor frame
+};
+
+struct Sequence {
+  std::vector<Eigen::Isometry3d> truth;  // T_world_sensor
+  std::vector<Scan> scans;
+  double sigma_m = 0.0;
+};
+
+const Sequence& sequence() {
+  static const Sequence seq = [] {
+    const auto scenario =
+        tools::load_scenario(std::string(CROSSBENCH_SOURCE_DIR) + "/worlds/default.yaml");
+    const sim::World world = sim::World::build(scenario.world, scenario.seed);
+    sim::laser::EmbreeScene scene(world, scenario.robot);
+    scene.update(0, Eigen::Isometry3d(Eigen::Translation3d(0, 0, -100)),
+                 std::vector<double>(scenario.robot.wheels.size(), 0.0));
+    sim::laser::LaserConfig config = sim::laser::rotating_utm30();
+    sim::laser::LaserModel laser(config, world.materials(), sim::Material{}, 1);
+    Sequence s;
+    s.sigma_m = config.sigma_near_m;
+    const robot::TimeNs period = config.pattern->scan_period();
+    for (int k = 0; k < kScans; ++k) {
+      // A gentle S-curve from the flagship's start towards its goal.
+      const double x = -8.0 + kStepM * k, y = 1.5 * std::sin(0.25 * k);
+      const double yaw = std::atan2(1.5 * 0.25 * std::cos(0.25 * k), kStepM);
+      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+      T.translate(Eigen::Vector3d(x, y, world.terrain().height(x, y) + 0.8));
+      T.rotate(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+      std::vector<robot::LaserReturn> returns;
+      laser.scan(k * period, (k + 1) * period, T, T, scene, 1, returns);
+      const std::vector<sim::laser::Ray> rays = laser.last_rays();
+      Scan scan;
+      const Eigen::Isometry3d T_inv = T.inverse();
+      for (std::size_t i = 0; i < returns.size(); ++i) {
+        if (returns[i].range <= 0.f) continue;
+        const Eigen::Vector3d p =
+            (rays[i].origin + returns[i].range * rays[i].direction).cast<double>();
+        scan.points.push_back(T_inv * p);
+        scan.beams.push_back(T_inv.linear() * rays[i].direction.cast<double>());
+      }
+      s.truth.push_back(T);
+      s.scans.push_back(std::move(scan));
+    }
+    return s;
+  }();
+  return seq;
+}
+
+// The truth's step between scans as a drifting wheel odometry sees it.
+Eigen::Isometry3d odometry_step(int k) {
+  const auto& t = sequence().truth;
+  Eigen::Isometry3d step =
+      t[static_cast<std::size_t>(k - 1)].inverse() * t[static_cast<std::size_t>(k)];
+  step.translation() *= 1.02;
+  step.rotate(Eigen::AngleAxisd(0.3 * M_PI / 180.0, Eigen::Vector3d::UnitZ()));
+  return step;
+}
+
+void report(benchmark::State& state, const std::vector<Eigen::Isometry3d>& estimate,
+            double seconds) {
+  const auto& truth = sequence().truth;
+  double sum = 0.0;
+  for (std::size_t k = 0; k < truth.size(); ++k)
+    sum += (estimate[k].translation() - truth[k].translation()).squaredNorm();
+  state.counters["ate_mm"] = 1e3 * std::sqrt(sum / static_cast<double>(truth.size()));
+  state.counters["end_mm"] =
+      1e3 * (estimate.back().translation() - truth.back().translation()).norm();
+  state.counters["ms_per_scan"] = 1e3 * seconds / (kScans - 1);
+  const Eigen::Vector3d e = estimate.back().translation() - truth.back().translation();
+  state.counters["end_x_mm"] = 1e3 * e.x();
+  state.counters["end_y_mm"] = 1e3 * e.y();
+  state.counters["end_z_mm"] = 1e3 * e.z();
+}
+
+template <typename F>
+double timed(F&& f) {
+  const auto start = std::chrono::steady_clock::now();
+  f();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Odometry alone, the figure every method has to beat.
+void BM_Odometry(benchmark::State& state) {
+  std::vector<Eigen::Isometry3d> estimate;
+  for (auto _ : state) {
+    estimate = {sequence().truth.front()};
+    for (int k = 1; k < kScans; ++k) estimate.push_back(estimate.back() * odometry_step(k));
+  }
+  report(state, estimate, 0.0);
+}
+
+void BM_Surfel(benchmark::State& state) {
+  const bool prior = state.range(0) != 0;
+  // Whether the maps take the range noise out of their covariances (the SLAM does not).
+  const double sigma_m = state.range(1) != 0 ? sequence().sigma_m : 0.0;
+  const Sequence& seq = sequence();
+  std::vector<Eigen::Isometry3d> estimate;
+  double seconds = 0.0;
+  for (auto _ : state) {
+    mapping::SurfelMapConfig config;  // the SLAM's: 0.5 / 1 / 2 m cells, R = 16
+    mapping::SurfelMap model(config, seq.truth.front().translation());
+    const auto insert = [&](int k, const Eigen::Isometry3d& T) {
+      std::vector<mapping::ScanBeam> beams;
+      for (const auto& p : seq.scans[static_cast<std::size_t>(k)].points)
+        beams.push_back({T.translation(), T * p, sigma_m});
+      model.recentre(T.translation());
+      model.insert_scan(beams);
+    };
+    estimate = {seq.truth.front()};
+    insert(0, estimate.front());
+    seconds = 0.0;
+    for (int k = 1; k < kScans; ++k) {
+      const Eigen::Isometry3d guess = estimate.back() * odometry_step(k);
+      Eigen::Isometry3d T = guess;
+      seconds += timed([&] {
+        mapping::SurfelMapConfig scene_config = config;
+        scene_config.max_points_per_cell = 0;
+        mapping::SurfelMap scene(scene_config);
+        const Scan& scan = seq.scans[static_cast<std::size_t>(k)];
+        for (std::size_t i = 0; i < scan.points.size(); ++i)
+          scene.insert(scan.points[i], scan.beams[i], sigma_m);
+        mapping::SurfelRegistrationConfig rc;
+        if (prior) {  // the SLAM's defaults (mapping/surfel_slam.hpp)
+          Eigen::Matrix<double, 6, 1> sigma;
+          sigma << 0.01, 0.01, 0.05, 0.0175, 0.0175, 0.002;
+          rc.prior_information = sigma.cwiseProduct(sigma).cwiseInverse().asDiagonal();
+        }
+        T = mapping::register_surfels(scene, model, guess, rc).T_model_scene;
+        insert(k, T);
+      });
+      estimate.push_back(T);
+    }
+  }
+  report(state, estimate, seconds);
+}
+
+// Points merged per 0.1 m voxel (the first one kept), as a PCL user would downsample.
+class VoxelCloud {
+ public:
+  void add(const Eigen::Vector3d& p) {
+    const Eigen::Vector3i v = (p / 0.1).array().floor().cast<int>();
+    const std::uint64_t key = (static_cast<std::uint64_t>(v.x() & 0x1FFFFF) << 42) |
+                              (static_cast<std::uint64_t>(v.y() & 0x1FFFFF) << 21) |
+                              static_cast<std::uint64_t>(v.z() & 0x1FFFFF);
+    if (index_.emplace(key, points_.size()).second) points_.push_back(p);
+  }
+  const std::vector<Eigen::Vector3d>& points() const { return points_; }
+
+ private:
+  std::unordered_map<std::uint64_t, std::size_t> index_;
+  std::vector<Eigen::Vector3d> points_;
+};
+
+void BM_Pcl(benchmark::State& state, mapping::PclMethod method) {
+  const Sequence& seq = sequence();
+  mapping::PclRegistrationSettings settings;
+  settings.max_correspondence_m = 1.0;  // as in registration_bench: a step may be 0.3 m off
+  settings.transformation_epsilon = 1e-8;
+  std::vector<Eigen::Isometry3d> estimate;
+  double seconds = 0.0;
+  for (auto _ : state) {
+    VoxelCloud map;
+    const auto insert = [&](int k, const Eigen::Isometry3d& T) {
+      for (const auto& p : seq.scans[static_cast<std::size_t>(k)].points) map.add(T * p);
+    };
+    estimate = {seq.truth.front()};
+    insert(0, estimate.front());
+    seconds = 0.0;
+    for (int k = 1; k < kScans; ++k) {
+      const Eigen::Isometry3d guess = estimate.back() * odometry_step(k);
+      Eigen::Isometry3d T = guess;
+      seconds += timed([&] {
+        VoxelCloud source;
+        for (const auto& p : seq.scans[static_cast<std::size_t>(k)].points) source.add(p);
+        T.matrix() =
+            mapping::pcl_register(method, source.points(), map.points(), guess.matrix(), settings)
+                .T_target_source;
+        insert(k, T);
+      });
+      estimate.push_back(T);
+    }
+  }
+  report(state, estimate, seconds);
+}
+
+}  // namespace
+
+BENCHMARK(BM_Odometry)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Surfel)
+    ->Args({0, 1})
+    ->Args({0, 0})
+    ->Args({1, 1})
+    ->Args({1, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_Pcl, icp, mapping::PclMethod::icp)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_Pcl, gicp, mapping::PclMethod::gicp)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_Pcl, ndt, mapping::PclMethod::ndt)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+int main(int argc, char** argv) {
+  benchmark::ConsoleReporter reporter;
+  std::printf(
+      "BM_Surfel/P/N: P 1 with the SLAM's prior on the odometry's step; N 1 with the range "
+      "noise taken out of the surfels' covariances\n");
+  return crossbench::bench::run_benchmarks(argc, argv, reporter);
+}
