@@ -1,0 +1,147 @@
+// The surfel SLAM on the simulator's own messages: what moves through the field leaves its
+// local map (the mapping paper's beam-based occupancy).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+
+#include "mapping/surfel_slam.hpp"
+#include "sim/simulator.hpp"
+#include "sim/world.hpp"
+#include "tests/test_support.hpp"
+#include "tools/scenario/scenario.hpp"
+
+namespace crossbench::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Stands still and hands every message to the SLAM.
+class StandingSlam : public robot::Autonomy {
+ public:
+  explicit StandingSlam(mapping::SurfelSlam& slam) : slam_(slam) {}
+  std::string name() const override { return "standing_slam"; }
+  void start(const robot::MissionGoal&) override {}
+  void on_laser_scan(const robot::LaserScan& scan) override { slam_.on_laser_scan(scan); }
+  void on_odometry(const robot::Odometry& odometry) override { slam_.on_odometry(odometry); }
+  robot::DriveCommand command(robot::TimeNs) override { return {}; }
+
+ private:
+  mapping::SurfelSlam& slam_;
+};
+
+// Calls `at` once, at the first trajectory sample at or after `time_s`.
+class AtTime : public sim::SimulatorObserver {
+ public:
+  AtTime(double time_s, std::function<void()> at) : time_(robot::from_seconds(time_s)), at_(at) {}
+  void on_sample(const sim::TrajectorySample& sample) override {
+    if (!done_ && sample.stamp >= time_) {
+      done_ = true;
+      at_();
+    }
+  }
+
+ private:
+  robot::TimeNs time_;
+  std::function<void()> at_;
+  bool done_ = false;
+};
+
+// The cells of `level` wholly inside the box [lo, hi] (metres, the map frame).
+std::vector<Eigen::Vector3i> cells_inside(const mapping::SurfelMap& map, int level,
+                                          const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  const double s = map.cell_size(level);
+  std::vector<Eigen::Vector3i> out;
+  const Eigen::Vector3i a = (lo / s).array().ceil().cast<int>().matrix();
+  const Eigen::Vector3i b = (hi / s).array().floor().cast<int>().matrix() - Eigen::Vector3i::Ones();
+  for (int x = a.x(); x <= b.x(); ++x)
+    for (int y = a.y(); y <= b.y(); ++y)
+      for (int z = a.z(); z <= b.z(); ++z) out.emplace_back(x, y, z);
+  return out;
+}
+
+// A person (0.5 m x 1.7 m) walks across the field 3 m in front of the standing rover, from
+// y = -5 to y = 12 at 1.2 m/s, a wall 6 m behind their path (so that beams through where
+// they were end somewhere: a beam without a return clears nothing). While they pass, the
+// cells they fill hold points and count as occupied; three 3D scans after they have left
+// the stretch y in [-2, 2], no cell of that stretch holds points or counts as occupied.
+// Cells above 0.5 m only: lower ones hold the floor. (Without the misses, as a mutation,
+// their cells keep their points and stay occupied: the test fails.)
+TEST(SurfelSlamInTheLoop, APersonWalkingAcrossTheFieldLeavesNoGhost) {
+  const fs::path dir = fs::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / "slam";
+  fs::create_directories(dir);
+  const fs::path file = dir / "walker.yaml";
+  std::ofstream(file)
+      << "name: walker\n"
+         "world:\n"
+         "  terrain: {size_x_m: 30, size_y_m: 30, generators: [{type: flat}]}\n"
+         "  objects:\n"
+         "    - {name: person, shape: cylinder, radius_m: 0.25, length_m: 1.7,\n"
+         "       pose: {x: 2, y: -5},\n"
+         "       path: {waypoints: [{x: 2, y: -5}, {x: 2, y: 12}],\n"
+         "              speed_mps: 1.2, loop: false}}\n"
+         "    - {name: wall, shape: box, size_m: [0.3, 28, 4], pose: {x: 8, y: 0}}\n"
+         "robot:\n"
+         "  urdf: " +
+             rover_urdf() +
+             "\n"
+             "  start: {x: -1, y: 0}\n"
+             "sensors:\n"
+             "  - {preset: rotating_utm30, name: utm30}\n"
+             "mission:\n"
+             "  goal: {x: 10, y: 0}\n"
+             "  time_limit_s: 11\n";
+  const tools::Scenario scenario = tools::load_scenario(file);
+  const sim::World world = sim::World::build(scenario.world, scenario.seed);
+  mapping::SensorMount mount;
+  const auto& laser = scenario.simulation.lasers.front();
+  mount.name = laser.name;
+  mount.T_base_sensor = scenario.robot.T_base_link(laser.mount_link).value() * laser.T_mount_sensor;
+  mount.range_sigma_m = laser.sigma_near_m;
+  mapping::SurfelSlamConfig config = scenario.slam;
+  config.scan_period_s = robot::to_seconds(laser.pattern->scan_period());
+  mapping::SurfelSlam slam(config, scenario.robot, mount);
+  StandingSlam autonomy(slam);
+
+  // The stretch y in [-2, 2] of their path, 0.5-1.5 m up, and the cells inside it: 0.5 m
+  // cells of level 0, 1 m cells of level 1 (level 2's 2 m cells reach the floor).
+  const Eigen::Vector3d lo(1.5, -2.0, 0.5), hi(2.5, 2.0, 1.5);
+  const Eigen::Vector3d hi_coarse(2.5, 2.0, 2.0);
+  int passing_occupied = 0, passing_with_points = 0;
+  // At 4.6 s they stand at y = 0.5, in the stretch since 2.5 s; the SLAM's first scan
+  // (after its 3 s start delay) closed at 4 s.
+  AtTime while_passing(4.6, [&] {
+    const auto& map = slam.local_map();
+    for (const auto& c :
+         cells_inside(map, 0, Eigen::Vector3d(1.5, -0.5, 0.5), Eigen::Vector3d(2.5, 1.5, 1.5))) {
+      passing_occupied += map.occupied(0, c);
+      const auto* points = map.points(0, c);
+      passing_with_points += points && !points->empty();
+    }
+  });
+  sim::Simulator simulator(world, scenario.robot, scenario.simulation);
+  simulator.run(autonomy, &while_passing);
+  // The SLAM's scans are 1 s long from about 3 s on (its start delay) to the one ending at 9 s
+  // or later; the person is in the stretch over 2.5-5.8 s, so the last three scans (from 6 s
+  // on) come after they have left it.
+  ASSERT_GE(slam.stats().scans, 6);
+  EXPECT_GT(passing_occupied, 0);
+  EXPECT_GT(passing_with_points, 0);
+
+  const auto& map = slam.local_map();
+  int checked = 0;
+  for (int level = 0; level < 2; ++level) {
+    for (const auto& c : cells_inside(map, level, lo, level == 0 ? hi : hi_coarse)) {
+      ++checked;
+      EXPECT_FALSE(map.occupied(level, c)) << "level " << level << " cell " << c.transpose();
+      const auto* points = map.points(level, c);
+      EXPECT_TRUE(!points || points->empty()) << "level " << level << " cell " << c.transpose();
+    }
+  }
+  EXPECT_GT(checked, 20);
+}
+
+}  // namespace
+}  // namespace crossbench::test
