@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <yaml-cpp/yaml.h>
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -15,6 +17,7 @@
 #include <thread>
 
 #include "tests/test_support.hpp"
+#include "tools/scenario/scenario.hpp"
 
 namespace crossbench::test {
 namespace {
@@ -238,6 +241,39 @@ TEST(Cli, TheFlagshipWithSlamPassesDeterministicallyAndKeepsItsEstimateClose) {
   EXPECT_GE(scans, static_cast<int>(s["sim_time_s"].get<double>()) - 3 - 2);
   EXPECT_GE(s["slam"]["registered"].get<int>(), scans - 2);
   EXPECT_GE(s["slam"]["key_poses"].get<int>(), 5);  // 16 m at one per 2.5 m
+}
+
+// The mission suite with the surfel SLAM as the localization: every shipped world that has a
+// scanner (SLAM needs one) still meets its expect: block. Two runs at a time.
+TEST(Cli, EveryWorldWithAScannerMeetsItsExpectationsWithSlam) {
+  std::vector<fs::path> worlds;
+  for (const auto& entry : fs::directory_iterator(source_dir() + "/worlds")) {
+    if (entry.path().extension() != ".yaml") continue;
+    if (tools::load_scenario(entry.path()).simulation.lasers.empty()) continue;
+    worlds.push_back(entry.path());
+  }
+  std::sort(worlds.begin(), worlds.end());
+  ASSERT_GE(worlds.size(), 15u);
+  std::vector<int> codes(worlds.size(), -1);
+  std::atomic<std::size_t> next{0};
+  const auto worker = [&] {
+    for (std::size_t i = next++; i < worlds.size(); i = next++) {
+      const fs::path dir = run_dir("slam_suite_" + worlds[i].stem().string());
+      codes[i] = run(
+          {"run", worlds[i].string(), "--out", dir.string(), "--set", "localization.method=slam"});
+    }
+  };
+  std::thread a(worker), b(worker);
+  a.join();
+  b.join();
+  for (std::size_t i = 0; i < worlds.size(); ++i) {
+    const fs::path dir = fs::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / "runs" /
+                         ("slam_suite_" + worlds[i].stem().string());
+    ASSERT_TRUE(fs::exists(dir / "summary.json")) << worlds[i] << " exit " << codes[i];
+    const auto s = summary(dir);
+    EXPECT_TRUE(s["expect"]["passed"].get<bool>()) << worlds[i].filename();
+    EXPECT_TRUE(s.contains("slam")) << worlds[i].filename();
+  }
 }
 
 TEST(Cli, TimeLimitIsAFailureWithExitCodeOne) {
