@@ -10,6 +10,8 @@ namespace crossbench::mapping {
 
 namespace {
 
+constexpr double kMinLoopKeySpacingM = 1.0;
+
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
 
 double angle_of(const Eigen::Isometry3d& T) { return Eigen::AngleAxisd(T.linear()).angle(); }
@@ -167,11 +169,28 @@ void SurfelSlam::close_scan() {
   local_map_.insert_scan(beams);
 
   const Eigen::Isometry3d T_local_base = T_local_odom_ * *odometry_.T_map_base(reference);
-  if (!started_ || (T_local_base.translation() - keys_.back().T_local_base.translation()).norm() >=
-                       config_.key_pose_distance_m)
-    add_key_view(T_local_base);
+  if (!started_ || wants_key_view(T_local_base)) add_key_view(T_local_base);
   started_ = true;
   update_correction();
+}
+
+// A key view every key_pose_distance_m of travel, and sooner (after a metre) where the robot
+// comes within edge_radius_m of an old view that no loop edge ties the latest key to yet:
+// a loop that ends short of the next key pose would otherwise never close (the slam_loop
+// world ended 4.1 m from its first key view, its last key view 3.3 m before the end).
+bool SurfelSlam::wants_key_view(const Eigen::Isometry3d& T_local_base) const {
+  const KeyView& last = keys_.back();
+  const double since = (T_local_base.translation() - last.T_local_base.translation()).norm();
+  if (since >= config_.key_pose_distance_m) return true;
+  if (since < kMinLoopKeySpacingM || last.closed) return false;
+  const Eigen::Vector3d p =
+      (graph_.pose(last.node) * last.T_local_base.inverse() * T_local_base).translation();
+  const double travelled = last.travelled_m + since;
+  for (const KeyView& old : keys_)
+    if (travelled - old.travelled_m >= config_.min_loop_travel_m &&
+        (graph_.pose(old.node).translation() - p).norm() <= config_.edge_radius_m)
+      return true;
+  return false;
 }
 
 void SurfelSlam::add_key_view(const Eigen::Isometry3d& T_local_base) {
@@ -233,6 +252,7 @@ void SurfelSlam::add_key_view(const Eigen::Isometry3d& T_local_base) {
     ++stats_.loop_edges;
     closed = true;
   }
+  key.closed = closed;
   keys_.push_back(std::move(key));
   scans_since_key_ = 0;
   // Without a loop edge the new node sits where its chain edge puts it: nothing to optimize.

@@ -116,8 +116,10 @@ class SurfelSlam {
     SurfelMap view;                  // the local map's statistics then, in the local frame
     int node = 0;
     double travelled_m = 0.0;  // from the first key pose, key to key
+    bool closed = false;       // it has a loop edge
   };
   void close_scan();
+  bool wants_key_view(const Eigen::Isometry3d& T_local_base) const;
   void add_key_view(const Eigen::Isometry3d& T_local_base);
   void update_correction();
 
