@@ -1,6 +1,6 @@
 #pragma once
 // The files of a run directory: summary.json, scenario.resolved.yaml, trajectory_gt.tum and
-// odometry.tum. Trajectories stream to disk as the run goes, and the summary is written
+// odometry.tum (trajectory_est.tum streams from tools/localized_autonomy.hpp). Trajectories stream to disk as the run goes, and the summary is written
 // whatever ends the run, so an interrupted run still leaves a complete, marked record.
 #include <filesystem>
 #include <fstream>
