@@ -72,6 +72,11 @@ bool positive_definite(const Matrix6& m) {
 
 }  // namespace
 
+Eigen::Matrix<double, 6, 6> prediction_information(const SurfelSlamConfig& config) {
+  return pose_information(config.prediction_sigma_m, config.prediction_sigma_vertical_m,
+                          config.prediction_sigma_tilt_rad, config.prediction_sigma_heading_rad);
+}
+
 SurfelSlam::SurfelSlam(const SurfelSlamConfig& config, const robot::RobotModel& robot,
                        const SensorMount& mount)
     : config_(config),
@@ -143,9 +148,7 @@ void SurfelSlam::close_scan() {
     // The prior keeps the prediction's position and heading, but takes the tilt from the
     // odometry's own, which the accelerometer ties to gravity (see the config).
     registration.prior_mean = levelled(prediction, T_odom_sensor);
-    registration.prior_information =
-        pose_information(config_.prediction_sigma_m, config_.prediction_sigma_vertical_m,
-                         config_.prediction_sigma_tilt_rad, config_.prediction_sigma_heading_rad);
+    registration.prior_information = prediction_information(config_);
     const SurfelRegistrationResult r =
         register_surfels(scene, local_map_, prediction, registration);
     const Eigen::Isometry3d correction = prediction.inverse() * r.T_model_scene;
@@ -274,12 +277,6 @@ void SurfelSlam::update_correction() {
       Eigen::Quaterniond::FromTwoVectors(up_in_local_, Eigen::Vector3d::UnitZ()));
   const KeyView& key = keys_.back();
   T_map_odom_ = level * graph_.pose(key.node) * key.T_local_base.inverse() * T_local_odom_;
-}
-
-std::vector<Eigen::Isometry3d> SurfelSlam::key_poses() const {
-  std::vector<Eigen::Isometry3d> out;
-  for (const KeyView& k : keys_) out.push_back(graph_.pose(k.node));
-  return out;
 }
 
 }  // namespace crossbench::mapping

@@ -93,6 +93,10 @@ struct SurfelSlamStats {
   double cpu_s = 0.0;  // wall time in on_laser_scan (figures only)
 };
 
+// The prior on a scan's registration from the config's prediction sigmas: its information
+// over (x y z roll pitch yaw) about the level.
+Eigen::Matrix<double, 6, 6> prediction_information(const SurfelSlamConfig& config);
+
 class SurfelSlam {
  public:
   // `mount`: the scanner whose 3D scans drive SLAM (the others are ignored).
@@ -106,8 +110,6 @@ class SurfelSlam {
   // T_map_odom() * T_odom_base. Identity until the first 3D scan.
   const Eigen::Isometry3d& T_map_odom() const { return T_map_odom_; }
   const SurfelSlamStats& stats() const { return stats_; }
-  // The key poses in the map frame, as the graph has them now.
-  std::vector<Eigen::Isometry3d> key_poses() const;
   const SurfelMap& local_map() const { return local_map_; }
 
  private:

@@ -15,6 +15,7 @@
 #include "mapping/pcl_registration.hpp"
 #include "mapping/surfel_map.hpp"
 #include "mapping/surfel_registration.hpp"
+#include "mapping/surfel_slam.hpp"
 #include "sim/laser/embree_scene.hpp"
 #include "sim/laser/laser_model.hpp"
 #include "sim/world.hpp"
@@ -450,9 +451,7 @@ TEST(SurfelRegistration, APriorOnPositionAndHeadingHoldsTwoHalvesOfAFieldScanTog
     halves.push_back(std::move(map));
   }
   mapping::SurfelRegistrationConfig with_prior;
-  Eigen::Matrix<double, 6, 1> sigma;
-  sigma << 0.01, 0.01, 0.05, 0.0175, 0.0175, 0.002;
-  with_prior.prior_information = sigma.cwiseProduct(sigma).cwiseInverse().asDiagonal();
+  with_prior.prior_information = mapping::prediction_information(mapping::SurfelSlamConfig{});
   const auto held =
       mapping::register_surfels(halves[1], halves[0], Eigen::Isometry3d::Identity(), with_prior);
   // What the prior holds, position and heading, within its own sigmas. The halves also

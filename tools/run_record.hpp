@@ -1,7 +1,8 @@
 #pragma once
 // The files of a run directory: summary.json, scenario.resolved.yaml, trajectory_gt.tum and
-// odometry.tum (trajectory_est.tum streams from tools/localized_autonomy.hpp). Trajectories stream to disk as the run goes, and the summary is written
-// whatever ends the run, so an interrupted run still leaves a complete, marked record.
+// odometry.tum (trajectory_est.tum streams from tools/localized_autonomy.hpp). Trajectories stream
+// to disk as the run goes, and the summary is written whatever ends the run, so an interrupted run
+// still leaves a complete, marked record.
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -52,7 +53,7 @@ struct RunSummary {
     RpeResult rpe;         // over 1 m of travel
   };
   std::optional<Localization> localization;
-  std::optional<mapping::SurfelSlamStats> slam;  // with localization.method: slam
+  std::optional<mapping::SurfelSlamStats> slam;        // with localization.method: slam
   std::vector<FaultRecord> faults;                     // the scenario's faults, what they did
   std::vector<navigation::HealthEvent> health_events;  // the navigator's view of its scanners
 };

@@ -18,6 +18,7 @@
 #include "mapping/pcl_registration.hpp"
 #include "mapping/surfel_map.hpp"
 #include "mapping/surfel_registration.hpp"
+#include "mapping/surfel_slam.hpp"
 #include "sim/laser/embree_scene.hpp"
 #include "sim/laser/laser_model.hpp"
 #include "sim/world.hpp"
@@ -115,6 +116,27 @@ double timed(F&& f) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// Scan-to-map odometry: the first scan placed at the truth, each later one registered from
+// the previous estimate moved by the odometry's step (`align(k, guess)`), then added to the
+// method's map (`insert(k, T)`). Returns the estimates; `seconds` gets the time of every
+// registration and map update.
+template <typename Insert, typename Align>
+std::vector<Eigen::Isometry3d> scan_to_map(Insert insert, Align align, double& seconds) {
+  std::vector<Eigen::Isometry3d> estimate = {sequence().truth.front()};
+  insert(0, estimate.front());
+  seconds = 0.0;
+  for (int k = 1; k < kScans; ++k) {
+    const Eigen::Isometry3d guess = estimate.back() * odometry_step(k);
+    Eigen::Isometry3d T = guess;
+    seconds += timed([&] {
+      T = align(k, guess);
+      insert(k, T);
+    });
+    estimate.push_back(T);
+  }
+  return estimate;
+}
+
 // Odometry alone, the figure every method has to beat.
 void BM_Odometry(benchmark::State& state) {
   std::vector<Eigen::Isometry3d> estimate;
@@ -127,9 +149,11 @@ void BM_Odometry(benchmark::State& state) {
 
 void BM_Surfel(benchmark::State& state) {
   const bool prior = state.range(0) != 0;
-  // Whether the maps take the range noise out of their covariances (the SLAM does not).
-  const double sigma_m = state.range(1) != 0 ? sequence().sigma_m : 0.0;
   const Sequence& seq = sequence();
+  // Whether the maps take the range noise out of their covariances (the SLAM does not).
+  const double sigma_m = state.range(1) != 0 ? seq.sigma_m : 0.0;
+  mapping::SurfelRegistrationConfig registration;
+  if (prior) registration.prior_information = mapping::prediction_information({});
   std::vector<Eigen::Isometry3d> estimate;
   double seconds = 0.0;
   for (auto _ : state) {
@@ -142,30 +166,16 @@ void BM_Surfel(benchmark::State& state) {
       model.recentre(T.translation());
       model.insert_scan(beams);
     };
-    estimate = {seq.truth.front()};
-    insert(0, estimate.front());
-    seconds = 0.0;
-    for (int k = 1; k < kScans; ++k) {
-      const Eigen::Isometry3d guess = estimate.back() * odometry_step(k);
-      Eigen::Isometry3d T = guess;
-      seconds += timed([&] {
-        mapping::SurfelMapConfig scene_config = config;
-        scene_config.max_points_per_cell = 0;
-        mapping::SurfelMap scene(scene_config);
-        const Scan& scan = seq.scans[static_cast<std::size_t>(k)];
-        for (std::size_t i = 0; i < scan.points.size(); ++i)
-          scene.insert(scan.points[i], scan.beams[i], sigma_m);
-        mapping::SurfelRegistrationConfig rc;
-        if (prior) {  // the SLAM's defaults (mapping/surfel_slam.hpp)
-          Eigen::Matrix<double, 6, 1> sigma;
-          sigma << 0.01, 0.01, 0.05, 0.0175, 0.0175, 0.002;
-          rc.prior_information = sigma.cwiseProduct(sigma).cwiseInverse().asDiagonal();
-        }
-        T = mapping::register_surfels(scene, model, guess, rc).T_model_scene;
-        insert(k, T);
-      });
-      estimate.push_back(T);
-    }
+    const auto align = [&](int k, const Eigen::Isometry3d& guess) {
+      mapping::SurfelMapConfig scene_config = config;
+      scene_config.max_points_per_cell = 0;
+      mapping::SurfelMap scene(scene_config);
+      const Scan& scan = seq.scans[static_cast<std::size_t>(k)];
+      for (std::size_t i = 0; i < scan.points.size(); ++i)
+        scene.insert(scan.points[i], scan.beams[i], sigma_m);
+      return mapping::register_surfels(scene, model, guess, registration).T_model_scene;
+    };
+    estimate = scan_to_map(insert, align, seconds);
   }
   report(state, estimate, seconds);
 }
@@ -199,22 +209,16 @@ void BM_Pcl(benchmark::State& state, mapping::PclMethod method) {
     const auto insert = [&](int k, const Eigen::Isometry3d& T) {
       for (const auto& p : seq.scans[static_cast<std::size_t>(k)].points) map.add(T * p);
     };
-    estimate = {seq.truth.front()};
-    insert(0, estimate.front());
-    seconds = 0.0;
-    for (int k = 1; k < kScans; ++k) {
-      const Eigen::Isometry3d guess = estimate.back() * odometry_step(k);
-      Eigen::Isometry3d T = guess;
-      seconds += timed([&] {
-        VoxelCloud source;
-        for (const auto& p : seq.scans[static_cast<std::size_t>(k)].points) source.add(p);
-        T.matrix() =
-            mapping::pcl_register(method, source.points(), map.points(), guess.matrix(), settings)
-                .T_target_source;
-        insert(k, T);
-      });
-      estimate.push_back(T);
-    }
+    const auto align = [&](int k, const Eigen::Isometry3d& guess) {
+      VoxelCloud source;
+      for (const auto& p : seq.scans[static_cast<std::size_t>(k)].points) source.add(p);
+      Eigen::Isometry3d T;
+      T.matrix() =
+          mapping::pcl_register(method, source.points(), map.points(), guess.matrix(), settings)
+              .T_target_source;
+      return T;
+    };
+    estimate = scan_to_map(insert, align, seconds);
   }
   report(state, estimate, seconds);
 }
