@@ -218,18 +218,27 @@ void CrossabilityMap::mark(const HeightGrid& heights, std::span<const std::uint3
     const std::int32_t bx0 = std::max(first_bx, floor_div(cbx * kBlock - reach, kBlock));
     const std::int32_t bx1 =
         std::min(last_bx, floor_div(cbx * kBlock + kBlock - 1 + reach, kBlock));
-    for (std::int32_t by = by0; by <= by1; ++by) {
-      for (std::int32_t bx = bx0; bx <= bx1; ++bx) {
-        std::uint8_t& flag = pending_slot_[slot_of(by) * slots + slot_of(bx)];
-        if (flag) continue;
-        flag = 1;
-        pending_.push_back(block_key(bx, by));
-      }
+    mark_blocks(bx0, bx1, by0, by1);
+  }
+}
+
+void CrossabilityMap::mark_blocks(std::int32_t bx0, std::int32_t bx1, std::int32_t by0,
+                                  std::int32_t by1) {
+  const int slots = window_.cells() / kBlock + 2;
+  if (pending_slot_.empty()) pending_slot_.assign(static_cast<std::size_t>(slots) * slots, 0);
+  const auto slot_of = [&](std::int32_t b) { return ((b % slots) + slots) % slots; };
+  for (std::int32_t by = by0; by <= by1; ++by) {
+    for (std::int32_t bx = bx0; bx <= bx1; ++bx) {
+      std::uint8_t& flag = pending_slot_[slot_of(by) * slots + slot_of(bx)];
+      if (flag) continue;
+      flag = 1;
+      pending_.push_back(block_key(bx, by));
     }
   }
 }
 
 void CrossabilityMap::follow(const HeightGrid& heights) {
+  const CellIndex before = window_.origin();
   if (!window_.move_origin(heights.window.origin(), [&](std::size_t i) { bits_[i] = 0; })) return;
   // Pending blocks that left the window are dropped: a block entering later may take the
   // same slot, and its mark must not be mistaken for theirs.
@@ -247,6 +256,21 @@ void CrossabilityMap::follow(const HeightGrid& heights) {
     pending_slot_[slot_of(by) * slots + slot_of(bx)] = 0;
     return true;
   });
+  // A profile that reached a cell which scrolled out now reads it as unknown, as
+  // update_all would: the cells within reach of the side the window left are evaluated again.
+  const int reach = rules_.reach;
+  const std::int32_t first_bx = floor_div(o.x, kBlock), last_bx = floor_div(o.x + n - 1, kBlock);
+  const std::int32_t first_by = floor_div(o.y, kBlock), last_by = floor_div(o.y + n - 1, kBlock);
+  if (o.x > before.x)
+    mark_blocks(first_bx, floor_div(std::min(o.x + reach, before.x + n) - 1, kBlock), first_by,
+                last_by);
+  if (o.x < before.x)
+    mark_blocks(floor_div(std::max(o.x + n - reach, before.x), kBlock), last_bx, first_by, last_by);
+  if (o.y > before.y)
+    mark_blocks(first_bx, last_bx, first_by,
+                floor_div(std::min(o.y + reach, before.y + n) - 1, kBlock));
+  if (o.y < before.y)
+    mark_blocks(first_bx, last_bx, floor_div(std::max(o.y + n - reach, before.y), kBlock), last_by);
 }
 
 void CrossabilityMap::refresh(const HeightGrid& heights) {

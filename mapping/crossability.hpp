@@ -84,8 +84,11 @@ class CrossabilityMap {
   static std::uint16_t evaluate(const HeightGrid& heights, CellIndex c, const Rules& rules);
 
  private:
-  // Follows the height grid's window if it scrolled.
+  // Follows the height grid's window if it scrolled, marking the cells whose baselines
+  // reached the rows or columns that scrolled out.
   void follow(const HeightGrid& heights);
+  // Marks the blocks [bx0, bx1] x [by0, by1] (block indices) for refresh, once each.
+  void mark_blocks(std::int32_t bx0, std::int32_t bx1, std::int32_t by0, std::int32_t by1);
   // Evaluates the cells [lo, lo + (width, height)) of the window together.
   void store_rectangle(const HeightGrid& heights, CellIndex lo, int width, int height);
 

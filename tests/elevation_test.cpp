@@ -367,6 +367,35 @@ TEST(Crossability, MarkedCellsAreEvaluatedWhenReadAfterTheWindowScrolled) {
   EXPECT_EQ(differ, 0);
 }
 
+TEST(Crossability, CellsThatReachedWhatScrolledOutAreEvaluatedAgain) {
+  // As a local map scrolls: the cells that enter are unknown, and nothing is marked. A cell
+  // by the side the window left had baselines over cells that are gone; it must now read
+  // as evaluating it alone does (unknown for those headings), not keep its old bits.
+  mapping::HeightGrid g(mapping::GridWindow(0.05, 120, Eigen::Vector2d::Zero()));
+  for (std::size_t k = 0; k < g.window.cell_count(); ++k) {
+    const CellIndex c = g.window.cell_at_storage(k);
+    g.height[k] = static_cast<float>(0.02 * std::sin(0.2 * c.x + 0.1 * c.y));
+    g.state[k] = HeightState::kKnown;
+  }
+  mapping::CrossabilityMap map(g.window, kLimits);
+  map.update_all(g);
+  for (const CellIndex step : {CellIndex{7, 0}, CellIndex{0, -5}, CellIndex{-3, 4}}) {
+    g.window.move_origin(CellIndex{g.window.origin().x + step.x, g.window.origin().y + step.y},
+                         [&](std::size_t k) { g.state[k] = HeightState::kUnknown; });
+    map.refresh(g);
+    int differ = 0;
+    for (int j = 0; j < 120; ++j) {
+      for (int i = 0; i < 120; ++i) {
+        const CellIndex c = g.window.at(i, j);
+        const std::uint16_t alone = mapping::CrossabilityMap::evaluate(g, c, kLimits);
+        differ += map.bits_at(c) != alone;
+      }
+    }
+    SCOPED_TRACE(testing::Message() << "step " << step.x << ", " << step.y);
+    EXPECT_EQ(differ, 0);
+  }
+}
+
 TEST(Crossability, ChangesAtBothEdgesOfTheWindowAreBothEvaluated) {
   // Posts by the left and the right edge and one by the top: few blocks in a wide box, so
   // they are evaluated block by block. The left post reaches blocks beyond its edge, whose
