@@ -76,6 +76,18 @@ void with_squared_distances(const std::vector<std::uint8_t>& source, int n, int 
 }
 }  // namespace
 
+void CostMap::set_lethal_disc(const Eigen::Vector2d& centre, double radius_m) {
+  const mapping::CellIndex lo = window_.cell_of(centre.x() - radius_m, centre.y() - radius_m);
+  const mapping::CellIndex hi = window_.cell_of(centre.x() + radius_m, centre.y() + radius_m);
+  for (std::int32_t y = lo.y; y <= hi.y; ++y) {
+    for (std::int32_t x = lo.x; x <= hi.x; ++x) {
+      const mapping::CellIndex c{x, y};
+      if (!window_.contains(c) || (window_.centre_of(c) - centre).norm() > radius_m) continue;
+      set(c, kLethal, 0);
+    }
+  }
+}
+
 void CostMap::inflate(double radius_m) {
   const int n = window_.cells();
   const int r = static_cast<int>(std::ceil(radius_m / window_.resolution()));

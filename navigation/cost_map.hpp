@@ -73,6 +73,8 @@ class CostMap {
   // Every cell's cost and allowed headings, by storage index (GridWindow::index).
   std::span<const float> stored_costs() const { return cost_; }
   std::span<const std::uint8_t> stored_headings() const { return headings_; }
+  // Every cell whose centre lies within `radius_m` of `centre` becomes lethal.
+  void set_lethal_disc(const Eigen::Vector2d& centre, double radius_m);
   // The footprint: every cell within `radius_m` of a lethal cell becomes lethal.
   void inflate(double radius_m);
   // Cells within `radius_m` of a hazard (lethal, or not every heading allowed) cost up to

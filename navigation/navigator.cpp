@@ -1,10 +1,11 @@
 #include "navigation/navigator.hpp"
 
-#include <cstdio>
-
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <numbers>
 
 namespace crossbench::navigation {
 
@@ -102,9 +103,12 @@ bool Navigator::plan(const Eigen::Vector2d& goal, robot::TimeNs now) {
   const auto t0 = std::chrono::steady_clock::now();
   // Crossability at the planning resolution, over the pooled and filled local map.
   const mapping::HeightGrid heights = planning_grid(maps_.local_elevation().grid(), config_.grid);
-  mapping::CrossabilityMap crossability(heights.window, maps_.config().limits);
+  mapping::CrossabilityLimits limits = maps_.config().limits;
+  limits.climb_rad = std::min(limits.climb_rad, learned_climb_rad_);
+  mapping::CrossabilityMap crossability(heights.window, limits);
   crossability.update_all(heights);
-  const CostMap map = build_cost_map(heights, crossability, config_.cost);
+  CostMap map = build_cost_map(heights, crossability, config_.cost);
+  for (const Eigen::Vector3d& o : unseen_obstacles_) map.set_lethal_disc(o.head<2>(), o.z());
   const mapping::GridWindow& w = map.window();
   const Eigen::Vector2d here = odometry_.T_odom_base.translation().head<2>();
   // A goal beyond the window: the farthest cell of the line to it still inside, a cell in.
@@ -190,12 +194,23 @@ robot::DriveCommand Navigator::command(robot::TimeNs now) {
     return stop;
   }
   failed_since_ = -1;
+  if (backing_off_until_ >= 0) {
+    if (now < backing_off_until_) {
+      robot::DriveCommand back = stop;
+      back.linear = back_off_direction_ * config_.back_off_speed_mps;
+      return back;
+    }
+    backing_off_until_ = -1;
+    last_plan_ = -1;  // plan again now, on what was learned
+    current_cells_.clear();
+  }
   const Eigen::Vector2d here = odometry_.T_odom_base.translation().head<2>();
   const Eigen::Vector2d goal = goal_.waypoints[next_];
   const bool last = next_ + 1 == goal_.waypoints.size();
   if ((here - goal).norm() <= kReachedFraction * goal_.tolerance) {
     if (last) return stop;
     ++next_;
+    recoveries_here_ = 0;
     current_cells_.clear();
     last_plan_ = -1;
     return stop;
@@ -219,7 +234,63 @@ robot::DriveCommand Navigator::command(robot::TimeNs now) {
     cmd.angular *= config_.degraded_speed_fraction;
   }
   cmd.stamp = now;
+  const bool driving = std::abs(cmd.linear) >= config_.stuck_min_speed_mps &&
+                       (driving_since_ < 0 || (cmd.linear > 0) == (last_linear_ > 0));
+  if (!driving) {
+    driving_since_ = -1;
+    driven_.clear();
+  } else {
+    if (driving_since_ < 0) driving_since_ = now;
+    driven_.emplace_back(now, here);
+  }
+  last_linear_ = cmd.linear;
+  if (driving && stuck(now)) {
+    if (!recover(now, cmd.linear)) {
+      gave_up_ = "stuck: no progress towards waypoint " + std::to_string(next_) + " after " +
+                 std::to_string(config_.max_recoveries) + " recoveries";
+    }
+    return stop;
+  }
   return cmd;
+}
+
+bool Navigator::stuck(robot::TimeNs now) {
+  const robot::TimeNs window = robot::from_seconds(config_.stuck_window_s);
+  if (now - driving_since_ < window) return false;
+  // The position stuck_window_s ago is the latest sample at or before then.
+  while (driven_.size() > 1 && driven_[1].first <= now - window) driven_.pop_front();
+  return (driven_.back().second - driven_.front().second).norm() < config_.stuck_progress_m;
+}
+
+bool Navigator::recover(robot::TimeNs now, double commanded_linear) {
+  if (++recoveries_here_ > config_.max_recoveries) return false;
+  constexpr double kDeg = std::numbers::pi / 180.0;
+  const double direction = commanded_linear >= 0.0 ? 1.0 : -1.0;
+  const Eigen::Matrix3d R = odometry_.T_odom_base.linear();
+  // Nose up along the motion: the body's x axis rises (forward) or falls (backward).
+  const double pitch = direction * std::asin(std::clamp(R(2, 0), -1.0, 1.0));
+  Recovery r;
+  r.stamp = now;
+  r.position = odometry_.T_odom_base.translation().head<2>();
+  char what[160];
+  if (pitch > config_.climbing_pitch_deg * kDeg) {
+    learned_climb_rad_ =
+        std::min(learned_climb_rad_, pitch - config_.learned_climb_margin_deg * kDeg);
+    std::snprintf(what, sizeof what, "stuck climbing at %.1f deg: climb limit now %.1f deg",
+                  pitch / kDeg, learned_climb_rad_ / kDeg);
+  } else {
+    const Eigen::Vector2d heading = direction * Eigen::Vector2d(R(0, 0), R(1, 0)).normalized();
+    const Eigen::Vector2d at = r.position + config_.obstacle_ahead_m * heading;
+    unseen_obstacles_.emplace_back(at.x(), at.y(), config_.obstacle_radius_m);
+    std::snprintf(what, sizeof what, "unseen obstacle at (%.2f, %.2f)", at.x(), at.y());
+  }
+  r.learned = what;
+  recoveries_.push_back(r);
+  backing_off_until_ = now + robot::from_seconds(config_.back_off_m / config_.back_off_speed_mps);
+  back_off_direction_ = -direction;
+  driving_since_ = -1;
+  driven_.clear();
+  return true;
 }
 
 }  // namespace crossbench::navigation

@@ -7,6 +7,7 @@
 // planned to towards the map's edge on the line to it (unknown ground is optimistic by default).
 // Waypoints are visited in order.
 #include <Eigen/Core>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <string>
@@ -49,6 +50,30 @@ struct NavigatorConfig {
   SensorHealthConfig health;
   double degraded_speed_fraction = 0.5;
   double recovery_timeout_s = 10.0;
+  // Stuck: driving (|linear| at least stuck_min_speed_mps, one way) for the last
+  // stuck_window_s, and the pose the navigator is given moved less than stuck_progress_m
+  // over that time. With SLAM that pose sees wheels that slip; with wheel odometry alone only
+  // wheels that stall. Then back off, learn and plan again: stuck while climbing, slopes
+  // within learned_climb_margin_deg of the pitch are not tried again (the ground gives less
+  // grip than the climb limit assumed); else the spot ahead is taken as an obstacle that the
+  // scanner does not see. After max_recoveries on the way to one waypoint: unreachable.
+  double stuck_window_s = 4.0;
+  double stuck_min_speed_mps = 0.1;
+  double stuck_progress_m = 0.15;
+  double back_off_m = 0.5;
+  double back_off_speed_mps = 0.2;
+  int max_recoveries = 4;
+  double climbing_pitch_deg = 8.0;  // pitched up more than this along the motion: climbing
+  double learned_climb_margin_deg = 2.0;
+  double obstacle_ahead_m = 0.6;  // where the unseen obstacle is taken to be, from the base
+  double obstacle_radius_m = 0.35;
+};
+
+// One recovery from being stuck: when, where, and what was learned.
+struct Recovery {
+  robot::TimeNs stamp = 0;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  std::string learned;
 };
 
 struct NavigatorStats {
@@ -88,11 +113,17 @@ class Navigator : public robot::Autonomy {
   const std::vector<Eigen::Vector2d>& path() const { return follower_.path(); }
   // Every plan of the run, in order: what the run record draws and writes.
   const std::vector<PlanRecord>& plans() const { return plans_; }
+  const std::vector<Recovery>& recoveries() const { return recoveries_; }
 
  private:
   bool plan(const Eigen::Vector2d& goal, robot::TimeNs now);
   bool keep_current(const CostMap& map, const GridPath& fresh, const Eigen::Vector2d& here,
                     const Eigen::Vector2d& target) const;
+  // Whether the last stuck_window_s of driving made less progress than stuck_progress_m
+  // (drops the positions older than that window).
+  bool stuck(robot::TimeNs now);
+  // Backs off and learns from being stuck; false when the recoveries are used up.
+  bool recover(robot::TimeNs now, double commanded_linear);
 
   NavigatorConfig config_;
   mapping::MapBuilder& maps_;
@@ -110,6 +141,16 @@ class Navigator : public robot::Autonomy {
   robot::TimeNs failed_since_ = -1;
   NavigatorStats stats_;
   std::vector<PlanRecord> plans_;
+  // The positions the navigator was given while driving, oldest first (see stuck()).
+  std::deque<std::pair<robot::TimeNs, Eigen::Vector2d>> driven_;
+  robot::TimeNs driving_since_ = -1;  // every command since then drove (see stuck())
+  double last_linear_ = 0.0;
+  robot::TimeNs backing_off_until_ = -1;
+  double back_off_direction_ = -1.0;  // against the motion that got stuck
+  int recoveries_here_ = 0;           // towards the current waypoint
+  double learned_climb_rad_ = 1e9;
+  std::vector<Eigen::Vector3d> unseen_obstacles_;  // x, y, radius
+  std::vector<Recovery> recoveries_;
 };
 
 }  // namespace crossbench::navigation

@@ -165,6 +165,59 @@ TEST(Cli, TheNavigatorFindsTheWayIntoAnOpenPenAndGivesUpOnAClosedOne) {
   EXPECT_LT(s["sim_time_s"].get<double>(), 120.0);
 }
 
+// A 25 cm kerb that the map takes for a step it may climb (step_up_m 0.5): the rover drives
+// at it, its front wheels get onto it and it makes no progress. It must back off, learn and
+// go round; with no recoveries allowed it must give up at the first stuck. The true pose
+// stands in for localization: wheel odometry counts the wheels spinning on the kerb as
+// travel (the recovery sees what the pose it is given shows).
+TEST(Cli, ARoverStuckOnAKerbBacksOffAndGoesRoundOrGivesUpWithoutRecoveries) {
+  const fs::path scenario = run_dir("kerb_scenario") / "kerb.yaml";
+  fs::create_directories(scenario.parent_path());
+  std::ofstream(scenario) << R"(name: kerb
+seed: 1
+autonomy: navigator
+world:
+  terrain:
+    size_x_m: 20
+    size_y_m: 20
+    resolution_m: 0.05
+    generators:
+      - {type: flat}
+      - {type: step, at_m: -0.3, height_m: 0.25, region: {x_m: [-0.3, 0.3], y_m: [-0.4, 0.4]}}
+mapping:
+  step_up_m: 0.5
+sensors:
+  - {preset: rotating_utm30, name: utm30}
+robot:
+  urdf: )" + source_dir() + R"(/robot/models/field_rover.urdf
+  start: {x: -4, y: 0}
+  odometry: {oracle_pose: true}
+mission:
+  goal: {x: 4, y: 0}
+  time_limit_s: 90
+)";
+  const fs::path dir = run_dir("kerb");
+  ASSERT_EQ(run({"run", scenario.string(), "--out", dir.string()}), 0);
+  const auto s = summary(dir);
+  EXPECT_EQ(s["reason"], "goal_reached");
+  const auto& recoveries = s["planning"]["recoveries"];
+  ASSERT_GE(recoveries.size(), 1u);
+  // Stuck by the kerb's near edge (x = -0.3), not somewhere on the way.
+  const double x = recoveries[0]["at"][0].get<double>();
+  EXPECT_GT(x, -1.0);
+  EXPECT_LT(x, 0.3);
+  EXPECT_FALSE(recoveries[0]["learned"].get<std::string>().empty());
+
+  const fs::path none = run_dir("kerb_no_recovery");
+  ASSERT_EQ(
+      run({"run", scenario.string(), "--out", none.string(), "--set", "planner.max_recoveries=0"}),
+      1);
+  const auto n = summary(none);
+  EXPECT_EQ(n["reason"], "unreachable");
+  EXPECT_NE(n["gave_up"].get<std::string>().find("stuck"), std::string::npos);
+  EXPECT_TRUE(n["planning"]["recoveries"].empty());
+}
+
 TEST(Cli, APlannerIgnoringCrossabilityFailsTheStepWorld) {
   // The suite's step world passes with the navigator as it is; the same navigator told to
   // ignore crossability plans straight back up the 18 cm edge and ends against it.

@@ -225,6 +225,7 @@ int run_command(const RunOptions& options) {
   if (navigator) {
     summary.planning = navigator->stats();
     summary.health_events = navigator->health_events();
+    summary.recoveries = navigator->recoveries();
     write_plans(dir, navigator->plans());
   }
   if (simulator.faults())  // the plain controllers watch nothing: no detections

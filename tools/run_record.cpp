@@ -213,6 +213,13 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
         {"mean_plan_ms", p.plans > 0 ? 1e3 * p.planning_cpu_s / p.plans : 0.0},
         {"last_planned_path_m", p.last_path_length_m},
     };
+    json recoveries = json::array();
+    for (const auto& r : s.recoveries) {
+      recoveries.push_back({{"time_s", robot::to_seconds(r.stamp)},
+                            {"at", {r.position.x(), r.position.y()}},
+                            {"learned", r.learned}});
+    }
+    j["planning"]["recoveries"] = recoveries;
   }
   if (!s.expect.empty()) {
     json checks = json::array();

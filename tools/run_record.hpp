@@ -56,6 +56,7 @@ struct RunSummary {
   std::optional<mapping::SurfelSlamStats> slam;        // with localization.method: slam
   std::vector<FaultRecord> faults;                     // the scenario's faults, what they did
   std::vector<navigation::HealthEvent> health_events;  // the navigator's view of its scanners
+  std::vector<navigation::Recovery> recoveries;        // the navigator's, from being stuck
 };
 
 class TrajectoryRecorder : public sim::SimulatorObserver {

@@ -727,6 +727,10 @@ class ScenarioParser {
     n.replan_period_s = m.number("replan_period_s", n.replan_period_s, Range::between(0.05, 60.0));
     n.failures_before_unreachable = m.integer(
         "failures_before_unreachable", n.failures_before_unreachable, Range::between(1, 1000));
+    n.stuck_window_s = m.number("stuck_window_s", n.stuck_window_s, Range::between(0.5, 60.0));
+    n.stuck_progress_m = m.number("stuck_progress_m", n.stuck_progress_m, Range::positive());
+    n.back_off_m = m.number("back_off_m", n.back_off_m, Range::between(0.0, 5.0));
+    n.max_recoveries = m.integer("max_recoveries", n.max_recoveries, Range::between(0, 100));
     n.grid.resolution_m = m.number("resolution_m", n.grid.resolution_m, Range::between(0.02, 1.0));
     auto& cost = n.cost;
     cost.unknown = m.choice("unknown", "optimistic", {"optimistic", "pessimistic"}) == "pessimistic"
