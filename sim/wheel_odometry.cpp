@@ -23,39 +23,33 @@ void WheelOdometry::add_imu(const robot::Imu& imu, const Eigen::Matrix3d& R_base
   // Turning adds the centripetal v w to the left; the wheels and the gyro tell that too.
   const Eigen::Vector3d reaction(force.x() - forward_acceleration_,
                                  force.y() - forward_speed_ * rate.z(), force.z());
-  const double accel_pitch = std::atan2(reaction.x(), std::hypot(reaction.y(), reaction.z()));
-  const double accel_roll = std::atan2(reaction.y(), reaction.z());
   constexpr double kGravity = 9.81, kGate = 1.0;  // [m/s^2]
   // Wheel-derived acceleration is a second difference of joint angles: when it is large (a
   // wheel spinning up, slipping) it cannot be trusted to take the drive out of the force.
   const bool usable =
       std::abs(reaction.norm() - kGravity) < kGate && std::abs(forward_acceleration_) < kGate;
-  // At rest: wheels still, the body neither turning nor bouncing (the rover settling on its
-  // tyres at the start is neither, and levelling there set a 2 deg tilt).
-  const bool at_rest = std::abs(forward_speed_) < 0.01 && std::abs(forward_acceleration_) < 0.1 &&
-                       rate.norm() < 0.01 && std::abs(reaction.norm() - kGravity) < 0.05;
-  if (!pitch_known_ && usable && at_rest) {  // levels itself at rest, as an AHRS does
-    pitch_ = accel_pitch;
-    roll_ = accel_roll;
-    pitch_known_ = true;
-  }
   if (last_gyro_stamp_ >= 0) {
     // Holds each rate until the next sample (what a driver loop integrating callbacks does).
     const double dt = robot::to_seconds(imu.stamp - last_gyro_stamp_);
-    // Body rates into the rates of yaw, pitch and roll (ZYX Euler kinematics, theta the
-    // nose-down pitch): a rover turning while rolled by a degree would otherwise tilt its
-    // pitch by a degree a second.
-    const double phi = roll_, theta = -pitch_;
-    const double sp = std::sin(phi), cp = std::cos(phi);
-    const double across = rate.y() * sp + rate.z() * cp;
-    gyro_yaw_ += across / std::cos(theta) * dt;
-    pitch_ -= (rate.y() * cp - rate.z() * sp) * dt;
-    roll_ += (rate.x() + std::tan(theta) * across) * dt;
+    // Gravity's reaction in the base frame turns against the body's rotation. Tracking the
+    // vector rather than Euler angles keeps a rover turning while rolled from tilting its pitch.
+    up_ -= rate.cross(up_) * dt;
+    // The yaw rate from the body rates (ZYX Euler kinematics, theta the nose-down pitch).
+    const double sp = std::sin(roll_), cp = std::cos(roll_);
+    gyro_yaw_ += (rate.y() * sp + rate.z() * cp) / std::cos(pitch_) * dt;
+    // The accelerometer corrects the vector, not the angles: the mean of a vibrating
+    // accelerometer's per-sample angles is biased (a noisy y widens hypot(y, z)), which read
+    // the ramp's 15 deg as 14.5; the mean of the vectors is not.
+    // Until the filter has seen a time constant of samples, each usable sample weighs as
+    // much as those before it together (a plain mean): the rover levels itself from its
+    // first samples, at rest or driving, instead of decaying from level over tens of seconds.
     if (usable) {
-      const double gain = std::min(1.0, dt / config_.tilt_time_constant_s);
-      pitch_ += gain * (accel_pitch - pitch_);
-      roll_ += gain * (accel_roll - roll_);
+      tilt_memory_s_ = std::min(tilt_memory_s_ + dt, config_.tilt_time_constant_s);
+      const double gain = std::min(1.0, dt / tilt_memory_s_);
+      up_ += gain * (reaction - up_);
     }
+    pitch_ = std::atan2(up_.x(), std::hypot(up_.y(), up_.z()));
+    roll_ = std::atan2(up_.y(), up_.z());
   }
   last_gyro_stamp_ = imu.stamp;
 }

@@ -21,15 +21,19 @@ struct OdometryConfig {
   double translation_sigma_per_m = 0.02;  // growth of the reported position std-dev
   double yaw_sigma_per_rad = 0.02;        // growth of the reported yaw std-dev per rad turned
   double yaw_sigma_per_s = 5e-5;          // gyro bias residual [rad/s]
-  // Pitch filter: the accelerometer's gravity direction corrects the integrated gyro with
-  // this time constant, long enough that braking and bumps do not tilt the estimate.
-  double tilt_time_constant_s = 1.0;
+  // Tilt filter: the accelerometer's gravity direction corrects the integrated gyro with
+  // this time constant, long enough that braking and bumps do not tilt the estimate. The
+  // gyro's residual bias (the IMU's 5e-5 rad/s) drifts 0.03 deg in 10 s, under the
+  // accelerometer's own bias (0.12 deg); at 1 s the rover's shaking and accelerating leaked
+  // into the tilt (flagship pitch RMS 0.54 deg against 0.41; the ramp world passed on none of
+  // seeds 1-6, on four at 10 s).
+  double tilt_time_constant_s = 10.0;
 };
 
 class WheelOdometry {
  public:
   // The odometry frame is the world frame at t = 0: the pose starts at the start pose; its
-  // roll and pitch come from the IMU (levelled on the first sample, then gyro and gravity).
+  // roll and pitch come from the IMU (levelled from its first samples, then gyro and gravity).
   WheelOdometry(const robot::RobotModel& robot, const OdometryConfig& config,
                 const Eigen::Vector3d& start_xy_yaw, double start_z);
 
@@ -46,9 +50,12 @@ class WheelOdometry {
   robot::TimeNs last_stamp_ = 0;
   robot::TimeNs last_gyro_stamp_ = -1;
   double gyro_yaw_ = 0.0;  // accumulated since the last update
-  double pitch_ = 0.0;     // nose up positive [rad]
-  double roll_ = 0.0;      // left side up positive [rad]
-  bool pitch_known_ = false;
+  // Gravity's reaction in the base frame (the world's up, 9.81 m/s^2 long): what pitch_ and
+  // roll_ are read from.
+  Eigen::Vector3d up_ = Eigen::Vector3d(0.0, 0.0, 9.81);
+  double pitch_ = 0.0;                 // nose up positive [rad]
+  double roll_ = 0.0;                  // left side up positive [rad]
+  double tilt_memory_s_ = 0.0;         // usable accelerometer time so far, up to the time constant
   double forward_speed_ = 0.0;         // from the wheels [m/s]
   double forward_acceleration_ = 0.0;  // [m/s^2]
   double distance_ = 0.0, turned_ = 0.0;

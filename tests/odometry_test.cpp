@@ -1,8 +1,11 @@
 // Wheel odometry drift on a square of four 5 m legs, driven by the go-to-goal controller on
-// the odometry itself, as a robot without any other localization would.
+// the odometry itself, as a robot without any other localization would; and the tilt that
+// the IMU gives it, on a cross-slope and up a ramp.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "tests/test_support.hpp"
 #include "tools/go_to_goal.hpp"
@@ -51,6 +54,66 @@ TEST(Odometry, DriftOnRoughGroundIsLargerButUnderTenPercent) {
   EXPECT_GT(out.metrics.odometry_drift, 0.01);
   EXPECT_GT(out.metrics.odometry_drift, flat.metrics.odometry_drift);
   EXPECT_LT(out.metrics.odometry_drift, 0.10);
+}
+
+// Every sample of a run: truth and estimate.
+class Samples : public sim::SimulatorObserver {
+ public:
+  void on_sample(const sim::TrajectorySample& s) override { samples.push_back(s); }
+  std::vector<sim::TrajectorySample> samples;
+};
+
+// Gravity's up in the base frame, as the tilt the pose gives: x is sin(nose-up pitch).
+Eigen::Vector3d up_in_base(const Eigen::Isometry3d& T) {
+  return T.linear().transpose() * Eigen::Vector3d::UnitZ();
+}
+
+TEST(Odometry, TiltLevelsAtOnceWhileDrivingAndReadsARampUnbiased) {
+  // A 4 deg cross-slope (left side up), on it a 15 deg ramp up towards +x from x = 0 to
+  // 3.73 m, and 2 cm of roughness that shakes the accelerometer. The rover sets off at once,
+  // never at rest, and drives straight up the ramp.
+  sim::WorldConfig world_config = world_with(sim::PlaneTerrain{4.0 * M_PI / 180.0, M_PI / 2});
+  world_config.terrain.generators.push_back(sim::RampTerrain{0.0, 0.0, 3.73, 1.0, {}});
+  world_config.terrain.generators.push_back(sim::FractalTerrain{0.02, 0.7, 0.2, 2.0});
+  const robot::RobotModel rover = load_rover();
+  const sim::World world = sim::World::build(world_config, 5);
+  sim::SimulatorConfig config;
+  config.seed = 5;
+  config.start_xy_yaw = {-3.0, 0.0, 0.0};
+  config.mission.waypoints = {{6.0, 0.0}};
+  config.mission.time_limit_s = 30.0;
+  sim::Simulator sim(world, rover, config);
+  tools::GoToGoal controller(tools::GoToGoalConfig{});
+  Samples samples;
+  sim.run(controller, &samples);
+  double worst_after_1s = 0.0, climb_error_sum = 0.0;
+  int climb_samples = 0;
+  for (const auto& s : samples.samples) {
+    const double t = robot::to_seconds(s.stamp);
+    const Eigen::Vector3d truth = up_in_base(s.T_world_base), estimate = up_in_base(s.T_odom_base);
+    const double error_deg = std::acos(std::clamp(truth.dot(estimate), -1.0, 1.0)) * 180 / M_PI;
+    if (t >= 1.0) worst_after_1s = std::max(worst_after_1s, error_deg);
+    // Mid-ramp, all four wheels on the 15 deg: the pitch's error, signed.
+    const double x = s.T_world_base.translation().x();
+    if (x > 1.0 && x < 2.8) {
+      climb_error_sum += (std::asin(estimate.x()) - std::asin(truth.x())) * 180 / M_PI;
+      ++climb_samples;
+    }
+  }
+  std::printf(
+      "tilt error after 1 s: worst %.2f deg; on the ramp: mean pitch error %.3f deg "
+      "over %d samples\n",
+      worst_after_1s, climb_error_sum / climb_samples, climb_samples);
+  // Levelled from its first samples: decaying from level at the 10 s time constant, the 4 deg
+  // would still be 3.7 deg off after 1 s (measured with that mutation); the old filter, at
+  // 1 s and averaging per-sample angles, 2.9 deg. The bound leaves room for what the ramp's
+  // foot, crest and the 2 cm roughness do to the filter between: measured 0.56 deg.
+  EXPECT_LT(worst_after_1s, 1.0);
+  ASSERT_GT(climb_samples, 100);
+  // The mean of the vectors over the climb, within the accelerometer's bias (0.02 m/s^2 per
+  // axis, 0.12 deg, at one sigma; the bound is 1.7 sigma): measured +0.11 deg. The old filter
+  // read it +0.34 deg off.
+  EXPECT_LT(std::abs(climb_error_sum / climb_samples), 0.2);
 }
 
 }  // namespace
