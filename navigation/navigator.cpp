@@ -207,8 +207,12 @@ robot::DriveCommand Navigator::command(robot::TimeNs now) {
   const Eigen::Vector2d here = odometry_.T_odom_base.translation().head<2>();
   const Eigen::Vector2d goal = goal_.waypoints[next_];
   const bool last = next_ + 1 == goal_.waypoints.size();
+  arrived_ = false;
   if ((here - goal).norm() <= kReachedFraction * goal_.tolerance) {
-    if (last) return stop;
+    if (last) {
+      arrived_ = true;
+      return stop;
+    }
     ++next_;
     recoveries_here_ = 0;
     current_cells_.clear();

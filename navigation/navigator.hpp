@@ -107,6 +107,7 @@ class Navigator : public robot::Autonomy {
   // Why the navigator gave up, once it has, else nullopt.
   std::optional<std::string> gave_up() const override { return gave_up_; }
   std::optional<std::string> stopped_safely() const override { return stopped_safely_; }
+  bool arrived() const override { return arrived_; }
   // The scanners' state changes as the navigator judged them from the data.
   const std::vector<HealthEvent>& health_events() const { return health_.events(); }
   const NavigatorStats& stats() const { return stats_; }
@@ -137,6 +138,7 @@ class Navigator : public robot::Autonomy {
   int failures_ = 0;
   std::optional<std::string> gave_up_;
   std::optional<std::string> stopped_safely_;
+  bool arrived_ = false;  // standing where the odometry puts the last waypoint
   SensorHealthMonitor health_;
   robot::TimeNs failed_since_ = -1;
   NavigatorStats stats_;

@@ -38,6 +38,11 @@ class Autonomy {
   // Set once the stack has stopped for good because a sensor it needs did not come back
   // (why, in its words): the run ends as a failure, reason "stopped_safely".
   virtual std::optional<std::string> stopped_safely() const { return std::nullopt; }
+  // True while the stack holds still where it believes the last waypoint is. If the
+  // verdict, which judges the true position, has not counted the goal 2 s after that
+  // began, the run ends as a failure, reason "arrived_off_goal" (the stack's pose was off
+  // by more than the tolerance), instead of running out its time.
+  virtual bool arrived() const { return false; }
 };
 
 }  // namespace crossbench::robot

@@ -141,6 +141,7 @@ struct Simulator::Impl {
   robot::DriveCommand command;
   robot::TimeNs now = 0;
   robot::TimeNs next_autonomy = 0, next_imu = 0, next_odometry = 0, next_sample = 0;
+  robot::TimeNs arrived_since = -1;  // the autonomy has said it arrived since then
   Eigen::Vector3d previous_imu_velocity = Eigen::Vector3d::Zero();
   bool started = false;
   EndReason reason = EndReason::kNone;
@@ -208,6 +209,11 @@ EndReason Simulator::step(robot::Autonomy& autonomy) {
       s.gave_up = *autonomy.stopped_safely();
       return s.reason;
     }
+    if (!autonomy.arrived()) {
+      s.arrived_since = -1;
+    } else if (s.arrived_since < 0) {
+      s.arrived_since = s.now;
+    }
     s.physics.set_wheel_rates(wheel_rates_for(s.command));
     s.next_autonomy += period_ns(s.config.autonomy_rate_hz);
   }
@@ -256,6 +262,11 @@ EndReason Simulator::step(robot::Autonomy& autonomy) {
       std::max(s.metrics.max_tilt_rad,
                std::acos(std::clamp(s.state.T_world_base.linear()(2, 2), -1.0, 1.0)));
   s.reason = s.verdicts.update(s.now, s.state.T_world_base, s.command, s.physics.object_contacts());
+  // Arrived and settled (the brakes hold within a physics step or two) without the verdict
+  // counting the goal: the stack's pose is off, and waiting out the time limit tells nothing.
+  constexpr robot::TimeNs kSettle = 2'000'000'000;
+  if (s.reason == EndReason::kNone && s.arrived_since >= 0 && s.now - s.arrived_since >= kSettle)
+    s.reason = EndReason::kArrivedOffGoal;
   return s.reason;
 }
 

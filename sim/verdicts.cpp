@@ -27,6 +27,8 @@ std::string to_string(EndReason reason) {
       return "stopped_safely";
     case EndReason::kUnreachable:
       return "unreachable";
+    case EndReason::kArrivedOffGoal:
+      return "arrived_off_goal";
   }
   return "none";
 }

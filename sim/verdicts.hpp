@@ -19,8 +19,9 @@ enum class EndReason {
   kStuck,
   kInterrupted,
   kInvalidInput,
-  kUnreachable,   // the autonomy gave up: no way to the goal on what it has seen
-  kStoppedSafely  // the autonomy stopped for a sensor that did not recover
+  kUnreachable,    // the autonomy gave up: no way to the goal on what it has seen
+  kStoppedSafely,  // the autonomy stopped for a sensor that did not recover
+  kArrivedOffGoal  // the autonomy stopped where it believed the goal was, off it in truth
 };
 
 std::string to_string(EndReason reason);

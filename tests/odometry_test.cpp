@@ -45,7 +45,7 @@ TEST(Odometry, DriftOnRoughGroundIsLargerButUnderTenPercent) {
   const sim::RunOutcome flat = drive_square(world_with(sim::FlatTerrain{}, 16.0));
   const sim::RunOutcome out = drive_square(rough);
   // The controller ends the square where its odometry says the start is; the true position
-  // may well be outside the goal tolerance, so the run may end on the time limit.
+  // may well be outside the goal tolerance, so the run may end arrived_off_goal.
   EXPECT_GT(out.metrics.distance_m, 18.0);
   std::printf("odometry drift: flat %.2f %%, rough %.2f %%\n", 100 * flat.metrics.odometry_drift,
               100 * out.metrics.odometry_drift);

@@ -122,5 +122,42 @@ TEST(Verdicts, ReachingTheLastWaypointIsSuccess) {
   EXPECT_NEAR(robot::to_seconds(out.sim_time), (4.0 - 0.3) / 0.5, 0.2);
 }
 
+// Drives at 0.5 m/s until its own distance counter says `believed_m`, then holds still and
+// says it has arrived: a stack whose odometry is off by the difference.
+class ArrivesAfter : public robot::Autonomy {
+ public:
+  explicit ArrivesAfter(double believed_m) : believed_m_(believed_m) {}
+  std::string name() const override { return "arrives_after"; }
+  void start(const robot::MissionGoal&) override {}
+  DriveCommand command(TimeNs now) override {
+    arrived_ = robot::to_seconds(now) * 0.5 >= believed_m_;
+    return DriveCommand{now, arrived_ ? 0.0 : 0.5, 0.0};
+  }
+  bool arrived() const override { return arrived_; }
+
+ private:
+  double believed_m_;
+  bool arrived_ = false;
+};
+
+TEST(Verdicts, StandingStillWhereItBelievesTheGoalIsButOffItEndsTheRunAfterSettling) {
+  sim::SimulatorConfig config;
+  config.mission.waypoints = {{4.0, 0.0}};
+  config.mission.tolerance_m = 0.3;
+  config.mission.time_limit_s = 60.0;
+  // 2 m short of the goal: off by far more than the tolerance.
+  ArrivesAfter short_of_it(2.0);
+  const sim::RunOutcome off = run(world_with(sim::FlatTerrain{}, 20.0), short_of_it, config);
+  EXPECT_EQ(off.reason, sim::EndReason::kArrivedOffGoal);
+  EXPECT_EQ(sim::to_string(off.reason), "arrived_off_goal");
+  EXPECT_FALSE(sim::is_success(off.reason));
+  // It says so at 4 s; the run ends 2 s later, not at the time limit.
+  EXPECT_NEAR(robot::to_seconds(off.sim_time), 6.0, 0.1);
+  // Within the tolerance the verdict counts the goal first.
+  ArrivesAfter there(3.9);
+  const sim::RunOutcome on = run(world_with(sim::FlatTerrain{}, 20.0), there, config);
+  EXPECT_EQ(on.reason, sim::EndReason::kGoalReached);
+}
+
 }  // namespace
 }  // namespace crossbench::test

@@ -20,6 +20,7 @@ class ForwardingAutonomy : public robot::Autonomy {
   robot::DriveCommand command(robot::TimeNs now) override { return inner_.command(now); }
   std::optional<std::string> gave_up() const override { return inner_.gave_up(); }
   std::optional<std::string> stopped_safely() const override { return inner_.stopped_safely(); }
+  bool arrived() const override { return inner_.arrived(); }
 
  protected:
   robot::Autonomy& inner_;

@@ -22,6 +22,9 @@ class GoToGoal : public robot::Autonomy {
   void start(const robot::MissionGoal& goal) override;
   void on_odometry(const robot::Odometry& odometry) override { odometry_ = odometry; }
   robot::DriveCommand command(robot::TimeNs now) override;
+  bool arrived() const override {
+    return !goal_.waypoints.empty() && next_ >= goal_.waypoints.size();
+  }
 
  private:
   GoToGoalConfig config_;

@@ -691,9 +691,10 @@ class ScenarioParser {
     e.given = true;
     if (m.has("result")) e.result = m.choice("result", "success", {"success", "failure", "error"});
     if (m.has("reason")) {
-      e.reason = m.choice("reason", "goal_reached",
-                          {"goal_reached", "time_limit", "tip_over", "collision", "stuck",
-                           "unreachable", "stopped_safely", "interrupted", "invalid_input"});
+      e.reason =
+          m.choice("reason", "goal_reached",
+                   {"goal_reached", "time_limit", "tip_over", "collision", "stuck", "unreachable",
+                    "stopped_safely", "arrived_off_goal", "interrupted", "invalid_input"});
     }
     e.max_time_s = m.optional_number("max_time_s", Range::positive());
     e.max_path_ratio = m.optional_number("max_path_ratio", Range::between(1.0, 100.0));
