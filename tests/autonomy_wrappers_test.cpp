@@ -19,20 +19,23 @@ class Verdicts : public robot::Autonomy {
   robot::DriveCommand command(robot::TimeNs) override { return {}; }
   std::optional<std::string> gave_up() const override { return "no path"; }
   std::optional<std::string> stopped_safely() const override { return "scanner failed"; }
+  bool arrived() const override { return true; }
 };
 
-TEST(AutonomyWrappers, PassOnTheInnerStacksGiveUpAndSafeStop) {
+TEST(AutonomyWrappers, PassOnTheInnerStacksGiveUpSafeStopAndArrival) {
   Verdicts inner;
   mapping::MapBuilder maps(mapping::MappingConfig{}, load_rover(), {}, Eigen::Vector2d::Zero());
   tools::MappedAutonomy mapped(inner, maps);
   EXPECT_EQ(mapped.gave_up(), "no path");
   EXPECT_EQ(mapped.stopped_safely(), "scanner failed");
+  EXPECT_TRUE(mapped.arrived());
   const std::filesystem::path dir =
       std::filesystem::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / "wrappers";
   std::filesystem::create_directories(dir);
   tools::LocalizedAutonomy localized(mapped, nullptr, dir / "trajectory_est.tum");
   EXPECT_EQ(localized.gave_up(), "no path");
   EXPECT_EQ(localized.stopped_safely(), "scanner failed");
+  EXPECT_TRUE(localized.arrived());
 }
 
 }  // namespace
