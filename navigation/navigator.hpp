@@ -138,7 +138,7 @@ class Navigator : public robot::Autonomy {
   int failures_ = 0;
   std::optional<std::string> gave_up_;
   std::optional<std::string> stopped_safely_;
-  bool arrived_ = false;  // standing where the odometry puts the last waypoint
+  bool arrived_ = false;  // standing where the pose it is given puts the last waypoint
   SensorHealthMonitor health_;
   robot::TimeNs failed_since_ = -1;
   NavigatorStats stats_;
