@@ -58,9 +58,10 @@ Eigen::Matrix3d plane_covariance(const Eigen::Matrix3d& covariance, double size,
 // one pattern from nearby poses are near parallel, so strips matched by that normal pull the
 // scene's lines onto the model's: in the lab, 80 mm along the walls with the UTM's noise. A
 // strip takes its normal from the coarser cell around it when that one is flat and crossed by
-// several lines; otherwise it has none, and it is matched as a point against surfels that do.
+// several lines, else from its neighbourhood at its own level; otherwise it has none, and it
+// is matched as a point against surfels that do.
 constexpr double kStripSpread = 0.1;     // second spread under this many cells: a strip
-constexpr double kParentFlatness = 0.1;  // the coarser cell's smallest over second eigenvalue
+constexpr double kParentFlatness = 0.1;  // flat: smallest eigenvalue under 0.1 x the second
 
 struct Shape {
   Eigen::Matrix3d covariance;
@@ -69,6 +70,42 @@ struct Shape {
 
 bool is_strip(const Eigen::Vector3d& eigenvalues, double size) {
   return eigenvalues(1) < kStripSpread * kStripSpread * size * size;
+}
+
+// The normal of a patch that several lines cross, if it is flat and not a strip itself.
+bool flat_normal(const Eigen::Matrix3d& covariance, double size, Eigen::Vector3d& normal) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(covariance);
+  if (is_strip(es.eigenvalues(), size) ||
+      !(std::max(es.eigenvalues()(0), 0.0) < kParentFlatness * es.eigenvalues()(1)))
+    return false;
+  normal = es.eigenvectors().col(0);
+  return true;
+}
+
+// The pooled scatter of the surfels in a surfel's 3x3x3 neighbourhood at its own level (its
+// own included), zero if it has no neighbour. Where the coarser cell is a strip too (a slope
+// or a wall far off crossed by one fan line per cell), the neighbourhood often holds the
+// next line: on the ramp world's slope, strips matched as bare points slid the scan metres
+// along the ramp (tests/surfel_test).
+Eigen::Matrix3d neighbourhood_covariance(const SurfelMap& map, const Surfel& s) {
+  std::vector<Surfel> near;
+  Surfel q;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        if (map.surfel(s.level, s.cell + Eigen::Vector3i(dx, dy, dz), q)) near.push_back(q);
+  if (near.size() < 2) return Eigen::Matrix3d::Zero();
+  double count = 0.0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Surfel& c : near) {
+    count += c.points;
+    mean += c.points * c.mean;
+  }
+  mean /= count;
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const Surfel& c : near)
+    scatter += c.points * (c.covariance + (c.mean - mean) * (c.mean - mean).transpose());
+  return scatter / count;
 }
 
 Shape strip_aware_shape(const SurfelMap& map, const Surfel& s, double floor) {
@@ -82,15 +119,12 @@ Shape strip_aware_shape(const SurfelMap& map, const Surfel& s, double floor) {
   const Shape as_point = s.range_variance > 0.0
                              ? Shape{point * Eigen::Matrix3d::Identity(), false}
                              : Shape{plane_covariance(s.covariance, size, floor * size)};
+  Eigen::Vector3d n;
   Surfel parent;
-  if (s.level + 1 >= map.config().levels ||
-      !map.surfel(s.level + 1, map.cell_of(s.level + 1, s.mean), parent))
-    return as_point;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pe(parent.covariance);
-  if (is_strip(pe.eigenvalues(), map.cell_size(s.level + 1)) ||
-      !(std::max(pe.eigenvalues()(0), 0.0) < kParentFlatness * pe.eigenvalues()(1)))
-    return as_point;
-  const Eigen::Vector3d n = pe.eigenvectors().col(0);
+  const bool from_parent = s.level + 1 < map.config().levels &&
+                           map.surfel(s.level + 1, map.cell_of(s.level + 1, s.mean), parent) &&
+                           flat_normal(parent.covariance, map.cell_size(s.level + 1), n);
+  if (!from_parent && !flat_normal(neighbourhood_covariance(map, s), size, n)) return as_point;
   const double thickness = std::max(n.dot(s.covariance * n), point);
   const double in_plane = kInPlaneCells * kInPlaneCells * size * size;
   return {thickness * n * n.transpose() +

@@ -468,6 +468,66 @@ TEST(SurfelRegistration, APriorOnPositionAndHeadingHoldsTwoHalvesOfAFieldScanTog
   EXPECT_GT(error_of(slid.T_model_scene, Eigen::Isometry3d::Identity()).translation_m, 0.3);
 }
 
+// The ramp world's ground is a function of x alone (level, a 15 deg ramp, level above):
+// nothing fixes a pose along y, and x only through the ramp's two kinks. Scans of the UTM-30
+// there, with its range noise, turn most cells on the slope and beyond into strips (one fan
+// line each), whose normals the coarser cell does not give either. Matched as bare points
+// against the surfels round them they pulled the scan metres along y (1.9-4.4 m from three
+// places, when measured): a slide that the geometry does not allow anywhere but invents.
+// With their normals from their 3x3x3 neighbourhood they stay where they are. The local map
+// is the SLAM's (0.5 m cells): four half-rotations, 0.3 m apart; the scan 0.3 m further on
+// is registered from the true pose, without a prior.
+TEST(SurfelRegistration, NoisyScansOfARampInventNoSlideAlongIt) {
+  const auto scenario = tools::load_scenario(source_dir() + "/worlds/wip/ramp.yaml");
+  const sim::World world = sim::World::build(scenario.world, scenario.seed);
+  sim::laser::EmbreeScene scene(world, scenario.robot);
+  scene.update(0, Eigen::Isometry3d(Eigen::Translation3d(0, 0, -100)),
+               std::vector<double>(scenario.robot.wheels.size(), 0.0));
+  const sim::laser::LaserConfig config = scenario.simulation.lasers.front();
+  ASSERT_TRUE(config.noise);
+  const auto sensor_at = [&](double x) {
+    return Eigen::Isometry3d(Eigen::Translation3d(x, 0, world.terrain().height(x, 0) + 0.75));
+  };
+  // Half-rotation k of the scanner at T, as beams in the world frame.
+  const auto beams_of = [&](const Eigen::Isometry3d& T, int k, std::uint64_t seed) {
+    sim::laser::LaserModel laser(config, world.materials(), sim::Material{}, seed);
+    std::vector<robot::LaserReturn> returns;
+    const robot::TimeNs period = config.pattern->scan_period();
+    laser.scan(k * period, (k + 1) * period, T, T, scene, 1, returns);
+    const std::vector<sim::laser::Ray> rays = laser.last_rays();
+    std::vector<mapping::ScanBeam> beams;
+    for (std::size_t i = 0; i < returns.size(); ++i) {
+      if (returns[i].range <= 0.f) continue;
+      beams.push_back({rays[i].origin.cast<double>(),
+                       (rays[i].origin + returns[i].range * rays[i].direction).cast<double>(),
+                       config.sigma_near_m});
+    }
+    return beams;
+  };
+  const mapping::SurfelSlamConfig slam;
+  for (const double x : {-4.0, -2.0, 0.0}) {
+    SurfelMap model(slam.local_map, sensor_at(x).translation());
+    for (int k = 4; k >= 1; --k)
+      model.insert_scan(beams_of(sensor_at(x - 0.3 * (k - 1)), k % 2, k));
+    const Eigen::Isometry3d truth = sensor_at(x + 0.3);
+    SurfelMapConfig scene_config = slam.local_map;
+    scene_config.max_points_per_cell = 0;
+    SurfelMap scan(scene_config);
+    for (const auto& b : beams_of(truth, 0, 9)) {
+      const Eigen::Vector3d point = truth.inverse() * b.point;
+      scan.insert(point, (point - truth.inverse() * b.origin).normalized(), b.sigma_m);
+    }
+    const auto result = mapping::register_surfels(scan, model, truth, slam.registration);
+    const Eigen::Isometry3d E = truth.inverse() * result.T_model_scene;
+    std::printf("from x = %.0f: %d surfels (%d matched), error x %.1f mm y %.1f mm, %.3f deg\n", x,
+                result.surfels, result.matched, 1e3 * E.translation().x(),
+                1e3 * E.translation().y(), Eigen::AngleAxisd(E.linear()).angle() / kDeg);
+    EXPECT_LT(std::abs(E.translation().y()), 0.1) << x;
+    EXPECT_LT(std::abs(E.translation().x()), 0.05) << x;
+    EXPECT_LT(Eigen::AngleAxisd(E.linear()).angle() / kDeg, 1.0) << x;
+  }
+}
+
 TEST(PclBaseline, IcpSetUpAsPclsOwnTestReproducesItsBunnyMatrix) {
   // PCL's test/registration: bun0 onto bun4, point-to-point ICP, correspondences within
   // 0.05, 50 iterations, transformation epsilon 1e-8, from the identity. Its matrix is a local
