@@ -478,7 +478,7 @@ TEST(SurfelRegistration, APriorOnPositionAndHeadingHoldsTwoHalvesOfAFieldScanTog
 // is the SLAM's (0.5 m cells): four half-rotations, 0.3 m apart; the scan 0.3 m further on
 // is registered from the true pose, without a prior.
 TEST(SurfelRegistration, NoisyScansOfARampInventNoSlideAlongIt) {
-  const auto scenario = tools::load_scenario(source_dir() + "/worlds/wip/ramp.yaml");
+  const auto scenario = tools::load_scenario(source_dir() + "/worlds/ramp.yaml");
   const sim::World world = sim::World::build(scenario.world, scenario.seed);
   sim::laser::EmbreeScene scene(world, scenario.robot);
   scene.update(0, Eigen::Isometry3d(Eigen::Translation3d(0, 0, -100)),

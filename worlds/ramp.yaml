@@ -21,7 +21,7 @@ mapping:
 sensors:
   - {preset: rotating_utm30, name: utm30}
 robot:
-  urdf: ../../robot/models/field_rover.urdf
+  urdf: ../robot/models/field_rover.urdf
   start: {x: -6, y: -5, yaw_deg: 45}
 mission:
   goal: {x: 6, y: 5}
