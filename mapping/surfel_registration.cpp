@@ -119,7 +119,7 @@ Shape strip_aware_shape(const SurfelMap& map, const Surfel& s, double floor) {
   const Shape as_point = s.range_variance > 0.0
                              ? Shape{point * Eigen::Matrix3d::Identity(), false}
                              : Shape{plane_covariance(s.covariance, size, floor * size)};
-  Eigen::Vector3d n;
+  Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
   Surfel parent;
   const bool from_parent = s.level + 1 < map.config().levels &&
                            map.surfel(s.level + 1, map.cell_of(s.level + 1, s.mean), parent) &&
@@ -323,7 +323,8 @@ SurfelRegistrationResult register_surfels(const SurfelMap& scene, const SurfelMa
   SurfelRegistrationResult result;
   result.T_model_scene = initial_T_model_scene;
   Registration registration(model, config);
-  const Eigen::Isometry3d prior_mean = config.prior_mean.value_or(initial_T_model_scene);
+  const Eigen::Isometry3d& offset = config.prior_scene_offset;
+  const Eigen::Isometry3d prior_mean = config.prior_mean.value_or(initial_T_model_scene * offset);
   const int levels = std::min(scene.config().levels, model.config().levels);
   const int first_stage = config.coarse_to_fine ? levels - 1 : 0;
   Matrix6 H = Matrix6::Zero();
@@ -344,7 +345,7 @@ SurfelRegistrationResult register_surfels(const SurfelMap& scene, const SurfelMa
       Vector6 g;
       const double before =
           Registration::cost(surfels, pairings, result.T_model_scene, &H, &g) +
-          prior_cost(result.T_model_scene, prior_mean, config.prior_information, &H, &g);
+          prior_cost(result.T_model_scene * offset, prior_mean, config.prior_information, &H, &g);
       // Levenberg-Marquardt on the fixed assignment: damp until the step lowers the cost.
       for (int attempt = 0; attempt < 10; ++attempt) {
         Matrix6 A = H;
@@ -352,7 +353,7 @@ SurfelRegistrationResult register_surfels(const SurfelMap& scene, const SurfelMa
         const Vector6 delta = A.ldlt().solve(-g);
         const Eigen::Isometry3d candidate = apply(delta, result.T_model_scene);
         if (Registration::cost(surfels, pairings, candidate) +
-                prior_cost(candidate, prior_mean, config.prior_information) <=
+                prior_cost(candidate * offset, prior_mean, config.prior_information) <=
             before) {
           result.T_model_scene = candidate;
           lambda = std::max(lambda * 0.3, 1e-9);
@@ -370,6 +371,30 @@ SurfelRegistrationResult register_surfels(const SurfelMap& scene, const SurfelMa
   // The covariance of the final assignment's Gaussian likelihood.
   Eigen::FullPivLU<Matrix6> lu(H);
   if (lu.isInvertible()) result.covariance = lu.inverse();
+  return result;
+}
+
+SurfelRegistrationResult register_scan(const std::vector<ScanBeam>& beams, const SurfelMap& map,
+                                       const Eigen::Isometry3d& predicted_T_map_sensor,
+                                       const SurfelRegistrationConfig& config) {
+  // Frame A: the map's axes, its origin on the coarsest level's lattice next to the sensor.
+  const double lattice = map.cell_size(map.config().levels - 1);
+  const Eigen::Vector3d origin =
+      (predicted_T_map_sensor.translation() / lattice).array().round() * lattice;
+  const Eigen::Isometry3d T_A_sensor = Eigen::Translation3d(-origin) * predicted_T_map_sensor;
+  SurfelMapConfig scene_config = map.config();
+  scene_config.max_points_per_cell = 0;
+  SurfelMap scene(scene_config, T_A_sensor.translation());
+  for (const ScanBeam& b : beams) {
+    const Eigen::Vector3d point = T_A_sensor * b.point;
+    scene.insert(point, (point - T_A_sensor * b.origin).normalized(), b.sigma_m);
+  }
+  SurfelRegistrationConfig in_A = config;
+  in_A.prior_mean = config.prior_mean.value_or(predicted_T_map_sensor);
+  in_A.prior_scene_offset = T_A_sensor;
+  SurfelRegistrationResult result =
+      register_surfels(scene, map, Eigen::Isometry3d(Eigen::Translation3d(origin)), in_A);
+  result.T_model_scene = result.T_model_scene * T_A_sensor;
   return result;
 }
 

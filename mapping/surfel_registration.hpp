@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include <optional>
+#include <vector>
 
 #include "mapping/surfel_map.hpp"
 
@@ -31,6 +32,9 @@ struct SurfelRegistrationConfig {
   Eigen::Matrix<double, 6, 6> prior_information = Eigen::Matrix<double, 6, 6>::Zero();
   // Where the prior is centred, when not on the initial pose.
   std::optional<Eigen::Isometry3d> prior_mean;
+  // The prior holds T_model_scene * prior_scene_offset: the pose of a frame rigidly tied to
+  // the scene's, for a scene given in a frame other than the one the prior speaks of.
+  Eigen::Isometry3d prior_scene_offset = Eigen::Isometry3d::Identity();
 };
 
 struct SurfelRegistrationResult {
@@ -47,5 +51,17 @@ struct SurfelRegistrationResult {
 SurfelRegistrationResult register_surfels(const SurfelMap& scene, const SurfelMap& model,
                                           const Eigen::Isometry3d& initial_T_model_scene,
                                           const SurfelRegistrationConfig& config = {});
+
+// One scan registered to a map: `beams` in the sensor's frame, `predicted_T_map_sensor` the
+// starting pose; the result's T_model_scene is the sensor's pose in the map. The scan becomes
+// its own surfel map (statistics only, the map's configuration) in a frame turned as the
+// map's and offset from it by whole cells of every level, so that at the prediction its cells
+// are the map's: built in its sensor's frame, a cell's surfel is another piece of curved or
+// rough ground than the map's cell there, and from their true poses scans registered 4-12 cm
+// (noise-free) to 35 cm (with the range noise) off in the rubble world, towards where the map
+// had been scanned from. A prior in `config` speaks of the sensor's pose.
+SurfelRegistrationResult register_scan(const std::vector<ScanBeam>& beams, const SurfelMap& map,
+                                       const Eigen::Isometry3d& predicted_T_map_sensor,
+                                       const SurfelRegistrationConfig& config = {});
 
 }  // namespace crossbench::mapping

@@ -138,19 +138,13 @@ void SurfelSlam::close_scan() {
   const Eigen::Isometry3d prediction = T_local_odom_ * T_odom_sensor;
   Eigen::Isometry3d T_local_sensor = prediction;
   if (started_) {
-    // The scan's own map, in its sensor frame, statistics only.
-    SurfelMapConfig scene_config = config_.local_map;
-    scene_config.max_points_per_cell = 0;
-    SurfelMap scene(scene_config);
-    for (const ScanBeam& b : deskewed->beams)
-      scene.insert(b.point, (b.point - b.origin).normalized(), b.sigma_m);
     SurfelRegistrationConfig registration = config_.registration;
     // The prior keeps the prediction's position and heading, but takes the tilt from the
     // odometry's own, which the accelerometer ties to gravity (see the config).
     registration.prior_mean = levelled(prediction, T_odom_sensor);
     registration.prior_information = prediction_information(config_);
     const SurfelRegistrationResult r =
-        register_surfels(scene, local_map_, prediction, registration);
+        register_scan(deskewed->beams, local_map_, prediction, registration);
     const Eigen::Isometry3d correction = prediction.inverse() * r.T_model_scene;
     if (r.surfels > 0 && r.matched >= config_.min_matched_fraction * r.surfels &&
         correction.translation().norm() <= config_.max_correction_m &&

@@ -47,14 +47,19 @@ struct SurfelSlamConfig {
   // The prior on each scan's registration: the odometry's prediction, with this uncertainty
   // (one sigma per 3D scan). The surfels of level ground say little about the horizontal
   // position or the heading: two noise-free half-rotation scans of the planetary field from
-  // one pose registered 2.9 m and 23 deg apart without it. Over one scan the wheels and the
-  // gyro are good to a centimetre and a tenth of a degree (the flagship's odometry drifts
-  // 0.3 % of the distance). The prior's tilt is the odometry's own, which a filtered
+  // one pose registered 2.9 m and 23 deg apart without it. Over one scan the gyro is good to
+  // a tenth of a degree, and the wheels to a centimetre on firm ground (the flagship's
+  // odometry drifts 0.3 % of the distance), but they slip by 10-25 cm in a scan against a
+  // rock or at a ramp's foot. With each scan's surfels formed in the local map's own cells
+  // (register_scan) the registration no longer pulls back towards where the map was scanned
+  // from, and 5 cm leaves the position to it where the ground fixes it: slam_loop seeds 1-3
+  // ATE 6.9 / 8.7 / 11.0 cm (with 1 cm: 21 / 12 / 17; with 3 cm seed 1 ended off its goal,
+  // ATE 28 cm). The prior's tilt is the odometry's own, which a filtered
   // accelerometer ties to gravity (about a degree off on rough ground), not the one carried
   // from the last scan: nothing else levels the local map. Its height is held loosely: the
   // ground's surfels fix it. (Flagship, tilt sigma 3 / 1 / 0.5 deg: ATE 5.0 / 3.4 / 3.4 cm
   // against the odometry's 4.5 / 3.2 / 3.3 in the same runs.)
-  double prediction_sigma_m = 0.01;  // horizontal
+  double prediction_sigma_m = 0.05;  // horizontal
   double prediction_sigma_heading_rad = 0.002;
   double prediction_sigma_vertical_m = 0.05;
   double prediction_sigma_tilt_rad = 0.017453292519943295;  // 1 deg

@@ -468,56 +468,99 @@ TEST(SurfelRegistration, APriorOnPositionAndHeadingHoldsTwoHalvesOfAFieldScanTog
   EXPECT_GT(error_of(slid.T_model_scene, Eigen::Isometry3d::Identity()).translation_m, 0.3);
 }
 
+// Half-rotation scans of the UTM-30 in a shipped world, from level sensor poses 0.75 m over
+// the ground at (x, 0), the rover out of the rays' way: beams in the world frame.
+class WorldScans {
+ public:
+  explicit WorldScans(const std::string& world_file, bool noise = true)
+      : scenario_(tools::load_scenario(source_dir() + world_file)),
+        world_(sim::World::build(scenario_.world, scenario_.seed)),
+        scene_(world_, scenario_.robot),
+        config_(scenario_.simulation.lasers.front()) {
+    scene_.update(0, Eigen::Isometry3d(Eigen::Translation3d(0, 0, -100)),
+                  std::vector<double>(scenario_.robot.wheels.size(), 0.0));
+    config_.noise = noise;
+  }
+  const sim::laser::LaserConfig& laser() const { return config_; }
+  Eigen::Isometry3d sensor_at(double x) const {
+    return Eigen::Isometry3d(Eigen::Translation3d(x, 0, world_.terrain().height(x, 0) + 0.75));
+  }
+  // Half-rotation k from T, its range noise drawn from `seed`.
+  std::vector<mapping::ScanBeam> beams(const Eigen::Isometry3d& T, int k,
+                                       std::uint64_t seed) const {
+    sim::laser::LaserModel laser(config_, world_.materials(), sim::Material{}, seed);
+    std::vector<robot::LaserReturn> returns;
+    const robot::TimeNs period = config_.pattern->scan_period();
+    laser.scan(k * period, (k + 1) * period, T, T, scene_, 1, returns);
+    const std::vector<sim::laser::Ray> rays = laser.last_rays();
+    std::vector<mapping::ScanBeam> out;
+    for (std::size_t i = 0; i < returns.size(); ++i) {
+      if (returns[i].range <= 0.f) continue;
+      out.push_back({rays[i].origin.cast<double>(),
+                     (rays[i].origin + returns[i].range * rays[i].direction).cast<double>(),
+                     config_.noise ? config_.sigma_near_m : 0.0});
+    }
+    return out;
+  }
+  // The SLAM's local map of four half-rotations taken 0.3 m apart, the last at x.
+  SurfelMap local_map(double x) const {
+    SurfelMap map(mapping::SurfelSlamConfig{}.local_map, sensor_at(x).translation());
+    for (int k = 4; k >= 1; --k) map.insert_scan(beams(sensor_at(x - 0.3 * (k - 1)), k % 2, k));
+    return map;
+  }
+
+ private:
+  tools::Scenario scenario_;
+  sim::World world_;
+  sim::laser::EmbreeScene scene_;
+  sim::laser::LaserConfig config_;
+};
+
+// `beams` (world frame, taken from `T`) as a statistics-only surfel map in T's sensor frame.
+SurfelMap sensor_frame_map(const std::vector<mapping::ScanBeam>& beams,
+                           const Eigen::Isometry3d& T) {
+  SurfelMapConfig config = mapping::SurfelSlamConfig{}.local_map;
+  config.max_points_per_cell = 0;
+  SurfelMap map(config);
+  for (const auto& b : beams) {
+    const Eigen::Vector3d point = T.inverse() * b.point;
+    map.insert(point, (point - T.inverse() * b.origin).normalized(), b.sigma_m);
+  }
+  return map;
+}
+
+// The beams of `beams` (world frame, taken from `T`) in T's sensor frame.
+std::vector<mapping::ScanBeam> in_sensor_frame(std::vector<mapping::ScanBeam> beams,
+                                               const Eigen::Isometry3d& T) {
+  for (auto& b : beams) {
+    b.origin = T.inverse() * b.origin;
+    b.point = T.inverse() * b.point;
+  }
+  return beams;
+}
+
 // The ramp world's ground is a function of x alone (level, a 15 deg ramp, level above):
 // nothing fixes a pose along y, and x only through the ramp's two kinks. Scans of the UTM-30
 // there, with its range noise, turn most cells on the slope and beyond into strips (one fan
 // line each), whose normals the coarser cell does not give either. Matched as bare points
-// against the surfels round them they pulled the scan metres along y (1.9-4.4 m from three
-// places, when measured): a slide that the geometry does not allow anywhere but invents.
-// With their normals from their 3x3x3 neighbourhood they stay where they are. The local map
-// is the SLAM's (0.5 m cells): four half-rotations, 0.3 m apart; the scan 0.3 m further on
-// is registered from the true pose, without a prior.
+// against the surfels round them they pulled the scan metres along y (2.0 m from one of the
+// three places here; 1.9-4.4 m from all three when the maps took the range noise out): a
+// slide that the geometry does not allow anywhere but invents.
+// With their normals from their 3x3x3 neighbourhood they stay where they are. The scan 0.3 m
+// on from the SLAM's local map is registered from its true pose, without a prior, in its
+// sensor frame's cells (as the SLAM registered before register_scan).
 TEST(SurfelRegistration, NoisyScansOfARampInventNoSlideAlongIt) {
-  const auto scenario = tools::load_scenario(source_dir() + "/worlds/ramp.yaml");
-  const sim::World world = sim::World::build(scenario.world, scenario.seed);
-  sim::laser::EmbreeScene scene(world, scenario.robot);
-  scene.update(0, Eigen::Isometry3d(Eigen::Translation3d(0, 0, -100)),
-               std::vector<double>(scenario.robot.wheels.size(), 0.0));
-  const sim::laser::LaserConfig config = scenario.simulation.lasers.front();
-  ASSERT_TRUE(config.noise);
-  const auto sensor_at = [&](double x) {
-    return Eigen::Isometry3d(Eigen::Translation3d(x, 0, world.terrain().height(x, 0) + 0.75));
-  };
-  // Half-rotation k of the scanner at T, as beams in the world frame.
-  const auto beams_of = [&](const Eigen::Isometry3d& T, int k, std::uint64_t seed) {
-    sim::laser::LaserModel laser(config, world.materials(), sim::Material{}, seed);
-    std::vector<robot::LaserReturn> returns;
-    const robot::TimeNs period = config.pattern->scan_period();
-    laser.scan(k * period, (k + 1) * period, T, T, scene, 1, returns);
-    const std::vector<sim::laser::Ray> rays = laser.last_rays();
-    std::vector<mapping::ScanBeam> beams;
-    for (std::size_t i = 0; i < returns.size(); ++i) {
-      if (returns[i].range <= 0.f) continue;
-      beams.push_back({rays[i].origin.cast<double>(),
-                       (rays[i].origin + returns[i].range * rays[i].direction).cast<double>(),
-                       config.sigma_near_m});
-    }
-    return beams;
-  };
+  const WorldScans field("/worlds/ramp.yaml");
+  ASSERT_TRUE(field.laser().noise);
   const mapping::SurfelSlamConfig slam;
   for (const double x : {-4.0, -2.0, 0.0}) {
-    SurfelMap model(slam.local_map, sensor_at(x).translation());
-    for (int k = 4; k >= 1; --k)
-      model.insert_scan(beams_of(sensor_at(x - 0.3 * (k - 1)), k % 2, k));
-    const Eigen::Isometry3d truth = sensor_at(x + 0.3);
-    SurfelMapConfig scene_config = slam.local_map;
-    scene_config.max_points_per_cell = 0;
-    SurfelMap scan(scene_config);
-    for (const auto& b : beams_of(truth, 0, 9)) {
-      const Eigen::Vector3d point = truth.inverse() * b.point;
-      scan.insert(point, (point - truth.inverse() * b.origin).normalized(), b.sigma_m);
-    }
-    const auto result = mapping::register_surfels(scan, model, truth, slam.registration);
+    const SurfelMap model = field.local_map(x);
+    const Eigen::Isometry3d truth = field.sensor_at(x + 0.3);
+    // The SLAM's maps take no range noise out (SurfelSlamConfig::model_range_noise), nor here.
+    auto beams = field.beams(truth, 0, 9);
+    for (auto& b : beams) b.sigma_m = 0.0;
+    const auto result =
+        mapping::register_surfels(sensor_frame_map(beams, truth), model, truth, slam.registration);
     const Eigen::Isometry3d E = truth.inverse() * result.T_model_scene;
     std::printf("from x = %.0f: %d surfels (%d matched), error x %.1f mm y %.1f mm, %.3f deg\n", x,
                 result.surfels, result.matched, 1e3 * E.translation().x(),
@@ -525,6 +568,33 @@ TEST(SurfelRegistration, NoisyScansOfARampInventNoSlideAlongIt) {
     EXPECT_LT(std::abs(E.translation().y()), 0.1) << x;
     EXPECT_LT(std::abs(E.translation().x()), 0.05) << x;
     EXPECT_LT(Eigen::AngleAxisd(E.linear()).angle() / kDeg, 1.0) << x;
+  }
+}
+
+// register_scan forms the scan's surfels in the map's own cells. Noise-free scans of the
+// rubble world (250 rocks of 10-40 cm and cinder blocks under 0.5 m cells): the scan 0.3 m
+// on from the SLAM's local map, registered from its true pose without a prior, stays within
+// 3 cm and 0.5 deg of it. In its sensor frame's cells the same scans ended 11-114 mm and up
+// to 1.5 m off (printed beside), back towards where the map had been scanned from.
+TEST(SurfelRegistration, AScanInTheMapsOwnCellsStaysAtItsTruePoseOnRoughGround) {
+  const WorldScans field("/worlds/wip/rubble.yaml", false);
+  const mapping::SurfelSlamConfig slam;
+  for (const double x : {-4.0, 0.0, 3.0}) {
+    const SurfelMap model = field.local_map(x);
+    const Eigen::Isometry3d truth = field.sensor_at(x + 0.3);
+    const auto beams = field.beams(truth, 0, 9);
+    const auto result =
+        mapping::register_scan(in_sensor_frame(beams, truth), model, truth, slam.registration);
+    const auto e = error_of(result.T_model_scene, truth);
+    const auto sensor_frame = error_of(
+        mapping::register_surfels(sensor_frame_map(beams, truth), model, truth, slam.registration)
+            .T_model_scene,
+        truth);
+    std::printf("x = %.0f: %.1f mm %.3f deg (in the sensor frame's cells %.1f mm %.3f deg)\n", x,
+                1e3 * e.translation_m, e.rotation_deg, 1e3 * sensor_frame.translation_m,
+                sensor_frame.rotation_deg);
+    EXPECT_LT(e.translation_m, 0.03) << x;
+    EXPECT_LT(e.rotation_deg, 0.5) << x;
   }
 }
 

@@ -166,14 +166,12 @@ void BM_Surfel(benchmark::State& state) {
       model.recentre(T.translation());
       model.insert_scan(beams);
     };
+    // As the SLAM registers: the scan's surfels in the map's own cells (register_scan).
     const auto align = [&](int k, const Eigen::Isometry3d& guess) {
-      mapping::SurfelMapConfig scene_config = config;
-      scene_config.max_points_per_cell = 0;
-      mapping::SurfelMap scene(scene_config);
       const Scan& scan = seq.scans[static_cast<std::size_t>(k)];
-      for (std::size_t i = 0; i < scan.points.size(); ++i)
-        scene.insert(scan.points[i], scan.beams[i], sigma_m);
-      return mapping::register_surfels(scene, model, guess, registration).T_model_scene;
+      std::vector<mapping::ScanBeam> beams;
+      for (const auto& p : scan.points) beams.push_back({Eigen::Vector3d::Zero(), p, sigma_m});
+      return mapping::register_scan(beams, model, guess, registration).T_model_scene;
     };
     estimate = scan_to_map(insert, align, seconds);
   }
