@@ -34,7 +34,35 @@ struct SurfaceTable : TerrainContactSource {
   std::vector<double> rolling_resistance;
   double wheel_friction = 1.0;
   double chassis_friction = 0.5;
+  // The shape's internal-edge table (btAdjustInternalEdgeContacts), made at the first contact
+  // that needs it: only contacts other than the tyres' on the terrain do, many runs have none,
+  // and building it over a whole heightfield took 17 % of a flagship run. A copied table
+  // starts without one (it belongs to its own shape).
+  struct LazyEdgeInfo {
+    LazyEdgeInfo() = default;
+    LazyEdgeInfo(const LazyEdgeInfo&) {}
+    LazyEdgeInfo& operator=(const LazyEdgeInfo&) {
+      map.reset();
+      return *this;
+    }
+    std::unique_ptr<btTriangleInfoMap> map;
+  };
+  mutable LazyEdgeInfo edge_info;
 };
+
+// The static shape's internal-edge table, generated on first use.
+void ensure_edge_info(const SurfaceTable& table, const btCollisionObject& object) {
+  if (table.edge_info.map) return;
+  table.edge_info.map = std::make_unique<btTriangleInfoMap>();
+  auto* shape = const_cast<btCollisionShape*>(object.getCollisionShape());
+  if (shape->getShapeType() == TERRAIN_SHAPE_PROXYTYPE) {
+    btGenerateInternalEdgeInfo(static_cast<btHeightfieldTerrainShape*>(shape),
+                               table.edge_info.map.get());
+  } else if (shape->getShapeType() == TRIANGLE_MESH_SHAPE_PROXYTYPE) {
+    btGenerateInternalEdgeInfo(static_cast<btBvhTriangleMeshShape*>(shape),
+                               table.edge_info.map.get());
+  }
+}
 
 struct WheelInfo {
   double radius = 0.0;
@@ -72,9 +100,12 @@ bool on_contact_added(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, i
   const bool sampled = tag == kTagWheel &&
                        mesh->getCollisionShape()->getShapeType() == TERRAIN_SHAPE_PROXYTYPE &&
                        other->getCollisionShape()->getShapeType() == CYLINDER_SHAPE_PROXYTYPE;
-  if (!sampled) btAdjustInternalEdgeContacts(cp, mesh, other, part, triangle);
   const auto* table =
       static_cast<const SurfaceTable*>(mesh->getCollisionObject()->getUserPointer());
+  if (!sampled) {
+    if (table != nullptr) ensure_edge_info(*table, *mesh->getCollisionObject());
+    btAdjustInternalEdgeContacts(cp, mesh, other, part, triangle);
+  }
   if (table == nullptr || triangle < 0) return true;
   // With flipped quad edges Bullet's first triangle of a cell is our second, (00, 11, 01).
   const std::size_t global =
@@ -140,7 +171,6 @@ struct PhysicsWorld::Impl {
   std::vector<std::unique_ptr<btTypedConstraint>> constraints;
 
   std::unique_ptr<btTriangleIndexVertexArray> object_triangles;
-  std::unique_ptr<btTriangleInfoMap> terrain_info, object_info;
   SurfaceTable terrain_surface, object_surface;
   std::vector<btRigidBody*> static_bodies;  // terrain, then static objects if any
   std::vector<WheelInfo> wheel_infos;
@@ -220,8 +250,6 @@ struct PhysicsWorld::Impl {
                                                                *lo, *hi, 2, true);
     terrain->setLocalScaling(btVector3(static_cast<btScalar>(hf.resolution()),
                                        static_cast<btScalar>(hf.resolution()), 1));
-    terrain_info = std::make_unique<btTriangleInfoMap>();
-    btGenerateInternalEdgeInfo(terrain.get(), terrain_info.get());
     // Bullet centres a heightfield on its bounding box.
     const Eigen::Vector2d centre = 0.5 * (hf.origin() + hf.max_corner());
     btTransform T_world_terrain = btTransform::getIdentity();
@@ -239,8 +267,6 @@ struct PhysicsWorld::Impl {
         static_cast<int>(sizeof(Eigen::Vector3f)));
     static_assert(sizeof(btScalar) == sizeof(float), "the shared triangle buffer is float");
     auto objects = std::make_unique<btBvhTriangleMeshShape>(object_triangles.get(), true);
-    object_info = std::make_unique<btTriangleInfoMap>();
-    btGenerateInternalEdgeInfo(objects.get(), object_info.get());
     add_static(std::move(objects), btTransform::getIdentity(), object_surface);
   }
 

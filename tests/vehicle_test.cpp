@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "tests/test_support.hpp"
@@ -106,6 +107,46 @@ TEST(Vehicle, HoldsOnAGentleSlopeAndSlidesOnOneSteeperThanFrictionAllows) {
 
 namespace crossbench::test {
 namespace {
+
+// A ridge 0.3 m high and 0.2 m wide across the way: driven straight at it at 0.5 m/s, the
+// rover climbs onto it and comes to rest high-centred, its chassis on the ridge and its
+// wheels spinning either side. Only such a contact (not a tyre's) asks for the terrain's
+// internal-edge table, which the physics makes at that first contact rather than up front
+// (a fifth of a flagship run's time, for a table no shipped world uses); runs over a ridge
+// were byte-identical either way when measured. Resting, the chassis holds still.
+TEST(Vehicle, HighCentredOnARidgeItsChassisRestsThere) {
+  const robot::RobotModel rover = load_rover();
+  sim::StepTerrain ridge;
+  ridge.at_m = -0.1;
+  ridge.height_m = 0.3;
+  ridge.region.min[0] = -0.1;
+  ridge.region.max[0] = 0.1;
+  ridge.region.min[1] = -3.0;
+  ridge.region.max[1] = 3.0;
+  sim::WorldConfig config = world_with(sim::FlatTerrain{}, 12.0, 0.05);
+  config.terrain.generators.push_back(ridge);
+  const sim::World world = sim::World::build(config, 1);
+  sim::SimulatorConfig sim_config = config_for(10.0);
+  sim_config.start_xy_yaw = Eigen::Vector3d(-2.0, 0.0, 0.0);
+  sim::Simulator sim(world, rover, sim_config);
+  const double level_z = sim.state().T_world_base.translation().z();
+  double low = 1e9, high = -1e9;  // the base's height over the last 2 s
+  ScriptedDriver driver([&](TimeNs t, const robot::Odometry&) {
+    if (t >= from_seconds(8.0)) {
+      low = std::min(low, sim.state().T_world_base.translation().z());
+      high = std::max(high, sim.state().T_world_base.translation().z());
+    }
+    return DriveCommand{0, 0.5, 0.0};
+  });
+  const sim::RunOutcome out = sim.run(driver);
+  EXPECT_EQ(out.reason, sim::EndReason::kTimeLimit);  // no tip-over
+  const Eigen::Vector3d end = sim.state().T_world_base.translation();
+  std::printf("at rest at x = %.3f m, %.3f m over level, its height within %.1f mm\n", end.x(),
+              end.z() - level_z, 1e3 * (high - low));
+  EXPECT_NEAR(end.x(), 0.0, 0.3);      // on the ridge
+  EXPECT_GT(end.z(), level_z + 0.05);  // lifted by it
+  EXPECT_LT(high - low, 0.005);        // and still
+}
 
 TEST(Vehicle, SixWheelerWithMirroredAxesDrivesStraight) {
   // Right-side axes point -y: a wrong sign would spin it in place instead.
