@@ -57,9 +57,9 @@ SurfelRegistrationResult register_surfels(const SurfelMap& scene, const SurfelMa
 // its own surfel map (statistics only, the map's configuration) in a frame turned as the
 // map's and offset from it by whole cells of every level, so that at the prediction its cells
 // are the map's: built in its sensor's frame, a cell's surfel is another piece of curved or
-// rough ground than the map's cell there, and from their true poses scans registered 4-12 cm
-// (noise-free) to 35 cm (with the range noise) off in the rubble world, towards where the map
-// had been scanned from. A prior in `config` speaks of the sensor's pose.
+// rough ground than the map's cell there, and noise-free scans of the rubble world registered
+// from their true poses 11-114 mm and up to 1.5 m off, towards where the map had been
+// scanned from (tests/surfel_test). A prior in `config` speaks of the sensor's pose.
 SurfelRegistrationResult register_scan(const std::vector<ScanBeam>& beams, const SurfelMap& map,
                                        const Eigen::Isometry3d& predicted_T_map_sensor,
                                        const SurfelRegistrationConfig& config = {});

@@ -35,9 +35,9 @@ struct SurfaceTable : TerrainContactSource {
   double wheel_friction = 1.0;
   double chassis_friction = 0.5;
   // The shape's internal-edge table (btAdjustInternalEdgeContacts), made at the first contact
-  // that needs it: only contacts other than the tyres' on the terrain do, many runs have none,
-  // and building it over a whole heightfield took 17 % of a flagship run. A copied table
-  // starts without one (it belongs to its own shape).
+  // that needs it: only contacts other than the tyres' on the terrain do, no shipped world
+  // has one, and building it over a whole heightfield took 17 % of a flagship run. A copied
+  // table starts without one (it belongs to its own shape).
   struct LazyEdgeInfo {
     LazyEdgeInfo() = default;
     LazyEdgeInfo(const LazyEdgeInfo&) {}
