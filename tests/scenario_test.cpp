@@ -226,13 +226,19 @@ TEST(Scenario, BadOverridesNameTheSet) {
   const auto file = write_scenario(
       "ok2.yaml",
       robot_line() + "mission: {goal: {x: 3, y: 1}}\nworld: {objects: [{shape: box}]}\n");
-  const auto problems =
-      problems_of(file, {"world.objects[5].pose.x=1", "mission.time_limit_s=soon", "seed"});
-  ASSERT_EQ(problems.size(), 3u);
+  const auto problems = problems_of(file, {"world.objects[5].pose.x=1", "mission.time_limit_s=soon",
+                                           "seed", "world.objects.0.pose.x=2", "robot.urdf.x=1"});
+  ASSERT_EQ(problems.size(), 5u);
   for (const auto& p : problems) EXPECT_EQ(p.file.rfind("--set", 0), 0u) << p.to_string();
   EXPECT_NE(find(problems, "world.objects[5].pose.x")->message.find("past the end"),
             std::string::npos);
   EXPECT_NE(find(problems, "mission.time_limit_s")->message.find("expected a number"),
+            std::string::npos);
+  // A list item written with a dot: the message says how to write it.
+  EXPECT_NE(find(problems, "world.objects.0.pose.x")->message.find("world.objects[0]"),
+            std::string::npos)
+      << find(problems, "world.objects.0.pose.x")->message;
+  EXPECT_NE(find(problems, "robot.urdf.x")->message.find("robot.urdf is a single value"),
             std::string::npos);
 }
 

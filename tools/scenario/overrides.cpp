@@ -35,6 +35,28 @@ bool parse_path(const std::string& path, std::vector<Step>& steps) {
   return !steps.empty();
 }
 
+// The path of the first `count` steps, as it is written.
+std::string written(const std::vector<Step>& steps, std::size_t count) {
+  std::string out;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (const auto* key = std::get_if<std::string>(&steps[i])) {
+      if (!out.empty()) out += '.';
+      out += *key;
+    } else {
+      out += '[';
+      out += std::to_string(std::get<std::size_t>(steps[i]));
+      out += ']';
+    }
+  }
+  return out;
+}
+
+bool all_digits(const std::string& s) {
+  for (char c : s)
+    if (!std::isdigit(static_cast<unsigned char>(c))) return false;
+  return !s.empty();
+}
+
 }  // namespace
 
 void apply_override(YAML::Node& root, const std::string& assignment, Diagnostics& diagnostics) {
@@ -61,7 +83,19 @@ void apply_override(YAML::Node& root, const std::string& assignment, Diagnostics
     const bool last = i + 1 == steps.size();
     if (const auto* key = std::get_if<std::string>(&steps[i])) {
       if (node.IsDefined() && !node.IsNull() && !node.IsMap()) {
-        fail("'" + *key + "' is a key, but what it indexes is not a map");
+        const std::string above = written(steps, i);
+        if (node.IsSequence()) {
+          // `sensors.0.noise` for `sensors[0].noise`: say how a list item is written.
+          std::string item = above;
+          item += '[';
+          item += all_digits(*key) ? *key : std::string("i");
+          item += ']';
+          fail("'" + *key + "' is a key, but " + above + " is a list (" +
+               std::to_string(node.size()) + (node.size() == 1 ? " item" : " items") +
+               "): an item is " + item);
+        } else {
+          fail("'" + *key + "' is a key, but " + above + " is a single value, not a map");
+        }
         return;
       }
       if (last) {
