@@ -516,19 +516,6 @@ class WorldScans {
   sim::laser::LaserConfig config_;
 };
 
-// `beams` (world frame, taken from `T`) as a statistics-only surfel map in T's sensor frame.
-SurfelMap sensor_frame_map(const std::vector<mapping::ScanBeam>& beams,
-                           const Eigen::Isometry3d& T) {
-  SurfelMapConfig config = mapping::SurfelSlamConfig{}.local_map;
-  config.max_points_per_cell = 0;
-  SurfelMap map(config);
-  for (const auto& b : beams) {
-    const Eigen::Vector3d point = T.inverse() * b.point;
-    map.insert(point, (point - T.inverse() * b.origin).normalized(), b.sigma_m);
-  }
-  return map;
-}
-
 // The beams of `beams` (world frame, taken from `T`) in T's sensor frame.
 std::vector<mapping::ScanBeam> in_sensor_frame(std::vector<mapping::ScanBeam> beams,
                                                const Eigen::Isometry3d& T) {
@@ -537,6 +524,17 @@ std::vector<mapping::ScanBeam> in_sensor_frame(std::vector<mapping::ScanBeam> be
     b.point = T.inverse() * b.point;
   }
   return beams;
+}
+
+// `beams` (world frame, taken from `T`) as a statistics-only surfel map in T's sensor frame.
+SurfelMap sensor_frame_map(const std::vector<mapping::ScanBeam>& beams,
+                           const Eigen::Isometry3d& T) {
+  SurfelMapConfig config = mapping::SurfelSlamConfig{}.local_map;
+  config.max_points_per_cell = 0;
+  SurfelMap map(config);
+  for (const auto& b : in_sensor_frame(beams, T))
+    map.insert(b.point, (b.point - b.origin).normalized(), b.sigma_m);
+  return map;
 }
 
 // The ramp world's ground is a function of x alone (level, a 15 deg ramp, level above):

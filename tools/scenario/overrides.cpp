@@ -9,17 +9,21 @@ namespace {
 
 using Step = std::variant<std::string, std::size_t>;
 
+bool all_digits(const std::string& s) {
+  for (char c : s)
+    if (!std::isdigit(static_cast<unsigned char>(c))) return false;
+  return !s.empty();
+}
+
 // "a.b[2].c" -> {"a", "b", 2, "c"}; nullopt-like empty result on bad syntax.
 bool parse_path(const std::string& path, std::vector<Step>& steps) {
   std::size_t i = 0;
   while (i < path.size()) {
     if (path[i] == '[') {
       const std::size_t close = path.find(']', i);
-      if (close == std::string::npos || close == i + 1) return false;
+      if (close == std::string::npos) return false;
       const std::string digits = path.substr(i + 1, close - i - 1);
-      for (char c : digits) {
-        if (!std::isdigit(static_cast<unsigned char>(c))) return false;
-      }
+      if (!all_digits(digits)) return false;
       steps.emplace_back(static_cast<std::size_t>(std::stoul(digits)));
       i = close + 1;
       if (i < path.size() && path[i] == '.') ++i;
@@ -51,12 +55,6 @@ std::string written(const std::vector<Step>& steps, std::size_t count) {
   return out;
 }
 
-bool all_digits(const std::string& s) {
-  for (char c : s)
-    if (!std::isdigit(static_cast<unsigned char>(c))) return false;
-  return !s.empty();
-}
-
 }  // namespace
 
 void apply_override(YAML::Node& root, const std::string& assignment, Diagnostics& diagnostics) {
@@ -83,7 +81,7 @@ void apply_override(YAML::Node& root, const std::string& assignment, Diagnostics
     const bool last = i + 1 == steps.size();
     if (const auto* key = std::get_if<std::string>(&steps[i])) {
       if (node.IsDefined() && !node.IsNull() && !node.IsMap()) {
-        const std::string above = written(steps, i);
+        const std::string above = i == 0 ? "the scenario" : written(steps, i);
         if (node.IsSequence()) {
           // `sensors.0.noise` for `sensors[0].noise`: say how a list item is written.
           std::string item = above;
