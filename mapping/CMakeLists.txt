@@ -13,6 +13,7 @@ add_library(crossbench_mapping
   map_builder.cpp
   occupancy_map.cpp
   occupancy_table.cpp
+  mixed_pixel_filter.cpp
   mount_calibration.cpp
   pcl_registration.cpp
   pose_graph.cpp

@@ -20,7 +20,8 @@ MapBuilder::MapBuilder(const MappingConfig& config, const robot::RobotModel& rob
                        std::vector<SensorMount> mounts, const Eigen::Vector2d& start_xy)
     : config_(config),
       projection_(std::move(mounts), SelfFilter(robot, config.self_filter_margin_m),
-                  ground_height_in_base(robot), config.max_range_m, config.noise_surface_slope),
+                  ground_height_in_base(robot), config.max_range_m, config.noise_surface_slope,
+                  config.mixed_pixels),
       local_occupancy_(config.occupancy, start_xy),
       composite_occupancy_(config.occupancy, start_xy),
       local_elevation_(config.elevation, start_xy),

@@ -26,7 +26,8 @@ struct MappingConfig {
   ElevationConfig elevation;
   CrossabilityLimits limits;
   double self_filter_margin_m = 0.05;
-  double max_range_m = 60.0;  // returns beyond are dropped
+  MixedPixelFilterConfig mixed_pixels;  // max_angle_rad 0: none dropped
+  double max_range_m = 60.0;            // returns beyond are dropped
   // Terrain slope (tan) assumed in a return's height spread: sideways errors on a slope are
   // height errors. 0.58 is 30 deg, about the steepest ground worth mapping finely.
   double noise_surface_slope = 0.58;

@@ -13,12 +13,16 @@ constexpr std::size_t kChunk = 32;
 }  // namespace
 
 ScanProjection::ScanProjection(std::vector<SensorMount> mounts, SelfFilter self_filter,
-                               double ground_z_base, double max_range_m, double surface_slope)
+                               double ground_z_base, double max_range_m, double surface_slope,
+                               const MixedPixelFilterConfig& mixed_pixels)
     : mounts_(std::move(mounts)),
       self_filter_(std::move(self_filter)),
       ground_z_base_(ground_z_base),
       max_range_m_(max_range_m),
-      slope2_(surface_slope * surface_slope) {}
+      slope2_(surface_slope * surface_slope) {
+  for (const SensorMount& m : mounts_)
+    mixed_pixel_filters_.emplace_back(m.neighbour_stride, m.range_sigma_m, mixed_pixels);
+}
 
 void ScanProjection::project(const robot::LaserScan& scan, const PoseBuffer& poses,
                              std::vector<Beam>& out) {
@@ -32,6 +36,10 @@ void ScanProjection::project(const robot::LaserScan& scan, const PoseBuffer& pos
     ++stats_.no_pose;
     return;
   }
+  MixedPixelFilter& mixed_pixels = mixed_pixel_filters_[mount - mounts_.begin()];
+  const std::uint64_t mixed_before = mixed_pixels.dropped();
+  mixed_pixels.mark(scan, keep_);
+  stats_.mixed_pixels += mixed_pixels.dropped() - mixed_before;
   const Eigen::Isometry3d& T_base_sensor = mount->T_base_sensor;
   const float origin_height = static_cast<float>(T_base_sensor.translation().z() - ground_z_base_);
   const double range_var = mount->range_sigma_m * mount->range_sigma_m;
@@ -56,6 +64,7 @@ void ScanProjection::project(const robot::LaserScan& scan, const PoseBuffer& pos
         ++stats_.out_of_range;
         continue;
       }
+      if (!keep_[i]) continue;
       const double ce = std::cos(r.elevation);
       const Eigen::Vector3d u_sensor =
           mount->correction

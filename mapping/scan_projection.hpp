@@ -1,12 +1,13 @@
 #pragma once
 // Turns laser slices into beams in the map frame: each return is placed with the base pose
-// of its own time (from the pose buffer), the robot's own body is filtered out, and no-returns
-// are dropped (a range of 0 says nothing about where the beam went).
+// of its own time (from the pose buffer), the robot's own body and mixed pixels are filtered
+// out, and no-returns are dropped (a range of 0 says nothing about where the beam went).
 #include <Eigen/Geometry>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "mapping/mixed_pixel_filter.hpp"
 #include "mapping/mount_calibration.hpp"
 #include "mapping/pose_buffer.hpp"
 #include "mapping/self_filter.hpp"
@@ -20,6 +21,7 @@ struct SensorMount {
   Eigen::Isometry3d T_base_sensor = Eigen::Isometry3d::Identity();
   double range_sigma_m = 0.025;    // one standard deviation of a range
   double angle_sigma_rad = 0.001;  // beam direction uncertainty (divergence, encoder)
+  int neighbour_stride = 1;  // pulses back to a pulse's spatial neighbour (channels for multi-beam)
   // A rotating mount's encoder characteristic, taken out of every return's angles.
   struct Correction {
     MountGeometry mount;
@@ -42,6 +44,7 @@ struct ProjectionStats {
   std::uint64_t returns = 0;     // beams produced
   std::uint64_t no_returns = 0;  // range 0
   std::uint64_t self_hits = 0;   // on the robot's own body
+  std::uint64_t mixed_pixels = 0;
   std::uint64_t out_of_range = 0;
   std::uint64_t unknown_sensor = 0;  // slices of a sensor without a mount
   std::uint64_t no_pose = 0;         // slices before the first pose
@@ -52,7 +55,8 @@ class ScanProjection {
   // `ground_z_base`: height of the wheel contact plane in the base frame; `surface_slope`:
   // the terrain slope (tan) assumed when turning a return's errors into a height spread.
   ScanProjection(std::vector<SensorMount> mounts, SelfFilter self_filter, double ground_z_base,
-                 double max_range_m, double surface_slope = 0.0);
+                 double max_range_m, double surface_slope = 0.0,
+                 const MixedPixelFilterConfig& mixed_pixels = {});
   // Appends the beams of one slice.
   void project(const robot::LaserScan& scan, const PoseBuffer& poses, std::vector<Beam>& out);
   const ProjectionStats& stats() const { return stats_; }
@@ -60,6 +64,8 @@ class ScanProjection {
 
  private:
   std::vector<SensorMount> mounts_;
+  std::vector<MixedPixelFilter> mixed_pixel_filters_;  // one a mount
+  std::vector<std::uint8_t> keep_;
   SelfFilter self_filter_;
   double ground_z_base_;
   double max_range_m_;

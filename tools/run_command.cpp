@@ -73,6 +73,7 @@ std::vector<mapping::SensorMount> sensor_mounts(const Scenario& scenario) {
     m.name = laser.name;
     m.T_base_sensor = scenario.robot.T_base_link(laser.mount_link).value() * laser.T_mount_sensor;
     m.range_sigma_m = laser.sigma_near_m;
+    m.neighbour_stride = laser.neighbour_stride;
     if (geometry.calibration) m.correction = {geometry.mount, *geometry.calibration};
     mounts.push_back(m);
   }
@@ -266,6 +267,7 @@ int run_command(const RunOptions& options) {
     }
     summary.map_returns = maps->projection_stats().returns;
     summary.map_self_hits = maps->projection_stats().self_hits;
+    summary.map_mixed_pixels = maps->projection_stats().mixed_pixels;
     write_summary(dir, summary);
   }
   report.samples = observer.samples();

@@ -155,6 +155,7 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
     j["maps"] = {
         {"returns_mapped", s.map_returns},
         {"self_hits_filtered", s.map_self_hits},
+        {"mixed_pixels_filtered", s.map_mixed_pixels},
         {"elevation_cells", mm.elevation_cells},
         {"elevation_rmse_m", mm.elevation_rmse_m},
         {"elevation_mean_abs_m", mm.elevation_mean_abs_m},

@@ -40,6 +40,7 @@ struct RunSummary {
   std::size_t map_points = 0;  // voxels of map.pcd / map.ply
   std::uint64_t map_returns = 0;
   std::uint64_t map_self_hits = 0;
+  std::uint64_t map_mixed_pixels = 0;
   std::vector<ExpectationCheck> expect;  // the scenario's expect block, checked
   // The navigator's planning, when it drove (wall-clock figures: reported, never used).
   std::optional<navigation::NavigatorStats> planning;
