@@ -34,8 +34,17 @@ struct SurfelSlamConfig {
   double scan_period_s = 1.0;  // a 3D scan closes after this much of one scanner
   // The first scans wait this long after the first odometry: they set the local map's tilt,
   // and the odometry's tilt filter is still settling when the rover sets off (2 deg off at
-  // 1 s on the flagship, whose start is on a 3 deg slope).
+  // 1 s on the flagship, whose start is on a 3 deg slope). A robot held still for its first
+  // scan (start_hold_s) needs no delay: its tilt is a mean of samples at rest.
   double start_delay_s = 3.0;
+  // The autonomy holds the robot still at its start until the first 3D scan is in, at most
+  // this long (then it sets off on odometry); 0: it sets off at once. Held, it drives from a
+  // pose that registration corrects, and plans from a first scan: on the rubble world, whose
+  // wheels slip 0.28 m against a rock in the first 4 s on seed 3 while a SLAM that starts on
+  // a moving rover has no scan yet, seeds 1-6 all pass held, 3 of 6 not. Not the default:
+  // held on every world, the plans from a first scan led detour and fault_latency (seed 1)
+  // the long way round, over their time limit or into a wall.
+  double start_hold_s = 0.0;
   // Whether the surfel maps take the scanner's range noise out of their covariances (and
   // match noisy strips as points). On the field it biased the height: the sequence benchmark
   // (tools/bench/sequence_bench) ends 156 mm high after 24 scans with it, 13 mm low without.
@@ -114,6 +123,9 @@ class SurfelSlam {
   // The correction from the odometry frame into the map frame: the robot's estimate is
   // T_map_odom() * T_odom_base. Identity until the first 3D scan.
   const Eigen::Isometry3d& T_map_odom() const { return T_map_odom_; }
+  // Whether the first 3D scan is in: the local map exists and the pose is corrected.
+  bool started() const { return started_; }
+  const SurfelSlamConfig& config() const { return config_; }
   const SurfelSlamStats& stats() const { return stats_; }
   const SurfelMap& local_map() const { return local_map_; }
 

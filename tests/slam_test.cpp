@@ -3,14 +3,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <optional>
 
 #include "mapping/surfel_slam.hpp"
 #include "sim/simulator.hpp"
 #include "sim/world.hpp"
 #include "tests/test_support.hpp"
+#include "tools/localized_autonomy.hpp"
 #include "tools/scenario/scenario.hpp"
 
 namespace crossbench::test {
@@ -31,6 +34,24 @@ class StandingSlam : public robot::Autonomy {
  private:
   mapping::SurfelSlam& slam_;
 };
+
+// The SLAM of a run of `scenario` on its first scanner, as tools/run_command.cpp sets it up.
+struct SlamSetup {
+  mapping::SensorMount mount;
+  mapping::SurfelSlamConfig config;
+};
+
+SlamSetup slam_setup(const tools::Scenario& scenario) {
+  SlamSetup s;
+  const auto& laser = scenario.simulation.lasers.front();
+  s.mount.name = laser.name;
+  s.mount.T_base_sensor =
+      scenario.robot.T_base_link(laser.mount_link).value() * laser.T_mount_sensor;
+  s.mount.range_sigma_m = laser.sigma_near_m;
+  s.config = scenario.slam;
+  s.config.scan_period_s = robot::to_seconds(laser.pattern->scan_period());
+  return s;
+}
 
 // Calls `at` once, at the first trajectory sample at or after `time_s`.
 class AtTime : public sim::SimulatorObserver {
@@ -95,14 +116,8 @@ TEST(SurfelSlamInTheLoop, APersonWalkingAcrossTheFieldLeavesNoGhost) {
              "  time_limit_s: 11\n";
   const tools::Scenario scenario = tools::load_scenario(file);
   const sim::World world = sim::World::build(scenario.world, scenario.seed);
-  mapping::SensorMount mount;
-  const auto& laser = scenario.simulation.lasers.front();
-  mount.name = laser.name;
-  mount.T_base_sensor = scenario.robot.T_base_link(laser.mount_link).value() * laser.T_mount_sensor;
-  mount.range_sigma_m = laser.sigma_near_m;
-  mapping::SurfelSlamConfig config = scenario.slam;
-  config.scan_period_s = robot::to_seconds(laser.pattern->scan_period());
-  mapping::SurfelSlam slam(config, scenario.robot, mount);
+  const SlamSetup setup = slam_setup(scenario);
+  mapping::SurfelSlam slam(setup.config, scenario.robot, setup.mount);
   StandingSlam autonomy(slam);
 
   // The stretch y in [-2, 2] of their path, 0.5-1.5 m up, and the cells inside it: 0.5 m
@@ -141,6 +156,83 @@ TEST(SurfelSlamInTheLoop, APersonWalkingAcrossTheFieldLeavesNoGhost) {
     }
   }
   EXPECT_GT(checked, 20);
+}
+
+// When the rover, told to drive at once, first moves (0.05 m from its start, ground truth),
+// with the SLAM in front of it holding it for at most `hold_s`; and when the SLAM's first
+// 3D scan was in. Flat ground, the rotating UTM-30 (a 3D scan a second).
+struct HoldTimes {
+  double moved_s = -1.0;
+  double slam_started_s = -1.0;
+};
+
+class WatchStart : public sim::SimulatorObserver {
+ public:
+  WatchStart(const mapping::SurfelSlam& slam, HoldTimes& times) : slam_(slam), times_(times) {}
+  void on_sample(const sim::TrajectorySample& sample) override {
+    const double t = robot::to_seconds(sample.stamp);
+    if (times_.slam_started_s < 0 && slam_.started()) times_.slam_started_s = t;
+    if (!start_) start_ = sample.T_world_base.translation();
+    if (times_.moved_s < 0 && (sample.T_world_base.translation() - *start_).head<2>().norm() > 0.05)
+      times_.moved_s = t;
+  }
+
+ private:
+  const mapping::SurfelSlam& slam_;
+  HoldTimes& times_;
+  std::optional<Eigen::Vector3d> start_;
+};
+
+HoldTimes drive_off(double hold_s) {
+  const fs::path dir = fs::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / "slam";
+  fs::create_directories(dir);
+  const fs::path file = dir / "hold.yaml";
+  std::ofstream(file)
+      << "name: hold\n"
+         "world:\n"
+         "  terrain: {size_x_m: 20, size_y_m: 20, generators: [{type: flat}]}\n"
+         "  objects:\n"
+         "    - {name: wall, shape: box, size_m: [0.3, 10, 2], pose: {x: 6, y: 0}}\n"
+         "robot:\n"
+         "  urdf: " +
+             rover_urdf() +
+             "\n"
+             "sensors:\n"
+             "  - {preset: rotating_utm30, name: utm30}\n"
+             "mission:\n"
+             "  goal: {x: 4, y: 0}\n"
+             "  time_limit_s: 4\n";
+  const tools::Scenario scenario = tools::load_scenario(file);
+  const sim::World world = sim::World::build(scenario.world, scenario.seed);
+  SlamSetup setup = slam_setup(scenario);
+  setup.config.start_delay_s = 0.0;
+  setup.config.start_hold_s = hold_s;
+  mapping::SurfelSlam slam(setup.config, scenario.robot, setup.mount);
+  ScriptedDriver ahead([](robot::TimeNs now, const robot::Odometry&) {
+    robot::DriveCommand c;
+    c.stamp = now;
+    c.linear = 0.5;
+    return c;
+  });
+  tools::LocalizedAutonomy localized(ahead, &slam, dir / "hold_trajectory_est.tum");
+  HoldTimes times;
+  WatchStart watch(slam, times);
+  sim::Simulator simulator(world, scenario.robot, scenario.simulation);
+  simulator.run(localized, &watch);
+  return times;
+}
+
+// Held, the rover stands until the SLAM's first 3D scan (a second) is in, not for the whole
+// hold; unheld it sets off at once.
+TEST(SurfelSlamInTheLoop, AStartHoldKeepsTheRoverStillUntilTheFirstScanIsIn) {
+  const HoldTimes held = drive_off(3.0), unheld = drive_off(0.0);
+  std::printf("held: moved at %.2f s, SLAM started at %.2f s; unheld: moved at %.2f s\n",
+              held.moved_s, held.slam_started_s, unheld.moved_s);
+  ASSERT_GT(held.slam_started_s, 0.9);
+  EXPECT_GE(held.moved_s, held.slam_started_s);
+  EXPECT_LT(held.moved_s, held.slam_started_s + 1.0);
+  ASSERT_GT(unheld.moved_s, 0.0);
+  EXPECT_LT(unheld.moved_s, 0.9);
 }
 
 }  // namespace

@@ -2,9 +2,12 @@
 // The localization in front of an autonomy stack: every odometry message goes on with the
 // pose the stack is to use, which is the odometry's own or, with SLAM, the odometry corrected
 // by the surfel SLAM (which sees the scans first). The poses passed on stream to
-// trajectory_est.tum, so that an interrupted run keeps them.
+// trajectory_est.tum, so that an interrupted run keeps them. With SLAM and a start hold
+// (SurfelSlamConfig::start_hold_s), the robot stands still at its start until the SLAM's
+// first 3D scan is in: the stack gets its goal, and drives, once registration corrects its pose.
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "mapping/surfel_slam.hpp"
 #include "tools/forwarding_autonomy.hpp"
@@ -19,6 +22,26 @@ class LocalizedAutonomy : public ForwardingAutonomy {
                     const std::filesystem::path& estimate_file)
       : ForwardingAutonomy(inner), slam_(slam), estimate_(estimate_file) {}
   std::string name() const override { return slam_ ? inner_.name() + "+slam" : inner_.name(); }
+  void start(const robot::MissionGoal& goal) override {
+    if (slam_ && slam_->config().start_hold_s > 0.0)
+      held_goal_ = goal;
+    else
+      inner_.start(goal);
+  }
+  robot::DriveCommand command(robot::TimeNs now) override {
+    if (held_goal_) {
+      if (hold_start_ < 0) hold_start_ = now;
+      if (!slam_->started() &&
+          now - hold_start_ < robot::from_seconds(slam_->config().start_hold_s)) {
+        robot::DriveCommand stop;
+        stop.stamp = now;
+        return stop;
+      }
+      inner_.start(*held_goal_);
+      held_goal_.reset();
+    }
+    return inner_.command(now);
+  }
   void on_laser_scan(const robot::LaserScan& scan) override {
     if (slam_) slam_->on_laser_scan(scan);
     inner_.on_laser_scan(scan);
@@ -36,6 +59,8 @@ class LocalizedAutonomy : public ForwardingAutonomy {
 
  private:
   mapping::SurfelSlam* slam_;
+  std::optional<robot::MissionGoal> held_goal_;  // until the SLAM has started
+  robot::TimeNs hold_start_ = -1;
   std::ofstream estimate_;
 };
 

@@ -587,6 +587,7 @@ class ScenarioParser {
         m.number("key_pose_distance_m", c.key_pose_distance_m, Range::between(0.1, 100.0));
     c.edge_radius_m = m.number("edge_radius_m", c.edge_radius_m, Range::between(0.0, 100.0));
     c.start_delay_s = m.number("start_delay_s", c.start_delay_s, Range::between(0.0, 60.0));
+    c.start_hold_s = m.number("start_hold_s", c.start_hold_s, Range::between(0.0, 60.0));
     c.prediction_sigma_m =
         m.number("prediction_sigma_m", c.prediction_sigma_m, Range::between(1e-4, 10.0));
     c.prediction_sigma_heading_rad =
