@@ -575,7 +575,7 @@ TEST(SurfelRegistration, NoisyScansOfARampInventNoSlideAlongIt) {
 // 3 cm and 0.5 deg of it. In its sensor frame's cells the same scans ended 11-114 mm and up
 // to 1.5 m off (printed beside), back towards where the map had been scanned from.
 TEST(SurfelRegistration, AScanInTheMapsOwnCellsStaysAtItsTruePoseOnRoughGround) {
-  const WorldScans field("/worlds/wip/rubble.yaml", false);
+  const WorldScans field("/worlds/rubble.yaml", false);
   const mapping::SurfelSlamConfig slam;
   for (const double x : {-4.0, 0.0, 3.0}) {
     const SurfelMap model = field.local_map(x);

@@ -26,8 +26,14 @@ world:
 sensors:
   - {preset: rotating_utm30, name: utm30}
 robot:
-  urdf: ../../robot/models/field_rover.urdf
+  urdf: ../robot/models/field_rover.urdf
   start: {x: -9, y: 0}
+# Wheel odometry cannot see the slip when a wheel spins against broken concrete (on seed 3
+# the wheels turn 0.28 m against a rock in the first 4 s): the rover localizes by SLAM, and
+# it stands still at its start until the first 3D scan is in, so that it drives and plans
+# from a scan that registration corrects (a robot at rest needs no settling delay for its
+# tilt). On odometry seeds 1-6 pass on about half; held with SLAM all six.
+localization: {method: slam, start_hold_s: 3, start_delay_s: 0}
 mission:
   goal: {x: 9, y: 0}
   time_limit_s: 150
