@@ -96,6 +96,27 @@ void SurfelSlam::on_odometry(const robot::Odometry& odometry) {
   pose.stamp = odometry.stamp;
   pose.T_map_base = odometry.T_odom_base;
   odometry_.add(pose);
+  if (keys_.empty()) {
+    path_.push_back({odometry.stamp, -1, level_, odometry.T_odom_base});
+  } else {
+    const KeyView& key = keys_.back();
+    path_.push_back({odometry.stamp, static_cast<int>(keys_.size()) - 1, level_,
+                     key.T_local_base.inverse() * T_local_odom_ * odometry.T_odom_base});
+  }
+}
+
+std::vector<StampedPose> SurfelSlam::smoothed_trajectory() const {
+  std::vector<StampedPose> out;
+  out.reserve(path_.size());
+  for (const PathSample& p : path_) {
+    StampedPose pose;
+    pose.stamp = p.stamp;
+    pose.T_map_base =
+        p.key < 0 ? p.T_key_base
+                  : Eigen::Isometry3d(p.level) * graph_.pose(keys_[p.key].node) * p.T_key_base;
+    out.push_back(pose);
+  }
+  return out;
 }
 
 void SurfelSlam::on_laser_scan(const robot::LaserScan& scan) {
@@ -202,6 +223,10 @@ void SurfelSlam::add_key_view(const Eigen::Isometry3d& T_local_base) {
           : keys_.back().travelled_m +
                 (T_local_base.translation() - keys_.back().T_local_base.translation()).norm();
   KeyView key{T_local_base, local_map_.statistics_copy(), graph_.add_node(T_map_key), travelled};
+  // The previous key's view becomes the local map as it is now, in the same local frame: the
+  // scans since fill it out. The first key's view was otherwise its one scan (122 surfels on
+  // slam_loop, against 447 now), too thin for the loop back to it to register.
+  if (!keys_.empty()) keys_.back().view = key.view;
   ++stats_.key_poses;
   if (!keys_.empty()) {
     const KeyView& previous = keys_.back();
@@ -235,7 +260,12 @@ void SurfelSlam::add_key_view(const Eigen::Isometry3d& T_local_base) {
     edge.from = old.node;
     edge.to = key.node;
     edge.T_from_to = old.T_local_base.inverse() * r.T_model_scene * key.T_local_base;
-    const bool good = r.surfels > 0 && r.matched >= config_.min_matched_fraction * r.surfels &&
+    // Two views a few metres apart share only part of their ground, and the older one may
+    // hold fewer surfels: a loop edge needs the fraction matched of the smaller view. (Of the
+    // new view's, it was 31-39 % on slam_loop's return to its start, where the two
+    // candidates' corrections agreed within 3 cm.)
+    const std::size_t smaller = std::min<std::size_t>(r.surfels, old.view.all_surfels().size());
+    const bool good = r.surfels > 0 && r.matched >= config_.min_matched_fraction * smaller &&
                       correction.translation().norm() <= config_.max_edge_correction_m &&
                       angle_of(correction) <= config_.max_edge_correction_rad;
     if (good)
@@ -267,8 +297,8 @@ void SurfelSlam::update_correction() {
   const Eigen::Vector3d up = T_local_odom_.linear() * Eigen::Vector3d::UnitZ();
   ++level_samples_;
   up_in_local_ += (up - up_in_local_) / std::min(static_cast<double>(level_samples_), kLevelScans);
-  const Eigen::Isometry3d level(
-      Eigen::Quaterniond::FromTwoVectors(up_in_local_, Eigen::Vector3d::UnitZ()));
+  level_ = Eigen::Quaterniond::FromTwoVectors(up_in_local_, Eigen::Vector3d::UnitZ());
+  const Eigen::Isometry3d level(level_);
   const KeyView& key = keys_.back();
   T_map_odom_ = level * graph_.pose(key.node) * key.T_local_base.inverse() * T_local_odom_;
 }

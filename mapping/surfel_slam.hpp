@@ -127,6 +127,10 @@ class SurfelSlam {
   bool started() const { return started_; }
   const SurfelSlamConfig& config() const { return config_; }
   const SurfelSlamStats& stats() const { return stats_; }
+  // The robot's path as the finished pose graph has it: every odometry pose so far, carried
+  // through its key pose as the last optimization placed it (the online estimate used the
+  // key pose as it was then). A loop closed late thus corrects the poses before it too.
+  std::vector<StampedPose> smoothed_trajectory() const;
   const SurfelMap& local_map() const { return local_map_; }
 
  private:
@@ -157,7 +161,17 @@ class SurfelSlam {
   Eigen::Isometry3d T_map_odom_ = Eigen::Isometry3d::Identity();
   Eigen::Vector3d up_in_local_ = Eigen::Vector3d::UnitZ();  // gravity's, averaged
   int level_samples_ = 0;
+  Eigen::Quaterniond level_ = Eigen::Quaterniond::Identity();  // map frame's from local's
   std::vector<KeyView> keys_;
+  // Each odometry pose as the key pose it was carried through saw it: the key (-1 before
+  // the first: the odometry as it is) and the pose in that key's frame.
+  struct PathSample {
+    robot::TimeNs stamp;
+    int key;
+    Eigen::Quaterniond level;
+    Eigen::Isometry3d T_key_base;
+  };
+  std::vector<PathSample> path_;
   PoseGraph graph_;
   SurfelSlamStats stats_;
 };

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -326,7 +327,60 @@ TEST(Cli, EveryWorldWithAScannerMeetsItsExpectationsWithSlam) {
     const auto s = summary(dir);
     EXPECT_TRUE(s["expect"]["passed"].get<bool>()) << worlds[i].filename();
     EXPECT_TRUE(s.contains("slam")) << worlds[i].filename();
+    // Without a loop edge the optimized graph is the chain as built: the smoothed path is
+    // the online one.
+    if (s["slam"]["loop_edges"] == 0 && s["slam"].contains("smoothed")) {
+      EXPECT_NEAR(s["slam"]["smoothed"]["ate_m"]["rmse"].get<double>(),
+                  s["localization"]["ate_m"]["rmse"].get<double>(), 1e-6)
+          << worlds[i].filename();
+    }
   }
+}
+
+// A 24 m square of waypoints on rough ground with SLAM: back at its start the rover's key
+// view is registered to the first one, a loop edge. (With the first key view its one scan,
+// or the matched fraction counted of the larger view, no loop closed.) Whether the path
+// the optimized graph gives (trajectory_slam.tum) is closer to the truth than the online one
+// depends on how the drift built up: printed, not asserted (on this world 7.4 against 7.2 cm;
+// on slam_loop 6.6-8.4 against 11 cm).
+TEST(Cli, ASlamLoopClosesOnItsFirstKeyView) {
+  const fs::path dir = run_dir("slam_square");
+  fs::create_directories(dir);
+  const fs::path file = dir.parent_path() / "slam_square.yaml";
+  std::ofstream(file)
+      << "name: slam_square\n"
+         "autonomy: navigator\n"
+         "world:\n"
+         "  terrain:\n"
+         "    size_x_m: 24\n"
+         "    size_y_m: 24\n"
+         "    clear_zones: [{x: -4, y: -4, radius_m: 1.5}]\n"
+         "    generators:\n"
+         "      - {type: fractal, rms_height_m: 0.06, hurst: 0.8, min_wavelength_m: 0.4,\n"
+         "         max_wavelength_m: 16}\n"
+         "      - {type: rocks, count: 40, min_radius_m: 0.08, max_radius_m: 0.25}\n"
+         "  objects:\n"
+         "    - {name: boulder, shape: box, size_m: [1.2, 0.9, 0.8], pose: {x: 0, y: 0, yaw_deg: "
+         "20}}\n"
+         "robot:\n"
+         "  urdf: " +
+             rover_urdf() +
+             "\n"
+             "  start: {x: -4, y: -4}\n"
+             "sensors:\n"
+             "  - {preset: rotating_utm30, name: utm30}\n"
+             "localization: {method: slam}\n"
+             "mission:\n"
+             "  waypoints: [{x: 4, y: -4}, {x: 4, y: 4}, {x: -4, y: 4}, {x: -4, y: -4}]\n"
+             "  time_limit_s: 150\n";
+  ASSERT_EQ(run({"run", file.string(), "--out", dir.string()}), 0);
+  const auto s = summary(dir);
+  EXPECT_GE(s["slam"]["loop_edges"].get<int>(), 1);
+  ASSERT_TRUE(fs::exists(dir / "trajectory_slam.tum"));
+  const double online = s["localization"]["ate_m"]["rmse"].get<double>();
+  const double smoothed = s["slam"]["smoothed"]["ate_m"]["rmse"].get<double>();
+  std::printf("ATE online %.3f m, smoothed %.3f m\n", online, smoothed);
+  EXPECT_EQ(s["result"], "success");
 }
 
 TEST(Cli, TimeLimitIsAFailureWithExitCodeOne) {

@@ -242,7 +242,15 @@ int run_command(const RunOptions& options) {
                             scenario.simulation.mission.waypoints, scenario.mapping.limits, cost);
   }
   summary.localization = evaluate_localization(dir, "trajectory_est.tum");
-  if (slam) summary.slam = slam->stats();
+  if (slam) {
+    summary.slam = slam->stats();
+    {
+      std::ofstream smoothed(dir / "trajectory_slam.tum");
+      for (const mapping::StampedPose& p : slam->smoothed_trajectory())
+        smoothed << tum_line(p.stamp, p.T_map_base);
+    }
+    summary.slam_smoothed = evaluate_localization(dir, "trajectory_slam.tum");
+  }
   summary.expect = check_expectations(scenario.expect, summary.result, outcome,
                                       summary.optimal_path_m, summary.faults);
   write_summary(dir, summary);  // first without the maps: an error below still leaves a record

@@ -90,18 +90,19 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
       {"laser_pulses", m.laser_pulses},
       {"laser_returns", m.laser_returns},
   };
-  if (s.localization) {
+  const auto localization = [](const RunSummary::Localization& l) {
     const auto stats = [](const ErrorStats& e) {
       return json{{"rmse", e.rmse}, {"mean", e.mean}, {"median", e.median}, {"std", e.std},
                   {"min", e.min},   {"max", e.max},   {"count", e.count}};
     };
-    j["localization"] = {{"estimate", s.localization->estimate},
-                         {"ate_m", stats(s.localization->ate.translation_m)},
-                         {"ate_align", "se3"},
-                         {"rpe_per_m",
-                          {{"translation_m", stats(s.localization->rpe.translation_m)},
-                           {"rotation_deg", stats(s.localization->rpe.rotation_deg)}}}};
-  }
+    return json{{"estimate", l.estimate},
+                {"ate_m", stats(l.ate.translation_m)},
+                {"ate_align", "se3"},
+                {"rpe_per_m",
+                 {{"translation_m", stats(l.rpe.translation_m)},
+                  {"rotation_deg", stats(l.rpe.rotation_deg)}}}};
+  };
+  if (s.localization) j["localization"] = localization(*s.localization);
   if (s.slam) {
     const auto& k = *s.slam;
     j["slam"] = {{"scans", k.scans},
@@ -112,6 +113,7 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
                  {"loop_edges", k.loop_edges},
                  {"rejected_edges", k.rejected_edges},
                  {"optimizations", k.optimizations}};
+    if (s.slam_smoothed) j["slam"]["smoothed"] = localization(*s.slam_smoothed);
   }
   if (!s.health_events.empty()) {
     j["sensor_health"] = json::array();

@@ -55,6 +55,7 @@ struct RunSummary {
   };
   std::optional<Localization> localization;
   std::optional<mapping::SurfelSlamStats> slam;        // with localization.method: slam
+  std::optional<Localization> slam_smoothed;           // its path as the final graph has it
   std::vector<FaultRecord> faults;                     // the scenario's faults, what they did
   std::vector<navigation::HealthEvent> health_events;  // the navigator's view of its scanners
   std::vector<navigation::Recovery> recoveries;        // the navigator's, from being stuck
