@@ -395,6 +395,51 @@ TEST(Laser, TheScannerSeesItsOwnMastAndChassis) {
   EXPECT_GT(self, 100);  // looking down past 30 deg behind, it sees the chassis
 }
 
+// The range from 1 m in front of a wheel's centre back along the rover at it, with the wheel
+// turned to each of `angles` (the other wheels at 0), and whether the rover was what it hit.
+std::vector<std::pair<float, bool>> ranges_to_wheel(const robot::RobotModel& rover,
+                                                    const std::vector<double>& angles) {
+  const sim::World world = sim::World::build(world_with(sim::FlatTerrain{}, 40.0), 1);
+  EmbreeScene scene(world, rover);
+  const Eigen::Isometry3d T_world_base =
+      at(2.0, 1.0, 3.0) * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ());
+  const robot::Wheel& wheel = rover.wheels[0];
+  const Eigen::Vector3d direction = T_world_base.linear() * -Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d origin = T_world_base * wheel.position_base - direction;
+  std::vector<std::pair<float, bool>> out;
+  for (double angle : angles) {
+    std::vector<double> wheel_angles(rover.wheels.size(), 0.0);
+    wheel_angles[0] = angle;
+    scene.update(0, T_world_base, wheel_angles);
+    std::vector<TracedRay> rays(1);
+    rays[0].set(origin.cast<float>(), direction.cast<float>(), 0.f, 10.f);
+    scene.trace(rays, 0, 1);
+    const Hit hit = scene.hit(rays[0]);
+    out.emplace_back(hit.range, hit.robot);
+  }
+  return out;
+}
+
+// A wheel round about its axle is hit at its rim at any angle (it rides in the base's
+// instance: its turning changes nothing); a wheel that is not round turns with its joint.
+TEST(EmbreeScene, TheRoversWheelsAreHitWhereTheyAreAtAnyAngle) {
+  robot::RobotModel rover = load_rover();
+  const double radius = rover.wheels[0].radius;
+  const std::vector<double> angles = {0.0, 0.1, 1.0, 2.5};
+  for (const auto& [range, robot] : ranges_to_wheel(rover, angles)) {
+    EXPECT_TRUE(robot);
+    EXPECT_NEAR(range, 1.0 - radius, 0.002);  // a 24-sided cylinder's facets: 1.5 mm in
+  }
+  // The same wheel as a square plate (its axle along the plate's normal): a face at 0, a
+  // corner at 45 deg.
+  robot::Shape& shape = rover.bodies[rover.wheels[0].body].collisions[0].shape;
+  shape.kind = robot::Shape::Kind::kBox;
+  shape.box_size = Eigen::Vector3d(2 * radius, 2 * radius, 0.12);
+  const auto square = ranges_to_wheel(rover, {0.0, std::numbers::pi / 4});
+  EXPECT_NEAR(square[0].first, 1.0 - radius, 1e-3);
+  EXPECT_NEAR(square[1].first, 1.0 - std::sqrt(2.0) * radius, 1e-3);
+}
+
 }  // namespace
 }  // namespace crossbench::test
 

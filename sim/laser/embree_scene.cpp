@@ -46,6 +46,30 @@ robot::TriangleMesh shape_mesh(const robot::Shape& shape) {
   return {};
 }
 
+// Whether a body is a wheel that turns on the base about an axis its every collision shape
+// is round about (cylinders along it, spheres, centred on it): turning leaves its surface
+// where it is, to the 1.5 mm of a 24-sided cylinder's facets, so it can ride in the base's
+// instance. The top level then has one robot instance to move each step, not one per
+// wheel: laser 3.0 against 3.4 ms per simulated second on the flagship (alternating runs).
+bool turns_in_place(const robot::Body& body) {
+  if (body.parent != 0 || body.joint_type != robot::JointType::kContinuous) return false;
+  const Eigen::Vector3d& axis = body.axis_body;
+  for (const auto& c : body.collisions) {
+    const Eigen::Vector3d centre = c.T_body_shape.translation();
+    if ((centre - centre.dot(axis) * axis).norm() > 1e-6) return false;
+    switch (c.shape.kind) {
+      case robot::Shape::Kind::kSphere:
+        break;
+      case robot::Shape::Kind::kCylinder:
+        if (std::abs(std::abs(c.T_body_shape.linear().col(2).dot(axis)) - 1.0) > 1e-6) return false;
+        break;
+      default:
+        return false;
+    }
+  }
+  return true;
+}
+
 void check(RTCDevice device, const char* what) {
   if (rtcGetDeviceError(device) != RTC_ERROR_NONE)
     throw std::runtime_error(std::string("Embree: ") + what);
@@ -151,9 +175,16 @@ EmbreeScene::EmbreeScene(const World& world, const robot::RobotModel& robot)
                    {nullptr, static_cast<int>(i), -1, m.material});
   }
   for (std::size_t b = 0; b < robot.bodies.size(); ++b) {
+    if (b > 0 && turns_in_place(robot.bodies[b])) continue;  // in the base's mesh
     robot::TriangleMesh mesh;
     for (const auto& c : robot.bodies[b].collisions)
       mesh.append(shape_mesh(c.shape), c.T_body_shape);
+    for (std::size_t w = 1; b == 0 && w < robot.bodies.size(); ++w) {
+      const robot::Body& wheel = robot.bodies[w];
+      if (!turns_in_place(wheel)) continue;
+      for (const auto& c : wheel.collisions)
+        mesh.append(shape_mesh(c.shape), wheel.T_parent_body * c.T_body_shape);
+    }
     if (mesh.empty()) continue;
     s.add_instance(s.make_scene(mesh, RTC_BUILD_QUALITY_MEDIUM),
                    {nullptr, -1, static_cast<int>(b), robot_material()});

@@ -1,8 +1,9 @@
 #pragma once
 // The laser's view of the world (Embree, kept behind this interface): a two-level scene of
 // the static triangles (terrain and objects, the very set physics collides with) instanced
-// once, plus one instance per moving body (scripted objects, the robot's own chassis and
-// wheels) whose transforms are updated each step instead of rebuilding anything.
+// once, plus one instance per moving body (scripted objects, the robot's own chassis with the
+// wheels that are round about their axle, any other wheel) whose transforms are updated each
+// step instead of rebuilding anything.
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
