@@ -47,6 +47,7 @@ add_library(crossbench_tools
   go_to_goal.cpp
   map_pictures.cpp
   map_truth.cpp
+  navigator_setup.cpp
   new_command.cpp
   optimal_path.cpp
   picture_drawing.cpp

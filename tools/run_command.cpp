@@ -14,9 +14,9 @@
 #include "tools/map_pictures.hpp"
 #include "tools/map_truth.hpp"
 #include "tools/mapped_autonomy.hpp"
+#include "tools/navigator_setup.hpp"
 #include "tools/optimal_path.hpp"
 #include "tools/point_cloud_file.hpp"
-#include "tools/prior_map.hpp"
 #include "tools/progress.hpp"
 #include "tools/run_record.hpp"
 #include "tools/run_report.hpp"
@@ -62,39 +62,6 @@ class ProgressObserver : public sim::SimulatorObserver {
   TrajectoryRecorder& recorder_;
   Progress* progress_;
 };
-
-// What the autonomy knows of its scanners: where each sits on the robot and its range noise.
-std::vector<mapping::SensorMount> sensor_mounts(const Scenario& scenario) {
-  std::vector<mapping::SensorMount> mounts;
-  for (std::size_t i = 0; i < scenario.simulation.lasers.size(); ++i) {
-    const auto& laser = scenario.simulation.lasers[i];
-    const SensorGeometry& geometry = scenario.sensor_geometry[i];
-    mapping::SensorMount m;
-    m.name = laser.name;
-    m.T_base_sensor = scenario.robot.T_base_link(laser.mount_link).value() * laser.T_mount_sensor;
-    m.range_sigma_m = laser.sigma_near_m;
-    m.neighbour_stride = laser.neighbour_stride;
-    if (geometry.calibration) m.correction = {geometry.mount, *geometry.calibration};
-    mounts.push_back(m);
-  }
-  return mounts;
-}
-
-// Half the robot's width, out to its outer tyre edges: its centre keeps this from obstacles.
-double inscribed_radius(const robot::RobotModel& robot) {
-  double tyre = 0.0;
-  for (const auto& w : robot.wheels) tyre = std::max(tyre, 0.5 * w.width);
-  return 0.5 * robot.track_width() + tyre;
-}
-
-// How far the cost map inflates cells that no heading may enter. Crossability already asks
-// for drivable ground under the robot's wheelbase and track centred on a cell, so those
-// cells end half a wheelbase from an obstacle at the least; inflating them by the whole
-// half-width as well counted the footprint twice and shut a 1.4 m gap to a 0.86 m rover.
-double inflation_radius(const robot::RobotModel& robot) {
-  const double covered = 0.5 * std::min(robot.wheelbase(), robot.track_width());
-  return std::max(0.0, inscribed_radius(robot) - covered);
-}
 
 int report_invalid(const fs::path& dir, const RunOptions& options, const robot::InputError& error) {
   std::fprintf(stderr, "crossbench: invalid input:\n");
@@ -174,16 +141,7 @@ int run_command(const RunOptions& options) {
     maps.emplace(scenario.mapping, scenario.robot, sensor_mounts(scenario),
                  scenario.simulation.start_xy_yaw.head<2>());
     if (scenario.autonomy == "navigator") {
-      navigation::NavigatorConfig nc = scenario.navigator;
-      nc.follow.max_speed_mps = scenario.controller.max_speed_mps;
-      nc.follow.max_yaw_rate = scenario.controller.max_yaw_rate;
-      nc.follow.slow_down_distance_m = scenario.controller.slow_down_distance_m;
-      nc.cost.inflation_radius_m = inflation_radius(scenario.robot);
-      if (scenario.prior_map_cell_m > 0.0)
-        nc.prior = std::make_shared<const navigation::PriorRoute>(
-            prior_map_from_terrain(world->terrain(), scenario.prior_map_cell_m),
-            scenario.mapping.limits, nc.cost);
-      navigator.emplace(nc, *maps);
+      navigator.emplace(navigator_config(scenario, *world), *maps);
     } else {
       mapped.emplace(controller, *maps);
     }
