@@ -71,6 +71,16 @@ void MapBuilder::update_composites() {
   local_elevation_.move_to(robot_xy);
 }
 
+void MapBuilder::restart_local_maps(const Eigen::Isometry3d& T_corrected_map) {
+  if (poses_.empty()) return;  // nothing mapped yet
+  update_composites();
+  poses_.correct(T_corrected_map);
+  const Eigen::Vector2d robot_xy = poses_.latest().T_map_base.translation().head<2>();
+  local_occupancy_ = LocalOccupancyMap(config_.occupancy, robot_xy);
+  local_elevation_ = LocalElevationMap(config_.elevation, robot_xy);
+  local_crossability_ = CrossabilityMap(local_elevation_.grid().window, config_.limits);
+}
+
 const CrossabilityMap& MapBuilder::local_crossability() {
   local_crossability_.refresh(local_elevation_.grid());
   return local_crossability_;

@@ -48,6 +48,12 @@ class MapBuilder {
   void on_laser_scan(const robot::LaserScan& scan);
   // Projects whatever the local maps hold now (also called every projection period).
   void update_composites();
+  // The poses jumped into a corrected map frame (a localization's loop closure): the local
+  // maps, built on the poses before, would hold every surface twice, the correction apart
+  // (on slam_loop seed 5 a 0.68 m, 0.21 m high jump walled the goal in). They start again
+  // empty about the robot, after a last projection into the composites (which keep what
+  // was made); the poses buffered for deskewing move with the correction.
+  void restart_local_maps(const Eigen::Isometry3d& T_corrected_map);
 
   const LocalOccupancyMap& local_occupancy() const { return local_occupancy_; }
   const CompositeOccupancyMap& composite_occupancy() const { return composite_occupancy_; }

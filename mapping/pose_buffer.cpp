@@ -13,6 +13,10 @@ void PoseBuffer::add(const StampedPose& pose) {
   while (poses_.size() > 2 && poses_.front().stamp < pose.stamp - span_) poses_.pop_front();
 }
 
+void PoseBuffer::correct(const Eigen::Isometry3d& T_corrected_map) {
+  for (StampedPose& p : poses_) p.T_map_base = T_corrected_map * p.T_map_base;
+}
+
 std::optional<Eigen::Isometry3d> PoseBuffer::T_map_base(robot::TimeNs stamp) const {
   if (poses_.empty()) return std::nullopt;
   if (stamp <= poses_.front().stamp) return poses_.front().T_map_base;

@@ -24,6 +24,9 @@ class PoseBuffer {
   bool empty() const { return poses_.empty(); }
   const StampedPose& latest() const { return poses_.back(); }
   std::optional<Eigen::Isometry3d> T_map_base(robot::TimeNs stamp) const;
+  // Every buffered pose carried into a corrected map frame: T_map_base becomes
+  // T_corrected_map * T_map_base.
+  void correct(const Eigen::Isometry3d& T_corrected_map);
 
  private:
   robot::TimeNs span_;

@@ -47,7 +47,35 @@ void Navigator::on_laser_scan(const robot::LaserScan& scan) {
   timed(stats_.maps_cpu_s, [&] { maps_.on_laser_scan(scan); });
 }
 
+std::optional<Eigen::Isometry3d> Navigator::jump_to(const robot::Odometry& next) const {
+  if (!have_odometry_ || next.stamp <= odometry_.stamp) return std::nullopt;
+  // The twist over the interval, at its start (the wheel odometry's is the interval's own).
+  const double dt = robot::to_seconds(next.stamp - odometry_.stamp);
+  const Eigen::Vector3d w = odometry_.angular_velocity_base * dt;
+  Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
+  step.translation() = odometry_.linear_velocity_base * dt;
+  if (w.norm() > 0.0)
+    step.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+  const Eigen::Isometry3d predicted = odometry_.T_odom_base * step;
+  const Eigen::Isometry3d off = predicted.inverse() * next.T_odom_base;
+  // Position and heading only: the tilt settles as the odometry's IMU filter converges (by
+  // 21 deg in one message at the flagship's start), which the yaw-rate twist cannot predict.
+  if (off.translation().norm() <= config_.jump_m &&
+      std::abs(std::atan2(off.linear()(1, 0), off.linear()(0, 0))) <= config_.jump_rad)
+    return std::nullopt;
+  return next.T_odom_base * predicted.inverse();
+}
+
 void Navigator::on_odometry(const robot::Odometry& odometry) {
+  if (const auto correction = jump_to(odometry)) {
+    ++stats_.pose_jumps;
+    timed(stats_.maps_cpu_s, [&] { maps_.restart_local_maps(*correction); });
+    for (Eigen::Vector3d& o : unseen_obstacles_) {
+      const Eigen::Vector3d at = *correction * Eigen::Vector3d(o.x(), o.y(), 0.0);
+      o.head<2>() = at.head<2>();
+    }
+    remapping_until_ = odometry.stamp + robot::from_seconds(config_.remap_hold_s);
+  }
   timed(stats_.maps_cpu_s, [&] { maps_.on_odometry(odometry); });
   odometry_ = odometry;
   have_odometry_ = true;
@@ -203,6 +231,16 @@ robot::DriveCommand Navigator::command(robot::TimeNs now) {
     backing_off_until_ = -1;
     last_plan_ = -1;  // plan again now, on what was learned
     current_cells_.clear();
+  }
+  if (remapping_until_ >= 0) {
+    // The path was planned in the frame before the jump, on maps that are gone.
+    follower_.set_path({});
+    current_cells_.clear();
+    driving_since_ = -1;
+    driven_.clear();
+    if (now < remapping_until_) return stop;
+    remapping_until_ = -1;
+    last_plan_ = -1;
   }
   const Eigen::Vector2d here = odometry_.T_odom_base.translation().head<2>();
   const Eigen::Vector2d goal = goal_.waypoints[next_];

@@ -67,6 +67,15 @@ struct NavigatorConfig {
   double learned_climb_margin_deg = 2.0;
   double obstacle_ahead_m = 0.6;  // where the unseen obstacle is taken to be, from the base
   double obstacle_radius_m = 0.35;
+  // A pose that lands further than this from where the last pose and the twist between the
+  // two put it has jumped: the localization corrected itself at once (a loop closure). The
+  // local maps start again (MapBuilder::restart_local_maps) and the robot stands for
+  // remap_hold_s, about one 3D scan, before it plans on what it sees from the corrected pose.
+  // The surfel SLAM's corrections scan by scan stayed under 5.1 cm on slam_loop seeds 1 and
+  // 5; its loop closures there jumped the pose by 0.42 and 0.68 m.
+  double jump_m = 0.10;
+  double jump_rad = 0.03490658503988659;  // 2 deg of heading
+  double remap_hold_s = 1.0;
 };
 
 // One recovery from being stuck: when, where, and what was learned.
@@ -81,6 +90,7 @@ struct NavigatorStats {
   std::size_t kept = 0;  // plans that kept the current path (not better enough)
   std::size_t failed_plans = 0;
   std::size_t heading_plans = 0;  // plans made again with the heading as state
+  std::size_t pose_jumps = 0;     // the pose given jumped: local maps started again
   // Wall-clock figures only; never used to decide anything.
   double maps_cpu_s = 0.0;      // scans and odometry into the maps, composites brought up
   double planning_cpu_s = 0.0;  // planning grid, cost map, planner
@@ -125,6 +135,9 @@ class Navigator : public robot::Autonomy {
   bool stuck(robot::TimeNs now);
   // Backs off and learns from being stuck; false when the recoveries are used up.
   bool recover(robot::TimeNs now, double commanded_linear);
+  // The correction T_corrected_map by which `next` jumped from where the last pose and the
+  // twist put it, if it jumped by more than jump_m or jump_rad.
+  std::optional<Eigen::Isometry3d> jump_to(const robot::Odometry& next) const;
 
   NavigatorConfig config_;
   mapping::MapBuilder& maps_;
@@ -148,8 +161,9 @@ class Navigator : public robot::Autonomy {
   robot::TimeNs driving_since_ = -1;  // every command since then drove (see stuck())
   double last_linear_ = 0.0;
   robot::TimeNs backing_off_until_ = -1;
-  double back_off_direction_ = -1.0;  // against the motion that got stuck
-  int recoveries_here_ = 0;           // towards the current waypoint
+  robot::TimeNs remapping_until_ = -1;  // standing after a pose jump (see jump_m)
+  double back_off_direction_ = -1.0;    // against the motion that got stuck
+  int recoveries_here_ = 0;             // towards the current waypoint
   double learned_climb_rad_ = 1e9;
   std::vector<Eigen::Vector3d> unseen_obstacles_;  // x, y, radius
   std::vector<Recovery> recoveries_;

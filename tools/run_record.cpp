@@ -213,6 +213,7 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
         {"kept_current_path", p.kept},
         {"failed_plans", p.failed_plans},
         {"heading_plans", p.heading_plans},
+        {"pose_jumps", p.pose_jumps},
         {"mean_plan_ms", p.plans > 0 ? 1e3 * p.planning_cpu_s / p.plans : 0.0},
         {"last_planned_path_m", p.last_path_length_m},
     };
