@@ -34,23 +34,6 @@ class CorrectedAt : public tools::ForwardingAutonomy {
   robot::TimeNs at_;
 };
 
-// Calls `at` once, at the first trajectory sample at or after `time_s`.
-class AtTime : public sim::SimulatorObserver {
- public:
-  AtTime(double time_s, std::function<void()> at) : time_(robot::from_seconds(time_s)), at_(at) {}
-  void on_sample(const sim::TrajectorySample& sample) override {
-    if (!done_ && sample.stamp >= time_) {
-      done_ = true;
-      at_();
-    }
-  }
-
- private:
-  robot::TimeNs time_;
-  std::function<void()> at_;
-  bool done_ = false;
-};
-
 struct JumpRun {
   sim::EndReason reason = sim::EndReason::kNone;
   std::size_t pose_jumps = 0;

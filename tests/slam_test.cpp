@@ -53,23 +53,6 @@ SlamSetup slam_setup(const tools::Scenario& scenario) {
   return s;
 }
 
-// Calls `at` once, at the first trajectory sample at or after `time_s`.
-class AtTime : public sim::SimulatorObserver {
- public:
-  AtTime(double time_s, std::function<void()> at) : time_(robot::from_seconds(time_s)), at_(at) {}
-  void on_sample(const sim::TrajectorySample& sample) override {
-    if (!done_ && sample.stamp >= time_) {
-      done_ = true;
-      at_();
-    }
-  }
-
- private:
-  robot::TimeNs time_;
-  std::function<void()> at_;
-  bool done_ = false;
-};
-
 // The cells of `level` wholly inside the box [lo, hi] (metres, the map frame).
 std::vector<Eigen::Vector3i> cells_inside(const mapping::SurfelMap& map, int level,
                                           const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {

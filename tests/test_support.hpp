@@ -51,4 +51,21 @@ inline double yaw_of(const Eigen::Isometry3d& T) {
   return std::atan2(T.linear()(1, 0), T.linear()(0, 0));
 }
 
+// Calls `at` once, at the first trajectory sample at or after `time_s`.
+class AtTime : public sim::SimulatorObserver {
+ public:
+  AtTime(double time_s, std::function<void()> at) : time_(robot::from_seconds(time_s)), at_(at) {}
+  void on_sample(const sim::TrajectorySample& sample) override {
+    if (!done_ && sample.stamp >= time_) {
+      done_ = true;
+      at_();
+    }
+  }
+
+ private:
+  robot::TimeNs time_;
+  std::function<void()> at_;
+  bool done_ = false;
+};
+
 }  // namespace crossbench::test
