@@ -50,7 +50,7 @@ robot::TriangleMesh shape_mesh(const robot::Shape& shape) {
 // is round about (cylinders along it, spheres, centred on it): turning leaves its surface
 // where it is, to the 1.5 mm of a 24-sided cylinder's facets, so it can ride in the base's
 // instance. The top level then has one robot instance to move each step, not one per
-// wheel: laser 3.0 against 3.4 ms per simulated second on the flagship (alternating runs).
+// wheel: laser 3.3 against 3.6 ms per simulated second on the flagship (alternating runs).
 bool turns_in_place(const robot::Body& body) {
   if (body.parent != 0 || body.joint_type != robot::JointType::kContinuous) return false;
   const Eigen::Vector3d& axis = body.axis_body;
