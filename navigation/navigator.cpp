@@ -49,7 +49,8 @@ void Navigator::on_laser_scan(const robot::LaserScan& scan) {
 
 std::optional<Eigen::Isometry3d> Navigator::jump_to(const robot::Odometry& next) const {
   if (!have_odometry_ || next.stamp <= odometry_.stamp) return std::nullopt;
-  // The twist over the interval, at its start (the wheel odometry's is the interval's own).
+  // The last message's twist (the wheel odometry's is over the interval before it) held over
+  // this one: at 1 m/s^2 that is a millimetre off in 25 ms.
   const double dt = robot::to_seconds(next.stamp - odometry_.stamp);
   const Eigen::Vector3d w = odometry_.angular_velocity_base * dt;
   Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
