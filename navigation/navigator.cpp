@@ -33,6 +33,7 @@ void Navigator::start(const robot::MissionGoal& goal) {
   goal_ = goal;
   next_ = 0;
   current_cells_.clear();
+  current_poses_.clear();
   // Count a waypoint reached well inside the mission's tolerance, so that the verdict,
   // which judges the true position, sees it reached despite odometry's error; the follower
   // stops a little inside that, so that it never halts just short of it.
@@ -106,6 +107,30 @@ bool Navigator::keep_current(const CostMap& map, const GridPath& fresh, const Ei
   return fresh.cost >= config_.switch_fraction * (*rest_cost + on);
 }
 
+bool Navigator::keep_current_ompl(const CostMap& map, const std::vector<Eigen::Vector3d>& fresh,
+                                  const Eigen::Vector2d& here,
+                                  const Eigen::Vector2d& target) const {
+  if (current_poses_.size() < 2) return false;
+  const mapping::GridWindow& w = map.window();
+  std::size_t nearest = 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < current_poses_.size(); ++i) {
+    const double d = (current_poses_[i].head<2>() - here).squaredNorm();
+    if (d < best) best = d, nearest = i;
+  }
+  if (std::sqrt(best) > 2.0 * w.resolution() + 0.5) return false;  // the robot left it
+  const std::vector<Eigen::Vector3d> rest(current_poses_.begin() + nearest, current_poses_.end());
+  const auto rest_cost = ompl_path_cost(map, rest);
+  if (!rest_cost) return false;  // blocked or forbidden now: replace it
+  const double on = (rest.back().head<2>() - target).norm();
+  double rest_m = 0.0;
+  for (std::size_t i = 1; i < rest.size(); ++i)
+    rest_m += (rest[i].head<2>() - rest[i - 1].head<2>()).norm();
+  if (on > 2.0 * w.resolution() && rest_m < kMinRestM) return false;
+  const auto fresh_cost = ompl_path_cost(map, fresh);
+  return !fresh_cost || *fresh_cost >= config_.switch_fraction * (*rest_cost + on);
+}
+
 namespace {
 // Where a route first leaves the square of half-width `half` about `centre` (to a
 // centimetre), or its end if it never does.
@@ -158,9 +183,13 @@ bool Navigator::plan(const Eigen::Vector2d& goal, robot::TimeNs now) {
     const Eigen::Vector3d start(here.x(), here.y(), yaw_of(odometry_.T_odom_base));
     if (const auto path = plan_ompl_path(map, start, target, *config_.ompl)) {
       found = true;
-      length = path->length_m;
-      for (std::size_t i = 1; i < path->poses.size(); ++i)
-        points.push_back(path->poses[i].head<2>());
+      kept = keep_current_ompl(map, path->poses, here, target);
+      if (!kept) {
+        current_poses_ = path->poses;
+        length = path->length_m;
+        for (std::size_t i = 1; i < path->poses.size(); ++i)
+          points.push_back(path->poses[i].head<2>());
+      }
     }
   } else if (auto path = plan_grid_path(map, w.cell_of(here.x(), here.y()),
                                         w.cell_of(target.x(), target.y()))) {
@@ -232,11 +261,13 @@ robot::DriveCommand Navigator::command(robot::TimeNs now) {
     backing_off_until_ = -1;
     last_plan_ = -1;  // plan again now, on what was learned
     current_cells_.clear();
+    current_poses_.clear();
   }
   if (remapping_until_ >= 0) {
     // The path was planned in the frame before the jump, on maps that are gone.
     follower_.set_path({});
     current_cells_.clear();
+    current_poses_.clear();
     driving_since_ = -1;
     driven_.clear();
     if (now < remapping_until_) return stop;
@@ -255,6 +286,7 @@ robot::DriveCommand Navigator::command(robot::TimeNs now) {
     ++next_;
     recoveries_here_ = 0;
     current_cells_.clear();
+    current_poses_.clear();
     last_plan_ = -1;
     return stop;
   }

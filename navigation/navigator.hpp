@@ -29,8 +29,8 @@ struct NavigatorConfig {
   // A coarse prior map of the field, if the mission gives one: a goal beyond the local map is
   // then approached along the prior's route, not along the straight line.
   std::shared_ptr<const PriorRoute> prior;
-  // nullopt: grid A*; else an OMPL planner on the same cost map. With OMPL every plan
-  // replaces the path (the hysteresis below compares grid paths).
+  // nullopt: grid A*; else an OMPL planner on the same cost map (the hysteresis below
+  // compares an OMPL plan with the rest of the path on the objective's cost).
   std::optional<OmplPlannerConfig> ompl;
   CostMapConfig cost;
   FollowerConfig follow;
@@ -130,6 +130,9 @@ class Navigator : public robot::Autonomy {
   bool plan(const Eigen::Vector2d& goal, robot::TimeNs now);
   bool keep_current(const CostMap& map, const GridPath& fresh, const Eigen::Vector2d& here,
                     const Eigen::Vector2d& target) const;
+  // The same choice for an OMPL plan, on the objective's cost (ompl_path_cost).
+  bool keep_current_ompl(const CostMap& map, const std::vector<Eigen::Vector3d>& fresh,
+                         const Eigen::Vector2d& here, const Eigen::Vector2d& target) const;
   // Whether the last stuck_window_s of driving made less progress than stuck_progress_m
   // (drops the positions older than that window).
   bool stuck(robot::TimeNs now);
@@ -148,6 +151,7 @@ class Navigator : public robot::Autonomy {
   bool have_odometry_ = false;
   robot::TimeNs last_plan_ = -1;
   std::vector<mapping::CellIndex> current_cells_;  // the path being followed, as planned
+  std::vector<Eigen::Vector3d> current_poses_;     // the same for an OMPL plan (x, y, yaw)
   int failures_ = 0;
   std::optional<std::string> gave_up_;
   std::optional<std::string> stopped_safely_;

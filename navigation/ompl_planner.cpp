@@ -277,4 +277,19 @@ std::optional<OmplPath> plan_ompl_path(const CostMap& map, const Eigen::Vector3d
   return out;
 }
 
+std::optional<double> ompl_path_cost(const CostMap& map,
+                                     const std::vector<Eigen::Vector3d>& poses) {
+  double cost = 0.0;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const Eigen::Vector3d& p = poses[i];
+    if (!drivable(map, p.x(), p.y(), p.z())) return std::nullopt;
+    if (i == 0) continue;
+    const Eigen::Vector3d& q = poses[i - 1];
+    const float a = map.cost(map.window().cell_of(q.x(), q.y()));
+    const float b = map.cost(map.window().cell_of(p.x(), p.y()));
+    cost += (p.head<2>() - q.head<2>()).norm() * (1.0 + 0.5 * (a + b));
+  }
+  return cost;
+}
+
 }  // namespace crossbench::navigation

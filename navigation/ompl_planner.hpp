@@ -50,4 +50,10 @@ std::optional<OmplPath> plan_ompl_path(const CostMap& map, const Eigen::Vector3d
                                        const Eigen::Vector2d& goal,
                                        const OmplPlannerConfig& config);
 
+// The objective's cost of a path given as dense poses (x, y, yaw, as OmplPath holds them) on
+// `map`: the integral of (1 + drivability cost) along it, each segment at the mean of its
+// ends; nullopt if a pose lies off the map, on a lethal cell or where its heading may not go.
+// What the navigator weighs a path it follows against a fresh plan with.
+std::optional<double> ompl_path_cost(const CostMap& map, const std::vector<Eigen::Vector3d>& poses);
+
 }  // namespace crossbench::navigation

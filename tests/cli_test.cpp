@@ -251,6 +251,19 @@ TEST(Cli, BitStarDrivesRoundTheWallAndItsPlansDependOnTheSeedOnly) {
   EXPECT_EQ(read(a / "trajectory_gt.tum"), read(b / "trajectory_gt.tum"));
 }
 
+TEST(Cli, WithOmplTheNavigatorKeepsItsPathThroughTheNarrowPassage) {
+  // Informed RRT*'s plans differ from one second to the next; when every plan replaced the
+  // path, the rover swerved onto a new one at the gap's mouth and hit the wall's edge
+  // (collision at 13.6 s). It now keeps its path unless the new one is clearly cheaper.
+  const fs::path dir = run_dir("ompl_narrow");
+  EXPECT_EQ(run({"run", source_dir() + "/worlds/narrow.yaml", "--out", dir.string(), "--set",
+                 "planner.type=informed_rrt_star"}),
+            0);
+  const auto s = summary(dir);
+  EXPECT_TRUE(s["expect"]["passed"].get<bool>()) << s["reason"];
+  EXPECT_GT(s["planning"]["kept_current_path"].get<int>(), 0);
+}
+
 TEST(Cli, SameSeedGivesByteIdenticalTrajectoriesWithOneOrTwoThreads) {
   const fs::path a = run_dir("det_a"), b = run_dir("det_b"), c = run_dir("det_c");
   ASSERT_EQ(run({"run", kWorld, "--out", a.string(), "--threads", "1"}), 0);

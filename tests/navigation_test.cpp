@@ -343,6 +343,38 @@ std::set<int> headings_on_ramp(const navigation::OmplPath& path) {
   return seen;
 }
 
+// Poses a tenth of a metre apart from `from` to `to`, each heading along the line.
+std::vector<Eigen::Vector3d> straight_poses(const Eigen::Vector2d& from,
+                                            const Eigen::Vector2d& to) {
+  const Eigen::Vector2d d = to - from;
+  const int n = static_cast<int>(std::lround(d.norm() / 0.1));
+  std::vector<Eigen::Vector3d> poses;
+  for (int i = 0; i <= n; ++i) {
+    const Eigen::Vector2d p = from + d * (static_cast<double>(i) / n);
+    poses.emplace_back(p.x(), p.y(), std::atan2(d.y(), d.x()));
+  }
+  return poses;
+}
+
+TEST(OmplPlanner, APathsCostIsItsLengthTimesOnePlusTheCostAndNoneWhereItMayNotGo) {
+  CostMap map = ramp_map(true);  // |y| <= 1 may be driven north or south only
+  const auto& w = map.window();
+  w.for_each_position([&](int, int, std::size_t k) {
+    map.set_stored(k, 0.5f, map.allows(w.cell_at_storage(k), 0) ? 0xFF : (1 << 2) | (1 << 6));
+  });
+  const auto along = navigation::ompl_path_cost(map, straight_poses({-2, -3}, {2, -3}));
+  ASSERT_TRUE(along);
+  EXPECT_NEAR(*along, 4.0 * 1.5, 1e-6);
+  // Up the one-way band, as it allows, and across it, as it does not.
+  const auto up = navigation::ompl_path_cost(map, straight_poses({0, -2}, {0, 2}));
+  ASSERT_TRUE(up);
+  EXPECT_NEAR(*up, 4.0 * 1.5, 1e-6);
+  EXPECT_FALSE(navigation::ompl_path_cost(map, straight_poses({-2, 0}, {2, 0})));
+  // Through a lethal cell.
+  map.set(w.cell_of(0.0, -3.0), navigation::kLethal);
+  EXPECT_FALSE(navigation::ompl_path_cost(map, straight_poses({-2, -3}, {2, -3})));
+}
+
 TEST(OmplPlanner, CrossesARampOnlyAlongItsSlope) {
   const Eigen::Vector3d start(-2.5, -3.0, 0.0);
   const Eigen::Vector2d goal(2.5, 3.0);
