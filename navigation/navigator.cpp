@@ -15,6 +15,21 @@ constexpr double kReachedFraction = 0.3;
 // A current path ending short of the planning target is kept only with this much left [m].
 constexpr double kMinRestM = 3.0;
 
+// The index of the point of `path` nearest `here` (position_of gives each point's x, y), if
+// the robot is still on the path: within two cells and half a metre of it.
+template <class Path, class PositionOf>
+std::optional<std::size_t> nearest_on(const Path& path, PositionOf position_of,
+                                      const Eigen::Vector2d& here, double resolution) {
+  std::size_t nearest = 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const double d = (position_of(path[i]) - here).squaredNorm();
+    if (d < best) best = d, nearest = i;
+  }
+  if (std::sqrt(best) > 2.0 * resolution + 0.5) return std::nullopt;  // the robot left it
+  return nearest;
+}
+
 // Adds the wall time of f() to `total` (for the figures).
 template <class F>
 void timed(double& total, F&& f) {
@@ -88,14 +103,11 @@ bool Navigator::keep_current(const CostMap& map, const GridPath& fresh, const Ei
   if (current_cells_.size() < 2) return false;
   const mapping::GridWindow& w = map.window();
   // The rest of the current path: from its cell nearest the robot on.
-  std::size_t nearest = 0;
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < current_cells_.size(); ++i) {
-    const double d = (w.centre_of(current_cells_[i]) - here).squaredNorm();
-    if (d < best) best = d, nearest = i;
-  }
-  if (std::sqrt(best) > 2.0 * w.resolution() + 0.5) return false;  // the robot left it
-  const std::vector<mapping::CellIndex> rest(current_cells_.begin() + nearest,
+  const auto nearest = nearest_on(
+      current_cells_, [&](const mapping::CellIndex& c) { return w.centre_of(c); }, here,
+      w.resolution());
+  if (!nearest) return false;
+  const std::vector<mapping::CellIndex> rest(current_cells_.begin() + *nearest,
                                              current_cells_.end());
   const auto rest_cost = grid_path_cost(map, rest);
   if (!rest_cost) return false;  // blocked now: replace it
@@ -112,14 +124,11 @@ bool Navigator::keep_current_ompl(const CostMap& map, const std::vector<Eigen::V
                                   const Eigen::Vector2d& target) const {
   if (current_poses_.size() < 2) return false;
   const mapping::GridWindow& w = map.window();
-  std::size_t nearest = 0;
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < current_poses_.size(); ++i) {
-    const double d = (current_poses_[i].head<2>() - here).squaredNorm();
-    if (d < best) best = d, nearest = i;
-  }
-  if (std::sqrt(best) > 2.0 * w.resolution() + 0.5) return false;  // the robot left it
-  const std::vector<Eigen::Vector3d> rest(current_poses_.begin() + nearest, current_poses_.end());
+  const auto nearest = nearest_on(
+      current_poses_, [](const Eigen::Vector3d& p) { return Eigen::Vector2d(p.head<2>()); }, here,
+      w.resolution());
+  if (!nearest) return false;
+  const std::vector<Eigen::Vector3d> rest(current_poses_.begin() + *nearest, current_poses_.end());
   const auto rest_cost = ompl_path_cost(map, rest);
   if (!rest_cost) return false;  // blocked or forbidden now: replace it
   const double on = (rest.back().head<2>() - target).norm();
