@@ -47,8 +47,7 @@ Navigator::Navigator(const NavigatorConfig& config, mapping::MapBuilder& maps)
 void Navigator::start(const robot::MissionGoal& goal) {
   goal_ = goal;
   next_ = 0;
-  current_cells_.clear();
-  current_poses_.clear();
+  forget_planned_path();
   // Count a waypoint reached well inside the mission's tolerance, so that the verdict,
   // which judges the true position, sees it reached despite odometry's error; the follower
   // stops a little inside that, so that it never halts just short of it.
@@ -92,10 +91,20 @@ void Navigator::on_odometry(const robot::Odometry& odometry) {
       o.head<2>() = at.head<2>();
     }
     remapping_until_ = odometry.stamp + robot::from_seconds(config_.remap_hold_s);
+    // The path was planned in the frame before the jump, on maps that are gone.
+    follower_.set_path({});
+    forget_planned_path();
+    driving_since_ = -1;
+    driven_.clear();
   }
   timed(stats_.maps_cpu_s, [&] { maps_.on_odometry(odometry); });
   odometry_ = odometry;
   have_odometry_ = true;
+}
+
+void Navigator::forget_planned_path() {
+  current_cells_.clear();
+  current_poses_.clear();
 }
 
 bool Navigator::keep_current(const CostMap& map, const GridPath& fresh, const Eigen::Vector2d& here,
@@ -269,17 +278,10 @@ robot::DriveCommand Navigator::command(robot::TimeNs now) {
     }
     backing_off_until_ = -1;
     last_plan_ = -1;  // plan again now, on what was learned
-    current_cells_.clear();
-    current_poses_.clear();
+    forget_planned_path();
   }
   if (remapping_until_ >= 0) {
-    // The path was planned in the frame before the jump, on maps that are gone.
-    follower_.set_path({});
-    current_cells_.clear();
-    current_poses_.clear();
-    driving_since_ = -1;
-    driven_.clear();
-    if (now < remapping_until_) return stop;
+    if (now < remapping_until_) return stop;  // mapping afresh after a pose jump
     remapping_until_ = -1;
     last_plan_ = -1;
   }
@@ -294,8 +296,7 @@ robot::DriveCommand Navigator::command(robot::TimeNs now) {
     }
     ++next_;
     recoveries_here_ = 0;
-    current_cells_.clear();
-    current_poses_.clear();
+    forget_planned_path();
     last_plan_ = -1;
     return stop;
   }

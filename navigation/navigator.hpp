@@ -128,6 +128,8 @@ class Navigator : public robot::Autonomy {
 
  private:
   bool plan(const Eigen::Vector2d& goal, robot::TimeNs now);
+  // The plan being followed no longer counts for the hysteresis (the follower keeps it).
+  void forget_planned_path();
   bool keep_current(const CostMap& map, const GridPath& fresh, const Eigen::Vector2d& here,
                     const Eigen::Vector2d& target) const;
   // The same choice for an OMPL plan, on the objective's cost (ompl_path_cost).
