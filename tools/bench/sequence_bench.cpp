@@ -7,12 +7,16 @@
 // without the SLAM's prior on the prediction, and with or without the range noise taken out of
 // the surfels), PCL's ICP, GICP and NDT to a 0.1 m voxel map of the registered points. Counters:
 // time per scan (registration and map update), ATE (RMS position error, the first pose anchored),
-// the final error, and the odometry's own.
+// the final error, and the odometry's own. The *FromTruth variants take drift out: every scan is
+// registered from its true pose, without a prior, to a map of the earlier scans at their true
+// poses, so that what remains is where each method's optimum lies: its mean error along the
+// track (a bias that a chain of registrations accumulates), across it, and in heading.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <unordered_map>
 
 #include "mapping/pcl_registration.hpp"
@@ -137,6 +141,46 @@ std::vector<Eigen::Isometry3d> scan_to_map(Insert insert, Align align, double& s
   return estimate;
 }
 
+// Each scan from the second on registered from its true pose (`align(k, truth)`) to a map of
+// the earlier scans inserted at theirs (`insert(k, truth)`); counters of the errors in the
+// sensor's frame (x along the track), those over 0.5 m counted apart as run away.
+template <typename Insert, typename Align>
+void from_truth(benchmark::State& state, Insert insert, Align align) {
+  const auto& truth = sequence().truth;
+  double along = 0.0, along2 = 0.0, across2 = 0.0, yaw2 = 0.0, seconds = 0.0;
+  int n = 0, run_away = 0;
+  for (auto _ : state) {
+    along = along2 = across2 = yaw2 = seconds = 0.0;
+    n = run_away = 0;
+    insert(0, truth.front());
+    for (int k = 1; k < kScans; ++k) {
+      const auto K = static_cast<std::size_t>(k);
+      Eigen::Isometry3d T;
+      seconds += timed([&] { T = align(k, truth[K]); });
+      insert(k, truth[K]);
+      if (k < 2) continue;  // a map of one scan
+      const Eigen::Isometry3d e = truth[K].inverse() * T;
+      if (e.translation().head<2>().norm() > 0.5) {
+        ++run_away;
+        continue;
+      }
+      ++n;
+      along += e.translation().x();
+      along2 += e.translation().x() * e.translation().x();
+      across2 += e.translation().y() * e.translation().y();
+      const double yaw = std::atan2(e.linear()(1, 0), e.linear()(0, 0));
+      yaw2 += yaw * yaw;
+    }
+  }
+  const double count = std::max(n, 1);
+  state.counters["bias_mm"] = 1e3 * along / count;
+  state.counters["along_rms_mm"] = 1e3 * std::sqrt(along2 / count);
+  state.counters["across_rms_mm"] = 1e3 * std::sqrt(across2 / count);
+  state.counters["yaw_rms_deg"] = std::sqrt(yaw2 / count) * 180.0 / M_PI;
+  state.counters["run_away"] = run_away;
+  state.counters["ms_per_scan"] = 1e3 * seconds / (kScans - 1);
+}
+
 // Odometry alone, the figure every method has to beat.
 void BM_Odometry(benchmark::State& state) {
   std::vector<Eigen::Isometry3d> estimate;
@@ -176,6 +220,27 @@ void BM_Surfel(benchmark::State& state) {
     estimate = scan_to_map(insert, align, seconds);
   }
   report(state, estimate, seconds);
+}
+
+void BM_SurfelFromTruth(benchmark::State& state) {
+  const Sequence& seq = sequence();
+  mapping::SurfelMapConfig config;  // the SLAM's
+  std::unique_ptr<mapping::SurfelMap> model;
+  const auto insert = [&](int k, const Eigen::Isometry3d& T) {
+    if (k == 0) model = std::make_unique<mapping::SurfelMap>(config, T.translation());
+    std::vector<mapping::ScanBeam> beams;
+    for (const auto& p : seq.scans[static_cast<std::size_t>(k)].points)
+      beams.push_back({T.translation(), T * p, 0.0});
+    model->recentre(T.translation());
+    model->insert_scan(beams);
+  };
+  const auto align = [&](int k, const Eigen::Isometry3d& T) {
+    std::vector<mapping::ScanBeam> beams;
+    for (const auto& p : seq.scans[static_cast<std::size_t>(k)].points)
+      beams.push_back({Eigen::Vector3d::Zero(), p, 0.0});
+    return mapping::register_scan(beams, *model, T).T_model_scene;
+  };
+  from_truth(state, insert, align);
 }
 
 // Points merged per 0.1 m voxel (the first one kept), as a PCL user would downsample.
@@ -223,6 +288,28 @@ void BM_Pcl(benchmark::State& state, mapping::PclMethod method) {
 
 }  // namespace
 
+void BM_PclFromTruth(benchmark::State& state, mapping::PclMethod method) {
+  const Sequence& seq = sequence();
+  mapping::PclRegistrationSettings settings;
+  settings.max_correspondence_m = 1.0;
+  settings.transformation_epsilon = 1e-8;
+  VoxelCloud map;
+  const auto insert = [&](int k, const Eigen::Isometry3d& T) {
+    if (k == 0) map = VoxelCloud();
+    for (const auto& p : seq.scans[static_cast<std::size_t>(k)].points) map.add(T * p);
+  };
+  const auto align = [&](int k, const Eigen::Isometry3d& T) {
+    VoxelCloud source;
+    for (const auto& p : seq.scans[static_cast<std::size_t>(k)].points) source.add(p);
+    Eigen::Isometry3d out;
+    out.matrix() =
+        mapping::pcl_register(method, source.points(), map.points(), T.matrix(), settings)
+            .T_target_source;
+    return out;
+  };
+  from_truth(state, insert, align);
+}
+
 BENCHMARK(BM_Odometry)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Surfel)
     ->Args({0, 1})
@@ -238,6 +325,10 @@ BENCHMARK_CAPTURE(BM_Pcl, gicp, mapping::PclMethod::gicp)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 BENCHMARK_CAPTURE(BM_Pcl, ndt, mapping::PclMethod::ndt)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK(BM_SurfelFromTruth)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_PclFromTruth, gicp, mapping::PclMethod::gicp)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
