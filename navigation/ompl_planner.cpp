@@ -21,6 +21,8 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "mapping/beam_cells.hpp"
+
 namespace crossbench::navigation {
 
 namespace ob = ompl::base;
@@ -52,8 +54,32 @@ bool drivable(const CostMap& map, double x, double y, double yaw) {
   return map.window().contains(c) && !std::isinf(map.cost(c)) && map.allows(c, heading_bin(yaw));
 }
 
-// Skid steer: a motion is a straight segment, driven along its own direction, checked every
-// half cell.
+// Whether the segment from p to q may be driven, along its own direction, through every cell
+// it crosses; if not, `valid_until` gets the fraction of it before the first cell that forbids.
+bool drivable_segment(const CostMap& map, const Pose& p, const Pose& q,
+                      double* valid_until = nullptr) {
+  const int heading = heading_bin(std::atan2(q.y - p.y, q.x - p.x));
+  const mapping::GridWindow& w = map.window();
+  double t_begin = 0.0, t_end = 1.0;
+  if (!mapping::clip_to_window(w, p.x, p.y, q.x, q.y, t_begin, t_end) || t_begin != 0.0 ||
+      t_end != 1.0) {
+    if (valid_until) *valid_until = 0.0;
+    return false;
+  }
+  bool valid = true;
+  mapping::for_each_beam_cell(
+      w, p.x, p.y, q.x, q.y, 0.0, 1.0, [&](mapping::CellIndex c, double t_in, double) {
+        if (w.contains(c) && !std::isinf(map.cost(c)) && map.allows(c, heading)) return true;
+        valid = false;
+        if (valid_until) *valid_until = t_in;
+        return false;
+      });
+  return valid;
+}
+
+// Skid steer: a motion is a straight segment, driven along its own direction through every
+// cell it crosses. (Checked every half cell instead, a segment could clip the corner of a
+// cell between two checks: BIT* crossed a one-way band against its way so.)
 class SegmentValidator : public ob::MotionValidator {
  public:
   SegmentValidator(const ob::SpaceInformationPtr& si, const CostMap& map)
@@ -70,22 +96,15 @@ class SegmentValidator : public ob::MotionValidator {
  private:
   bool check(const ob::State* a, const ob::State* b, std::pair<ob::State*, double>& last) const {
     const Pose p = pose_of(a, OmplMotion::kSkidSteer), q = pose_of(b, OmplMotion::kSkidSteer);
-    const double dx = q.x - p.x, dy = q.y - p.y, length = std::hypot(dx, dy);
-    const double yaw = std::atan2(dy, dx);
-    const int steps =
-        std::max(1, static_cast<int>(std::ceil(length / (0.5 * map_.window().resolution()))));
-    for (int i = 1; i <= steps; ++i) {
-      const double t = static_cast<double>(i) / steps;
-      if (!drivable(map_, p.x + t * dx, p.y + t * dy, yaw)) {
-        const double valid = static_cast<double>(i - 1) / steps;
-        if (last.first != nullptr) si_->getStateSpace()->interpolate(a, b, valid, last.first);
-        last.second = valid;
-        ++invalid_;
-        return false;
-      }
+    double valid_until = 0.0;
+    if (drivable_segment(map_, p, q, &valid_until)) {
+      ++valid_;
+      return true;
     }
-    ++valid_;
-    return true;
+    if (last.first != nullptr) si_->getStateSpace()->interpolate(a, b, valid_until, last.first);
+    last.second = valid_until;
+    ++invalid_;
+    return false;
   }
   const CostMap& map_;
 };
@@ -285,6 +304,10 @@ std::optional<double> ompl_path_cost(const CostMap& map,
     if (!drivable(map, p.x(), p.y(), p.z())) return std::nullopt;
     if (i == 0) continue;
     const Eigen::Vector3d& q = poses[i - 1];
+    // Every cell between two poses too, as the planner's validator has it.
+    if ((p - q).head<2>().norm() > 1e-9 &&
+        !drivable_segment(map, {q.x(), q.y(), q.z()}, {p.x(), p.y(), p.z()}))
+      return std::nullopt;
     const float a = map.cost(map.window().cell_of(q.x(), q.y()));
     const float b = map.cost(map.window().cell_of(p.x(), p.y()));
     cost += (p.head<2>() - q.head<2>()).norm() * (1.0 + 0.5 * (a + b));

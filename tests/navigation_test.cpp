@@ -476,6 +476,40 @@ void follow(const std::vector<Eigen::Vector2d>& path, double max_cross_track_m) 
   EXPECT_LT(worst, max_cross_track_m);
 }
 
+TEST(OmplPlanner, OneWayBandIsNotCrossedAgainstItsWay) {
+  // |y| <= 1 may be driven south only, as a step is driven down, but for a gap at x >= 3
+  // that may be crossed either way, as a ramp beside the step: from the south, the way
+  // north goes round by the gap.
+  CostMap map = ramp_map(false);
+  const auto& w = map.window();
+  const auto in_band = [](const Eigen::Vector2d& p) {
+    return std::abs(p.y()) <= 1.0 && p.x() < 3.0;
+  };
+  w.for_each_position([&](int, int, std::size_t k) {
+    map.set_stored(
+        k, 0.f,
+        in_band(w.centre_of(w.cell_at_storage(k))) ? std::uint8_t{1 << 6} : std::uint8_t{0xFF});
+  });
+  const Eigen::Vector3d start(-2.5, -3.0, 0.0);
+  const Eigen::Vector2d goal(-2.5, 3.0);
+  using navigation::OmplPlannerType;
+  for (const auto type :
+       {OmplPlannerType::kRrtStar, OmplPlannerType::kInformedRrtStar, OmplPlannerType::kBitStar}) {
+    navigation::OmplPlannerConfig config;
+    config.type = type;
+    const auto path = navigation::plan_ompl_path(map, start, goal, config);
+    ASSERT_TRUE(path) << static_cast<int>(type);
+    std::printf("type %d: a path of %.2f m\n", static_cast<int>(type), path->length_m);
+    int against = 0;
+    for (std::size_t i = 1; i < path->poses.size(); ++i) {
+      const Eigen::Vector2d a = path->poses[i - 1].head<2>(), b = path->poses[i].head<2>();
+      if (b.y() > a.y() + 1e-6 && (in_band(a) || in_band(b))) ++against;
+    }
+    EXPECT_EQ(against, 0) << static_cast<int>(type);
+    EXPECT_TRUE(navigation::ompl_path_cost(map, path->poses)) << static_cast<int>(type);
+  }
+}
+
 TEST(PathFollower, TracksAStraightPath) {
   // 5 m ahead; the rover is 0.6 m wide, so 5 cm off the line is a tight tolerance.
   follow({{0.0, 0.0}, {5.0, 0.0}}, 0.05);
