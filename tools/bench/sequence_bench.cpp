@@ -191,6 +191,14 @@ void BM_Odometry(benchmark::State& state) {
   report(state, estimate, 0.0);
 }
 
+// Scan k as beams from pose T (the points in T's frame: T = identity gives the sensor frame).
+std::vector<mapping::ScanBeam> scan_beams(int k, const Eigen::Isometry3d& T, double sigma_m) {
+  std::vector<mapping::ScanBeam> beams;
+  for (const auto& p : sequence().scans[static_cast<std::size_t>(k)].points)
+    beams.push_back({T.translation(), T * p, sigma_m});
+  return beams;
+}
+
 void BM_Surfel(benchmark::State& state) {
   const bool prior = state.range(0) != 0;
   const Sequence& seq = sequence();
@@ -204,18 +212,14 @@ void BM_Surfel(benchmark::State& state) {
     mapping::SurfelMapConfig config;  // the SLAM's: 0.5 / 1 / 2 m cells, R = 16
     mapping::SurfelMap model(config, seq.truth.front().translation());
     const auto insert = [&](int k, const Eigen::Isometry3d& T) {
-      std::vector<mapping::ScanBeam> beams;
-      for (const auto& p : seq.scans[static_cast<std::size_t>(k)].points)
-        beams.push_back({T.translation(), T * p, sigma_m});
       model.recentre(T.translation());
-      model.insert_scan(beams);
+      model.insert_scan(scan_beams(k, T, sigma_m));
     };
     // As the SLAM registers: the scan's surfels in the map's own cells (register_scan).
     const auto align = [&](int k, const Eigen::Isometry3d& guess) {
-      const Scan& scan = seq.scans[static_cast<std::size_t>(k)];
-      std::vector<mapping::ScanBeam> beams;
-      for (const auto& p : scan.points) beams.push_back({Eigen::Vector3d::Zero(), p, sigma_m});
-      return mapping::register_scan(beams, model, guess, registration).T_model_scene;
+      return mapping::register_scan(scan_beams(k, Eigen::Isometry3d::Identity(), sigma_m), model,
+                                    guess, registration)
+          .T_model_scene;
     };
     estimate = scan_to_map(insert, align, seconds);
   }
@@ -223,22 +227,16 @@ void BM_Surfel(benchmark::State& state) {
 }
 
 void BM_SurfelFromTruth(benchmark::State& state) {
-  const Sequence& seq = sequence();
   mapping::SurfelMapConfig config;  // the SLAM's
   std::unique_ptr<mapping::SurfelMap> model;
   const auto insert = [&](int k, const Eigen::Isometry3d& T) {
     if (k == 0) model = std::make_unique<mapping::SurfelMap>(config, T.translation());
-    std::vector<mapping::ScanBeam> beams;
-    for (const auto& p : seq.scans[static_cast<std::size_t>(k)].points)
-      beams.push_back({T.translation(), T * p, 0.0});
     model->recentre(T.translation());
-    model->insert_scan(beams);
+    model->insert_scan(scan_beams(k, T, 0.0));
   };
   const auto align = [&](int k, const Eigen::Isometry3d& T) {
-    std::vector<mapping::ScanBeam> beams;
-    for (const auto& p : seq.scans[static_cast<std::size_t>(k)].points)
-      beams.push_back({Eigen::Vector3d::Zero(), p, 0.0});
-    return mapping::register_scan(beams, *model, T).T_model_scene;
+    return mapping::register_scan(scan_beams(k, Eigen::Isometry3d::Identity(), 0.0), *model, T)
+        .T_model_scene;
   };
   from_truth(state, insert, align);
 }
@@ -260,55 +258,53 @@ class VoxelCloud {
   std::vector<Eigen::Vector3d> points_;
 };
 
-void BM_Pcl(benchmark::State& state, mapping::PclMethod method) {
-  const Sequence& seq = sequence();
+// Scan k's points at pose T into `map`.
+void pcl_insert(VoxelCloud& map, int k, const Eigen::Isometry3d& T) {
+  for (const auto& p : sequence().scans[static_cast<std::size_t>(k)].points) map.add(T * p);
+}
+
+// Scan k (voxelled as the map) registered to `map` by `method` from `guess`.
+Eigen::Isometry3d pcl_align(mapping::PclMethod method, const VoxelCloud& map, int k,
+                            const Eigen::Isometry3d& guess) {
   mapping::PclRegistrationSettings settings;
   settings.max_correspondence_m = 1.0;  // as in registration_bench: a step may be 0.3 m off
   settings.transformation_epsilon = 1e-8;
+  VoxelCloud source;
+  pcl_insert(source, k, Eigen::Isometry3d::Identity());
+  Eigen::Isometry3d T;
+  T.matrix() =
+      mapping::pcl_register(method, source.points(), map.points(), guess.matrix(), settings)
+          .T_target_source;
+  return T;
+}
+
+void BM_Pcl(benchmark::State& state, mapping::PclMethod method) {
   std::vector<Eigen::Isometry3d> estimate;
   double seconds = 0.0;
   for (auto _ : state) {
     VoxelCloud map;
-    const auto insert = [&](int k, const Eigen::Isometry3d& T) {
-      for (const auto& p : seq.scans[static_cast<std::size_t>(k)].points) map.add(T * p);
-    };
+    const auto insert = [&](int k, const Eigen::Isometry3d& T) { pcl_insert(map, k, T); };
     const auto align = [&](int k, const Eigen::Isometry3d& guess) {
-      VoxelCloud source;
-      for (const auto& p : seq.scans[static_cast<std::size_t>(k)].points) source.add(p);
-      Eigen::Isometry3d T;
-      T.matrix() =
-          mapping::pcl_register(method, source.points(), map.points(), guess.matrix(), settings)
-              .T_target_source;
-      return T;
+      return pcl_align(method, map, k, guess);
     };
     estimate = scan_to_map(insert, align, seconds);
   }
   report(state, estimate, seconds);
 }
 
-}  // namespace
-
 void BM_PclFromTruth(benchmark::State& state, mapping::PclMethod method) {
-  const Sequence& seq = sequence();
-  mapping::PclRegistrationSettings settings;
-  settings.max_correspondence_m = 1.0;
-  settings.transformation_epsilon = 1e-8;
   VoxelCloud map;
   const auto insert = [&](int k, const Eigen::Isometry3d& T) {
     if (k == 0) map = VoxelCloud();
-    for (const auto& p : seq.scans[static_cast<std::size_t>(k)].points) map.add(T * p);
+    pcl_insert(map, k, T);
   };
   const auto align = [&](int k, const Eigen::Isometry3d& T) {
-    VoxelCloud source;
-    for (const auto& p : seq.scans[static_cast<std::size_t>(k)].points) source.add(p);
-    Eigen::Isometry3d out;
-    out.matrix() =
-        mapping::pcl_register(method, source.points(), map.points(), T.matrix(), settings)
-            .T_target_source;
-    return out;
+    return pcl_align(method, map, k, T);
   };
   from_truth(state, insert, align);
 }
+
+}  // namespace
 
 BENCHMARK(BM_Odometry)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Surfel)
