@@ -88,6 +88,9 @@ PoseGraphSummary PoseGraph::optimize(int max_iterations) {
   ceres::Solver::Options options;
   options.max_num_iterations = max_iterations;
   options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  // Eigen's own sparse Cholesky, compiled in: SuiteSparse's goes through whichever BLAS the
+  // machine's alternatives pick (ATLAS here, OpenBLAS with its per-CPU kernels elsewhere).
+  options.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
   options.num_threads = 1;  // results must not depend on the machine
   options.logging_type = ceres::SILENT;
   ceres::Solver::Summary s;
