@@ -13,6 +13,7 @@
 // track (a bias that a chain of registrations accumulates), across it, and in heading.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -38,7 +39,6 @@ constexpr double kStepM = 0.6;  // per scan: 0.6 m/s, one half rotation a second
 
 struct Scan {
   std::vector<Eigen::Vector3d> points;  // sensor frame
-  std::vector<Eigen::Vector3d> beams;   // unit directions, sensor frame
 };
 
 struct Sequence {
@@ -77,7 +77,6 @@ const Sequence& sequence() {
         const Eigen::Vector3d p =
             (rays[i].origin + returns[i].range * rays[i].direction).cast<double>();
         scan.points.push_back(T_inv * p);
-        scan.beams.push_back(T_inv.linear() * rays[i].direction.cast<double>());
       }
       s.truth.push_back(T);
       s.scans.push_back(std::move(scan));
@@ -143,7 +142,8 @@ std::vector<Eigen::Isometry3d> scan_to_map(Insert insert, Align align, double& s
 
 // Each scan from the second on registered from its true pose (`align(k, truth)`) to a map of
 // the earlier scans inserted at theirs (`insert(k, truth)`); counters of the errors in the
-// sensor's frame (x along the track), those over 0.5 m counted apart as run away.
+// sensor's frame (x along the track), those over 0.5 m counted apart as run away, and the
+// time per scan of the registration alone.
 template <typename Insert, typename Align>
 void from_truth(benchmark::State& state, Insert insert, Align align) {
   const auto& truth = sequence().truth;
