@@ -285,22 +285,30 @@ class Registration {
 };
 
 // The prior's term r^T L r, r = (t - t0, rotation vector of R R0^T), and its Gauss-Newton
-// system under a left perturbation, added to H and g.
+// system under a left perturbation, added to H and g. With `robust` > 0 the horizontal part
+// (x, y) is a Cauchy term: robust^2 log(1 + s / robust^2) of its squared Mahalanobis s.
 double prior_cost(const Eigen::Isometry3d& T, const Eigen::Isometry3d& T0, const Matrix6& L,
-                  Matrix6* H = nullptr, Vector6* g = nullptr) {
+                  double robust, Matrix6* H = nullptr, Vector6* g = nullptr) {
   if (L.isZero()) return 0.0;
   Vector6 r;
   r.head<3>() = T.translation() - T0.translation();
   const Eigen::AngleAxisd a(T.linear() * T0.linear().transpose());
   r.tail<3>() = a.angle() * a.axis();
+  Matrix6 L_h = Matrix6::Zero();
+  if (robust > 0.0) L_h.topLeftCorner<2, 2>() = L.topLeftCorner<2, 2>();
+  const Matrix6 L_rest = L - L_h;
+  const double s = r.dot(L_h * r);
+  const double c2 = robust * robust;
+  const double w = robust > 0.0 ? 1.0 / (1.0 + s / c2) : 0.0;
   if (H) {
     Matrix6 J = Matrix6::Identity();
     J.topRightCorner<3, 3>() = -skew(T.translation());
-    const Matrix6 JtL = J.transpose() * L;
+    const Matrix6 L_w = L_rest + w * L_h;
+    const Matrix6 JtL = J.transpose() * L_w;
     H->noalias() += JtL * J;
     g->noalias() += JtL * r;
   }
-  return r.dot(L * r);
+  return r.dot(L_rest * r) + (robust > 0.0 ? c2 * std::log1p(s / c2) : 0.0);
 }
 
 Eigen::Isometry3d apply(const Vector6& delta, const Eigen::Isometry3d& T) {
@@ -345,7 +353,8 @@ SurfelRegistrationResult register_surfels(const SurfelMap& scene, const SurfelMa
       Vector6 g;
       const double before =
           Registration::cost(surfels, pairings, result.T_model_scene, &H, &g) +
-          prior_cost(result.T_model_scene * offset, prior_mean, config.prior_information, &H, &g);
+          prior_cost(result.T_model_scene * offset, prior_mean, config.prior_information,
+                     config.prior_horizontal_cauchy, &H, &g);
       // Levenberg-Marquardt on the fixed assignment: damp until the step lowers the cost.
       for (int attempt = 0; attempt < 10; ++attempt) {
         Matrix6 A = H;
@@ -353,7 +362,8 @@ SurfelRegistrationResult register_surfels(const SurfelMap& scene, const SurfelMa
         const Vector6 delta = A.ldlt().solve(-g);
         const Eigen::Isometry3d candidate = apply(delta, result.T_model_scene);
         if (Registration::cost(surfels, pairings, candidate) +
-                prior_cost(candidate * offset, prior_mean, config.prior_information) <=
+                prior_cost(candidate * offset, prior_mean, config.prior_information,
+                           config.prior_horizontal_cauchy) <=
             before) {
           result.T_model_scene = candidate;
           lambda = std::max(lambda * 0.3, 1e-9);

@@ -35,6 +35,11 @@ struct SurfelRegistrationConfig {
   // The prior holds T_model_scene * prior_scene_offset: the pose of a frame rigidly tied to
   // the scene's, for a scene given in a frame other than the one the prior speaks of.
   Eigen::Isometry3d prior_scene_offset = Eigen::Isometry3d::Identity();
+  // Above 0, the prior's horizontal part (x and y) is a Cauchy term of this scale, in its own
+  // sigmas, rather than a Gaussian: where the scan's surfels fix the position and disagree with
+  // the prior by several sigmas, they win (odometry whose wheels slipped); where they leave it
+  // free, the prior holds it as before. 0: Gaussian.
+  double prior_horizontal_cauchy = 0.0;
 };
 
 struct SurfelRegistrationResult {

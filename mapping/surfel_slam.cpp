@@ -164,6 +164,7 @@ void SurfelSlam::close_scan() {
     // odometry's own, which the accelerometer ties to gravity (see the config).
     registration.prior_mean = levelled(prediction, T_odom_sensor);
     registration.prior_information = prediction_information(config_);
+    registration.prior_horizontal_cauchy = config_.prediction_slip_sigmas;
     const SurfelRegistrationResult r =
         register_scan(deskewed->beams, local_map_, prediction, registration);
     const Eigen::Isometry3d correction = prediction.inverse() * r.T_model_scene;

@@ -569,6 +569,40 @@ TEST(SurfelRegistration, NoisyScansOfARampInventNoSlideAlongIt) {
   }
 }
 
+// The wheels spin at a ramp's foot: over one 3D scan the odometry's prediction, and the
+// prior centred on it, run 0.4 m up the slope ahead of the rover (its wheels turning at
+// 0.4 m/s while it stands). The slope and the level ground round it fix x, y is free. The
+// data alone land 3-6 cm ahead of the truth here (the range noise's bias), and the Gaussian
+// prior of 5 cm keeps 14-16 cm of the slip; the SLAM's Cauchy prior (4 sigmas) yields to the
+// surfels when they disagree by that much, and keeps y where the prediction had it. A slip
+// of 0.1 m it holds as the Gaussian does (40-53 mm either way): small errors are the wheels'.
+TEST(SurfelRegistration, ASpinAtTheRampsFootIsTakenBackByTheScan) {
+  const WorldScans field("/worlds/ramp.yaml");
+  const mapping::SurfelSlamConfig slam;
+  for (const double x : {-2.0, -1.2}) {
+    const SurfelMap model = field.local_map(x);
+    const Eigen::Isometry3d truth = field.sensor_at(x + 0.3);
+    auto beams = field.beams(truth, 0, 9);
+    for (auto& b : beams) b.sigma_m = 0.0;  // as the SLAM's maps (model_range_noise off)
+    const Eigen::Isometry3d spun = Eigen::Translation3d(0.4, 0, 0) * truth;
+    mapping::SurfelRegistrationConfig config = slam.registration;
+    config.prior_mean = spun;
+    config.prior_information = mapping::prediction_information(slam);
+    const auto error_x = [&](double cauchy) {
+      config.prior_horizontal_cauchy = cauchy;
+      const auto r = mapping::register_scan(in_sensor_frame(beams, truth), model, spun, config);
+      const Eigen::Isometry3d E = truth.inverse() * r.T_model_scene;
+      EXPECT_LT(std::abs(E.translation().y()), 0.02) << x << " " << cauchy;
+      return E.translation().x();
+    };
+    const double gaussian = error_x(0.0), cauchy = error_x(slam.prediction_slip_sigmas);
+    std::printf("from x = %.1f, spun 0.4 m ahead: x error %.1f mm (Gaussian prior %.1f mm)\n", x,
+                1e3 * cauchy, 1e3 * gaussian);
+    EXPECT_LT(std::abs(cauchy), 0.08) << x;
+    EXPECT_LT(std::abs(cauchy), 0.5 * std::abs(gaussian)) << x;
+  }
+}
+
 // register_scan forms the scan's surfels in the map's own cells. Noise-free scans of the
 // rubble world (250 rocks of 10-40 cm and cinder blocks under 0.5 m cells): the scan 0.3 m
 // on from the SLAM's local map, registered from its true pose without a prior, stays within

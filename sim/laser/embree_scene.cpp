@@ -159,7 +159,7 @@ EmbreeScene::EmbreeScene(const World& world, const robot::RobotModel& robot)
   Impl& s = *impl_;
   s.world = &world;
   s.robot = &robot;
-  s.device = rtcNewDevice("threads=1");
+  s.device = rtcNewDevice(kEmbreeDeviceConfig);
   if (s.device == nullptr) throw std::runtime_error("Embree: cannot create a device");
   s.top = rtcNewScene(s.device);
   // Dynamic: the top level is committed every physics step (the robot's bodies move); the

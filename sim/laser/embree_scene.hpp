@@ -92,6 +92,15 @@ struct HitLookup {
   }
 };
 
+// The Embree device every scene is traced on: one thread, and kernels no wider than AVX2.
+// Embree picks its kernels by the CPU, and its AVX-512 ones round a hit's distance otherwise
+// in the last bits: a range near a quantization step then reads 1 mm apart (on the flagship
+// with SLAM, one return in the fourth 3D scan), and the SLAM's runs parted from there. Capped,
+// the same build gives the same runs on AVX2 and AVX-512 machines (checked against valgrind,
+// which hides AVX-512). It costs: laser 5.65-5.71 against 4.53-5.21 ms per simulated second
+// on the flagship here (mission_bench, alternating runs).
+inline constexpr const char* kEmbreeDeviceConfig = "threads=1,max_isa=avx2";
+
 class EmbreeScene {
  public:
   EmbreeScene(const World& world, const robot::RobotModel& robot);

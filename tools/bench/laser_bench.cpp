@@ -64,7 +64,7 @@ struct Fixture {
   }
 
   void build_raw_scene() {
-    device = rtcNewDevice("threads=1");
+    device = rtcNewDevice(sim::laser::kEmbreeDeviceConfig);  // the model's own kernels
     raw_static = rtcNewScene(device);
     rtcSetSceneBuildQuality(raw_static, RTC_BUILD_QUALITY_LOW);
     rtcSetSceneFlags(raw_static, RTC_SCENE_FLAG_ROBUST);

@@ -598,6 +598,8 @@ class ScenarioParser {
     c.prediction_sigma_tilt_rad =
         m.angle_deg("prediction_sigma_tilt_deg", c.prediction_sigma_tilt_rad / kDeg,
                     Range::between(1e-3, 90.0));
+    c.prediction_slip_sigmas =
+        m.number("prediction_slip_sigmas", c.prediction_slip_sigmas, Range::between(0.0, 1000.0));
     m.finish();
   }
 
