@@ -105,6 +105,9 @@ void write_png(const std::filesystem::path& file, int width, int height, int bit
   png_init_io(png, fp.get());
   png_set_IHDR(png, info, width, height, bit_depth, color_type, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  // Pictures of run records: zlib's fastest level writes them several times faster than its
+  // default, for files a little larger.
+  png_set_compression_level(png, 1);
   png_write_info(png, info);
   png_write_image(png, rows.data());
   png_write_end(png, nullptr);

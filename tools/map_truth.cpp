@@ -62,20 +62,35 @@ MapTruth true_heights(const sim::World& world, const mapping::GridWindow& window
 }
 
 std::vector<float> lowest_ground(const MapTruth& truth, double radius_m) {
+  // The lowest of the cell and the samples every second cell of the square about it, as a
+  // minimum over rows of the minimum along each: the samples that lie in the window are a
+  // product of columns and rows, so the two passes give the square's minimum exactly, at
+  // 2 (r + 1) reads a cell instead of (r + 1)^2.
   const mapping::GridWindow& w = truth.top.window;
   const int relief = static_cast<int>(std::lround(radius_m / w.resolution()));
-  std::vector<float> lowest(truth.ground.size(), 0.f);
-  for (int j = 0; j < w.cells(); ++j) {
-    for (int i = 0; i < w.cells(); ++i) {
-      const mapping::CellIndex c = w.at(i, j);
-      float low = truth.ground[w.index(c)];
-      for (int dy = -relief; dy <= relief; dy += 2) {
-        for (int dx = -relief; dx <= relief; dx += 2) {
-          const mapping::CellIndex q{c.x + dx, c.y + dy};
-          if (w.contains(q)) low = std::min(low, truth.ground[w.index(q)]);
-        }
+  const int n = w.cells();
+  const auto at = [&](const std::vector<float>& v, int i, int j) -> float {
+    return v[w.index(w.at(i, j))];
+  };
+  // Along x: row-wise minima of the samples i + dx, dx = -relief, -relief + 2, ..., relief.
+  std::vector<float> along(truth.ground.size(), std::numeric_limits<float>::infinity());
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      float low = std::numeric_limits<float>::infinity();
+      for (int dx = -relief; dx <= relief; dx += 2) {
+        if (i + dx >= 0 && i + dx < n) low = std::min(low, at(truth.ground, i + dx, j));
       }
-      lowest[w.index(c)] = low;
+      along[w.index(w.at(i, j))] = low;
+    }
+  }
+  std::vector<float> lowest(truth.ground.size(), 0.f);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      float low = at(truth.ground, i, j);
+      for (int dy = -relief; dy <= relief; dy += 2) {
+        if (j + dy >= 0 && j + dy < n) low = std::min(low, at(along, i, j + dy));
+      }
+      lowest[w.index(w.at(i, j))] = low;
     }
   }
   return lowest;
