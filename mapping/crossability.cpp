@@ -59,7 +59,7 @@ std::uint16_t CrossabilityMap::evaluate(const HeightGrid& heights, CellIndex c,
   const int margin = rules.reach + 1;
   const bool inside = w.contains(CellIndex{c.x - margin, c.y - margin}) &&
                       w.contains(CellIndex{c.x + margin, c.y + margin});
-  const auto profile = [&](int dx, int dy, int n, double* out, int ox = 0, int oy = 0) {
+  const auto profile = [&](int dx, int dy, int n, float* out, int ox = 0, int oy = 0) {
     for (int k = -n; k <= n; ++k) {
       const CellIndex q{c.x + ox + k * dx, c.y + oy + k * dy};
       if (!inside && !w.contains(q)) return false;
@@ -73,13 +73,16 @@ std::uint16_t CrossabilityMap::evaluate(const HeightGrid& heights, CellIndex c,
   // one cell beyond its baseline of 2(n - 1) steps: the difference of the mean heights under
   // its two ends (three cells each, about a tyre's contact), over the baseline (`scale`). A
   // lone outlier then moves it a third as much as a single-cell difference would.
-  const auto slope = [](const double* h, int n, double scale) {
+  const auto slope = [](const float* h, int n, float scale) {
     return ((h[2 * n] + h[2 * n - 1] + h[2 * n - 2]) - (h[0] + h[1] + h[2])) * scale;
   };
-  const double tan_climb = rules.tan_climb, tan_descent = rules.tan_descent;
-  const double tan_roll = rules.tan_roll;
+  // In float, as the heights are, and as the sweep (crossability_sweep.cpp) computes them:
+  // bit for bit the same, and twice as many lanes per vector there.
+  const float tan_climb = static_cast<float>(rules.tan_climb);
+  const float tan_descent = static_cast<float>(rules.tan_descent);
+  const float tan_roll = static_cast<float>(rules.tan_roll);
   constexpr int kMaxSamples = 131;
-  double along_h[kMaxSamples], across_h[kMaxSamples], track_h[kMaxSamples], median[kMaxSamples];
+  float along_h[kMaxSamples], across_h[kMaxSamples], track_h[kMaxSamples], median[kMaxSamples];
   std::uint16_t bits = 0;
   for (int a = 0; a < 4; ++a) {
     const int na = rules.along[a], nc = rules.across[a];
@@ -87,24 +90,24 @@ std::uint16_t CrossabilityMap::evaluate(const HeightGrid& heights, CellIndex c,
     if (!profile(dx, dy, na + 1, along_h) || !profile(-dy, dx, nc + 1, across_h)) {
       continue;  // both headings of the axis stay unknown
     }
-    const double along = slope(along_h, na + 1, rules.along_scale[a]);
-    const double across = slope(across_h, nc + 1, rules.across_scale[a]);
+    const float along = slope(along_h, na + 1, static_cast<float>(rules.along_scale[a]));
+    const float across = slope(across_h, nc + 1, static_cast<float>(rules.across_scale[a]));
     // Steps are judged under the centre line and under both tracks (the wheels meet them
     // there), on each profile's 3-median, which has no value at the two ends: a one-cell
     // spike (range noise at an edge, a lone outlier) is not a step, while an edge, which is
     // monotone, survives it.
     const int count = 2 * na + 3;
     const int window = rules.window[a];
-    double rise = 0.0, drop = 0.0;  // along +axis
+    float rise = 0.f, drop = 0.f;  // along +axis
     bool known = true;
     for (int side = -1; side <= 1 && known; ++side) {
-      const double* h = along_h;
+      const float* h = along_h;
       if (side != 0) {
         known = profile(dx, dy, na + 1, track_h, -dy * nc * side, dx * nc * side);
         h = track_h;
       }
       for (int k = 1; k + 1 < count; ++k) {
-        const double p = h[k - 1], q = h[k], r = h[k + 1];
+        const float p = h[k - 1], q = h[k], r = h[k + 1];
         median[k] = std::max(std::min(p, q), std::min(std::max(p, q), r));
       }
       for (int k = 1; k + 2 < count; ++k) {
@@ -116,7 +119,8 @@ std::uint16_t CrossabilityMap::evaluate(const HeightGrid& heights, CellIndex c,
     }
     if (!known) continue;  // a track runs over unknown cells: both headings stay unknown
     const bool rolls = std::abs(across) > tan_roll;
-    const double up = rules.step_up, down = rules.step_down;
+    const float up = static_cast<float>(rules.step_up);
+    const float down = static_cast<float>(rules.step_down);
     const bool forward_ok =
         !rolls && along <= tan_climb && -along <= tan_descent && rise <= up && drop <= down;
     const bool backward_ok =

@@ -7,7 +7,7 @@
 namespace crossbench::mapping {
 
 namespace {
-double median3(double p, double q, double r) {
+float median3(float p, float q, float r) {
   return std::max(std::min(p, q), std::min(std::max(p, q), r));
 }
 
@@ -30,11 +30,12 @@ void combine_runs(std::vector<T>& v, std::ptrdiff_t stride, int length, Op op) {
   if (have < length) pass((length - have) * stride);  // overlapping runs: max and or allow it
 }
 
-const auto kMax = [](double a, double b) { return std::max(a, b); };
+const auto kMax = [](float a, float b) { return std::max(a, b); };
 const auto kOr = [](std::uint8_t a, std::uint8_t b) { return static_cast<std::uint8_t>(a | b); };
 // Scratch arrays of one band, kept between bands.
 struct Scratch {
-  std::vector<double> h, median, rise, drop, tail_rise, tail_drop;
+  // In float, as the heights are and as CrossabilityMap::evaluate computes: the same bits.
+  std::vector<float> h, median, rise, drop, tail_rise, tail_drop;
   std::vector<std::uint8_t> unknown, along_unknown, across_unknown;
 };
 
@@ -46,9 +47,9 @@ void evaluate_band(const HeightGrid& heights, const CrossabilityMap::Rules& rule
   const int margin = rules.reach + 1;
   const int dw = width + 2 * margin, dh = height + 2 * margin;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(dw) * dh;
-  std::vector<double>& h = scratch.h;
+  std::vector<float>& h = scratch.h;
   std::vector<std::uint8_t>& unknown = scratch.unknown;
-  h.assign(n, 0.0);
+  h.assign(n, 0.f);
   unknown.assign(n, 1);
   const GridWindow& w = heights.window;
   for (int j = 0; j < dh; ++j) {
@@ -69,8 +70,8 @@ void evaluate_band(const HeightGrid& heights, const CrossabilityMap::Rules& rule
   const auto centre_of = [&](int i, int j) {
     return static_cast<std::ptrdiff_t>(j + margin) * dw + (i + margin);
   };
-  std::vector<double>&median = scratch.median, &rise = scratch.rise, &drop = scratch.drop;
-  std::vector<double>&tail_rise = scratch.tail_rise, &tail_drop = scratch.tail_drop;
+  std::vector<float>&median = scratch.median, &rise = scratch.rise, &drop = scratch.drop;
+  std::vector<float>&tail_rise = scratch.tail_rise, &tail_drop = scratch.tail_drop;
   std::vector<std::uint8_t>&along_unknown = scratch.along_unknown,
   &across_unknown = scratch.across_unknown;
   for (auto* v : {&median, &rise, &drop, &tail_rise, &tail_drop}) v->resize(n);
@@ -97,7 +98,7 @@ void evaluate_band(const HeightGrid& heights, const CrossabilityMap::Rules& rule
     // The first offset assigns, the later ones take the max: no -inf fill of whole arrays
     // first (which was a tenth of the time). Entries the first pass leaves alone (the last
     // ones, whose runs would leave the array) feed no cell that is read.
-    const double none = -std::numeric_limits<double>::infinity();
+    const float none = -std::numeric_limits<float>::infinity();
     if (starts > 0 && window > 0) {
       for (int m = 1; m <= window; ++m) {
         const std::ptrdiff_t off = m * s;
@@ -146,8 +147,13 @@ void evaluate_band(const HeightGrid& heights, const CrossabilityMap::Rules& rule
     const auto profile_drop = [&](std::ptrdiff_t c) {
       return std::max(drop[c + first_start], tail_drop[c + first_tail]);
     };
-    const double tan_climb = rules.tan_climb, tan_descent = rules.tan_descent;
-    const double tan_roll = rules.tan_roll, up_limit = rules.step_up, down_limit = rules.step_down;
+    const float tan_climb = static_cast<float>(rules.tan_climb);
+    const float tan_descent = static_cast<float>(rules.tan_descent);
+    const float tan_roll = static_cast<float>(rules.tan_roll);
+    const float up_limit = static_cast<float>(rules.step_up);
+    const float down_limit = static_cast<float>(rules.step_down);
+    const float along_scale = static_cast<float>(rules.along_scale[a]);
+    const float across_scale = static_cast<float>(rules.across_scale[a]);
     const std::ptrdiff_t track = nc * perp;
     const std::ptrdiff_t along_first = -(na + 1) * s,
                          across_first = -(nc + 1) * stride[(a + 2) % 4];
@@ -160,17 +166,17 @@ void evaluate_band(const HeightGrid& heights, const CrossabilityMap::Rules& rule
           continue;
         }
         // As evaluate(): the mean heights under the two ends over the baseline.
-        const auto slope = [&](std::ptrdiff_t d, int half, double scale) {
+        const auto slope = [&](std::ptrdiff_t d, int half, float scale) {
           return ((h[c + half * d] + h[c + (half - 1) * d] + h[c + (half - 2) * d]) -
                   (h[c - half * d] + h[c - (half - 1) * d] + h[c - (half - 2) * d])) *
                  scale;
         };
-        const double along = slope(s, na + 1, rules.along_scale[a]);
-        const double across = slope(perp, nc + 1, rules.across_scale[a]);
-        const double r =
-            std::max({0.0, profile_rise(c), profile_rise(c + track), profile_rise(c - track)});
-        const double d =
-            std::max({0.0, profile_drop(c), profile_drop(c + track), profile_drop(c - track)});
+        const float along = slope(s, na + 1, along_scale);
+        const float across = slope(perp, nc + 1, across_scale);
+        const float r =
+            std::max({0.f, profile_rise(c), profile_rise(c + track), profile_rise(c - track)});
+        const float d =
+            std::max({0.f, profile_drop(c), profile_drop(c + track), profile_drop(c - track)});
         const bool rolls = std::abs(across) > tan_roll;
         const bool forward_ok = !rolls && along <= tan_climb && -along <= tan_descent &&
                                 r <= up_limit && d <= down_limit;
