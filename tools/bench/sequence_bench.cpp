@@ -205,7 +205,10 @@ void BM_Surfel(benchmark::State& state) {
   // Whether the maps take the range noise out of their covariances (the SLAM does not).
   const double sigma_m = state.range(1) != 0 ? seq.sigma_m : 0.0;
   mapping::SurfelRegistrationConfig registration;
-  if (prior) registration.prior_information = mapping::prediction_information({});
+  if (prior) {
+    registration.prior_information = mapping::prediction_information({});
+    registration.prior_horizontal_cauchy = mapping::SurfelSlamConfig{}.prediction_slip_sigmas;
+  }
   std::vector<Eigen::Isometry3d> estimate;
   double seconds = 0.0;
   for (auto _ : state) {
