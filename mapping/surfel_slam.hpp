@@ -76,11 +76,11 @@ struct SurfelSlamConfig {
   // foot they spin for tens of centimetres. So the prior's horizontal part is a Cauchy term
   // of this many sigmas (SurfelRegistrationConfig::prior_horizontal_cauchy), which yields
   // where the scan's surfels disagree with it by more. Gaussian (0), a UTM scan of the ramp
-  // world registered from 0.2 m off under a prior there kept 6-10 cm of it, the local map
-  // followed the slip, and with Embree's AVX2 kernels the ramp world with SLAM ended 0.71 m
-  // off its goal (seeds 1-6: 4 met their expect: block). With 4, all six met it; rubble 5 of
-  // 6 (seed 1 brushed a cinder block at 3 cm ATE; Gaussian, 6 of 6); slam_loop 5 of 6 with
-  // mean ATE 13.8 cm (Gaussian, 5 of 6 and 13.3 cm).
+  // world registered from 0.4 m off under a prior there kept 14-16 cm of it (tests/surfel_test),
+  // the local map followed the slip, and the ramp world with SLAM ended 0.71 m off its goal.
+  // Seeds 1-18 with SLAM, Gaussian against 4: ramp 14 against 17 meet their expect: block,
+  // rubble 16 either way (with 4, seed 1 brushes a cinder block at 3 cm ATE); slam_loop
+  // seeds 1-6, 5 either way, mean online ATE 13.3 against 13.8 cm.
   double prediction_slip_sigmas = 4.0;
   // The edge to the previous key pose is the local map's own relative pose (both views are
   // of the same local map, so registering them would only repeat it): horizontally and in
