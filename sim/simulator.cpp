@@ -142,7 +142,8 @@ struct Simulator::Impl {
   robot::TimeNs now = 0;
   robot::TimeNs next_autonomy = 0, next_imu = 0, next_odometry = 0, next_sample = 0;
   robot::TimeNs arrived_since = -1;  // the autonomy has said it arrived since then
-  Eigen::Vector3d previous_imu_velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d previous_imu_velocity = Eigen::Vector3d::Zero();  // at the last IMU sample
+  robot::TimeNs previous_imu_stamp = 0;
   bool started = false;
   EndReason reason = EndReason::kNone;
   std::string gave_up;  // the autonomy's reason, when it gave up
@@ -214,7 +215,10 @@ EndReason Simulator::step(robot::Autonomy& autonomy) {
     } else if (s.arrived_since < 0) {
       s.arrived_since = s.now;
     }
-    s.physics.set_wheel_rates(wheel_rates_for(s.command));
+    // The base holds still while the odometry levels the IMU (OdometryConfig::levelling_s).
+    const bool levelling = robot::to_seconds(s.now) < s.config.odometry.levelling_s;
+    s.physics.set_wheel_rates(levelling ? std::vector<double>(s.robot.wheels.size(), 0.0)
+                                        : wheel_rates_for(s.command));
     s.next_autonomy += period_ns(s.config.autonomy_rate_hz);
   }
   const robot::TimeNs dt = s.physics.step_ns();
@@ -231,11 +235,16 @@ EndReason Simulator::step(robot::Autonomy& autonomy) {
     s.compute.laser_s += laser - (s.compute.autonomy_s - autonomy_before);
   }
 
-  const Eigen::Vector3d imu_velocity = s.imu_point_velocity();
-  const Eigen::Vector3d imu_acceleration =
-      (imu_velocity - s.previous_imu_velocity) / robot::to_seconds(dt);
-  s.previous_imu_velocity = imu_velocity;
   if (s.now >= s.next_imu) {
+    // The mean acceleration over the sample period, as a MEMS accelerometer's anti-aliasing
+    // filter gives it, rather than the last physics step's: the same at the default rates
+    // (both 160 Hz), but an IMU sampling slower than the physics no longer aliases the
+    // chassis' contact jitter, and the levelling's mean of samples telescopes exactly.
+    const Eigen::Vector3d imu_velocity = s.imu_point_velocity();
+    const Eigen::Vector3d imu_acceleration =
+        (imu_velocity - s.previous_imu_velocity) / robot::to_seconds(s.now - s.previous_imu_stamp);
+    s.previous_imu_velocity = imu_velocity;
+    s.previous_imu_stamp = s.now;
     robot::Imu sample =
         s.imu.sample(s.now, s.state.T_world_base, s.state.angular_velocity_world, imu_acceleration);
     if (s.injector) s.injector->apply_to_imu(sample);

@@ -1,6 +1,7 @@
 #include "sim/wheel_odometry.hpp"
 
 #include <cmath>
+#include <utility>
 
 namespace crossbench::sim {
 
@@ -40,16 +41,29 @@ void WheelOdometry::add_imu(const robot::Imu& imu, const Eigen::Matrix3d& R_base
     // The accelerometer corrects the vector, not the angles: the mean of a vibrating
     // accelerometer's per-sample angles is biased (a noisy y widens hypot(y, z)), which read
     // the ramp's 15 deg as 14.5; the mean of the vectors is not.
-    // Until the filter has seen a time constant of samples, each usable sample weighs as
-    // much as those before it together (a plain mean): the rover levels itself from its
-    // first samples, at rest or driving, instead of decaying from level over tens of seconds.
-    if (usable) {
+    if (robot::to_seconds(imu.stamp) < config_.levelling_s) {
+      // Levelling, the wheels held: gravity is the plain mean of every sample so far, the
+      // gate's rejects included. The chassis starts and ends it at rest, so its accelerations
+      // (the drop onto its wheels, the impact, 30 ms of ringing, the jitter on rough ground)
+      // sum to nothing, while a gate would keep the ringing and drop the impact.
+      tilt_memory_s_ += dt;
+      up_ += (dt / tilt_memory_s_) * (force - up_);
+      levelled_s_ = std::min(config_.rest_weight * tilt_memory_s_, config_.tilt_time_constant_s);
+    } else if (usable) {
+      // Until the filter has seen a time constant of samples, each usable sample weighs as
+      // much as those before it together (a plain mean): with levelling_s = 0, the rover
+      // levels itself from its first samples instead of decaying from level over tens of s.
+      if (levelled_s_ > 0.0) tilt_memory_s_ = std::exchange(levelled_s_, 0.0);
       tilt_memory_s_ = std::min(tilt_memory_s_ + dt, config_.tilt_time_constant_s);
       const double gain = std::min(1.0, dt / tilt_memory_s_);
       up_ += gain * (reaction - up_);
     }
-    pitch_ = std::atan2(up_.x(), std::hypot(up_.y(), up_.z()));
-    roll_ = std::atan2(up_.y(), up_.z());
+    // A mean that has so far seen the drop onto the wheels only (free fall, no force) has no
+    // direction yet: the tilt stays as it was.
+    if (up_.norm() > 0.5 * kGravity) {
+      pitch_ = std::atan2(up_.x(), std::hypot(up_.y(), up_.z()));
+      roll_ = std::atan2(up_.y(), up_.z());
+    }
   }
   last_gyro_stamp_ = imu.stamp;
 }

@@ -28,6 +28,20 @@ struct OdometryConfig {
   // into the tilt (flagship pitch RMS 0.54 deg against 0.41; the ramp world passed on none of
   // seeds 1-6, on four at 10 s).
   double tilt_time_constant_s = 10.0;
+  // At rest the accelerometer reads gravity alone: a second of levelling weighs as much as
+  // this many seconds of driving, which carry vibration and what wheel slip hides of the
+  // acceleration.
+  double rest_weight = 10.0;
+  // The base holds the rover still for this long at the start while the odometry levels the
+  // IMU, as rovers do before they drive. Driving off at once, the rover levels from its
+  // launch (wheels spinning up, the chassis bouncing on its drop onto the wheels). Over the
+  // 22 suite worlds, the tilt's worst error from 0.5 s on: driving at once, median 1.5 deg,
+  // worst 17 deg (the fast world, whose odometry then climbed 0.5 m), and 1-30 deg before;
+  // held for 0.5 s, median 0.29 deg, worst 0.64 deg.
+  // Off (0) by default: over seeds 1-16, 0.5 s took the ramp world from 7 to 10 successes
+  // but the rubble world from 14 to 10 (odometry drift, arrived off the goal), and the
+  // suite's ramp run (seed 1) ended 0.51 m from its goal, outside the 0.5 m tolerance.
+  double levelling_s = 0.0;
 };
 
 class WheelOdometry {
@@ -55,6 +69,7 @@ class WheelOdometry {
   Eigen::Vector3d up_ = Eigen::Vector3d(0.0, 0.0, 9.81);
   double pitch_ = 0.0;                 // nose up positive [rad]
   double roll_ = 0.0;                  // left side up positive [rad]
+  double levelled_s_ = 0.0;            // the weight of the levelling's mean, once it ends
   double tilt_memory_s_ = 0.0;         // usable accelerometer time so far, up to the time constant
   double forward_speed_ = 0.0;         // from the wheels [m/s]
   double forward_acceleration_ = 0.0;  // [m/s^2]

@@ -116,5 +116,58 @@ TEST(Odometry, TiltLevelsAtOnceWhileDrivingAndReadsARampUnbiased) {
   EXPECT_LT(std::abs(climb_error_sum / climb_samples), 0.2);
 }
 
+// The worst tilt error from `from_s` to `to_s` of a rover set on a 4 deg cross-slope with 2 cm
+// of roughness and sent 6 m ahead at once, with the odometry's levelling as given.
+double worst_early_tilt_error_deg(double levelling_s, double from_s, double to_s,
+                                  double* moved_while_levelling_m) {
+  sim::WorldConfig world_config = world_with(sim::PlaneTerrain{4.0 * M_PI / 180.0, M_PI / 2});
+  world_config.terrain.generators.push_back(sim::FractalTerrain{0.02, 0.7, 0.2, 2.0});
+  const robot::RobotModel rover = load_rover();
+  const sim::World world = sim::World::build(world_config, 5);
+  sim::SimulatorConfig config;
+  config.seed = 5;
+  config.start_xy_yaw = {-3.0, 0.0, 0.0};
+  config.mission.waypoints = {{3.0, 0.0}};
+  config.mission.time_limit_s = 2.0;
+  config.odometry.levelling_s = levelling_s;
+  sim::Simulator sim(world, rover, config);
+  tools::GoToGoal controller(tools::GoToGoalConfig{});
+  Samples samples;
+  sim.run(controller, &samples);
+  double worst = 0.0;
+  const Eigen::Vector3d start = samples.samples.front().T_world_base.translation();
+  *moved_while_levelling_m = 0.0;
+  for (const auto& s : samples.samples) {
+    const double t = robot::to_seconds(s.stamp);
+    if (t < levelling_s) {
+      *moved_while_levelling_m = std::max(*moved_while_levelling_m,
+                                          (s.T_world_base.translation() - start).head<2>().norm());
+    }
+    if (t < from_s || t > to_s) continue;
+    const Eigen::Vector3d truth = up_in_base(s.T_world_base), estimate = up_in_base(s.T_odom_base);
+    worst = std::max(worst, std::acos(std::clamp(truth.dot(estimate), -1.0, 1.0)) * 180 / M_PI);
+  }
+  return worst;
+}
+
+TEST(Odometry, ARoverThatLevelsAtRestBeforeDrivingKnowsItsTiltFromTheStart) {
+  // Held still for 0.5 s, the odometry takes gravity from the mean of every sample, the drop
+  // onto the wheels and its ringing included; driving off at once, it levels from the launch,
+  // where spinning wheels hide the acceleration.
+  double moved = 0.0, moved_at_once = 0.0;
+  const double levelled = worst_early_tilt_error_deg(0.5, 0.5, 2.0, &moved);
+  const double during = worst_early_tilt_error_deg(0.5, 0.1, 0.5, &moved);
+  const double at_once = worst_early_tilt_error_deg(0.0, 0.1, 2.0, &moved_at_once);
+  std::printf(
+      "tilt error, levelled 0.5 s: worst %.2f deg while levelling (0.1-0.5 s), %.2f deg "
+      "driving (0.5-2 s), moved %.3f m while held; driving at once: worst %.2f deg (0.1-2 s)\n",
+      during, levelled, moved, at_once);
+  EXPECT_LT(moved, 0.01);
+  EXPECT_LT(levelled, 0.5);
+  EXPECT_LT(during, 1.0);
+  EXPECT_GT(at_once,
+            2.0 * levelled);  // what the levelling is for, on this ground (levelling_s = 0)
+}
+
 }  // namespace
 }  // namespace crossbench::test

@@ -349,6 +349,8 @@ class ScenarioParser {
     s.simulation.oracle_pose = odom.boolean("oracle_pose", false);
     oc.tilt_time_constant_s =
         odom.number("tilt_time_constant_s", oc.tilt_time_constant_s, Range::between(0.01, 1000.0));
+    oc.levelling_s = odom.number("levelling_s", oc.levelling_s, Range::between(0.0, 10.0));
+    oc.rest_weight = odom.number("rest_weight", oc.rest_weight, Range::between(1.0, 1000.0));
     odom.finish();
     r.finish();
   }
