@@ -68,27 +68,37 @@ Eigen::Vector3d up_in_base(const Eigen::Isometry3d& T) {
   return T.linear().transpose() * Eigen::Vector3d::UnitZ();
 }
 
-TEST(Odometry, TiltLevelsAtOnceWhileDrivingAndReadsARampUnbiased) {
-  // A 4 deg cross-slope (left side up), on it a 15 deg ramp up towards +x from x = 0 to
-  // 3.73 m, and 2 cm of roughness that shakes the accelerometer. The rover sets off at once,
-  // never at rest, and drives straight up the ramp.
+// The rover on a 4 deg cross-slope (left side up) with 2 cm of roughness that shakes the
+// accelerometer, plus `extra` terrain, sent from x = -3 m to (goal_x, 0) by go-to-goal.
+std::vector<sim::TrajectorySample> drive_on_cross_slope(
+    const std::vector<sim::TerrainGenerator>& extra, double goal_x, double time_limit_s,
+    double levelling_s) {
   sim::WorldConfig world_config = world_with(sim::PlaneTerrain{4.0 * M_PI / 180.0, M_PI / 2});
-  world_config.terrain.generators.push_back(sim::RampTerrain{0.0, 0.0, 3.73, 1.0, {}});
+  for (const auto& g : extra) world_config.terrain.generators.push_back(g);
   world_config.terrain.generators.push_back(sim::FractalTerrain{0.02, 0.7, 0.2, 2.0});
   const robot::RobotModel rover = load_rover();
   const sim::World world = sim::World::build(world_config, 5);
   sim::SimulatorConfig config;
   config.seed = 5;
   config.start_xy_yaw = {-3.0, 0.0, 0.0};
-  config.mission.waypoints = {{6.0, 0.0}};
-  config.mission.time_limit_s = 30.0;
+  config.mission.waypoints = {{goal_x, 0.0}};
+  config.mission.time_limit_s = time_limit_s;
+  config.odometry.levelling_s = levelling_s;
   sim::Simulator sim(world, rover, config);
   tools::GoToGoal controller(tools::GoToGoalConfig{});
   Samples samples;
   sim.run(controller, &samples);
+  return samples.samples;
+}
+
+TEST(Odometry, TiltLevelsAtOnceWhileDrivingAndReadsARampUnbiased) {
+  // On the cross-slope, a 15 deg ramp up towards +x from x = 0 to 3.73 m. The rover sets off
+  // at once, never at rest (levelling_s = 0), and drives straight up the ramp.
+  const auto samples =
+      drive_on_cross_slope({sim::RampTerrain{0.0, 0.0, 3.73, 1.0, {}}}, 6.0, 30.0, 0.0);
   double worst_after_1s = 0.0, climb_error_sum = 0.0;
   int climb_samples = 0;
-  for (const auto& s : samples.samples) {
+  for (const auto& s : samples) {
     const double t = robot::to_seconds(s.stamp);
     const Eigen::Vector3d truth = up_in_base(s.T_world_base), estimate = up_in_base(s.T_odom_base);
     const double error_deg = std::acos(std::clamp(truth.dot(estimate), -1.0, 1.0)) * 180 / M_PI;
@@ -116,58 +126,39 @@ TEST(Odometry, TiltLevelsAtOnceWhileDrivingAndReadsARampUnbiased) {
   EXPECT_LT(std::abs(climb_error_sum / climb_samples), 0.2);
 }
 
-// The worst tilt error from `from_s` to `to_s` of a rover set on a 4 deg cross-slope with 2 cm
-// of roughness and sent 6 m ahead at once, with the odometry's levelling as given.
-double worst_early_tilt_error_deg(double levelling_s, double from_s, double to_s,
-                                  double* moved_while_levelling_m) {
-  sim::WorldConfig world_config = world_with(sim::PlaneTerrain{4.0 * M_PI / 180.0, M_PI / 2});
-  world_config.terrain.generators.push_back(sim::FractalTerrain{0.02, 0.7, 0.2, 2.0});
-  const robot::RobotModel rover = load_rover();
-  const sim::World world = sim::World::build(world_config, 5);
-  sim::SimulatorConfig config;
-  config.seed = 5;
-  config.start_xy_yaw = {-3.0, 0.0, 0.0};
-  config.mission.waypoints = {{3.0, 0.0}};
-  config.mission.time_limit_s = 2.0;
-  config.odometry.levelling_s = levelling_s;
-  sim::Simulator sim(world, rover, config);
-  tools::GoToGoal controller(tools::GoToGoalConfig{});
-  Samples samples;
-  sim.run(controller, &samples);
-  double worst = 0.0;
-  const Eigen::Vector3d start = samples.samples.front().T_world_base.translation();
-  *moved_while_levelling_m = 0.0;
-  for (const auto& s : samples.samples) {
-    const double t = robot::to_seconds(s.stamp);
-    if (t < levelling_s) {
-      *moved_while_levelling_m = std::max(*moved_while_levelling_m,
-                                          (s.T_world_base.translation() - start).head<2>().norm());
-    }
-    if (t < from_s || t > to_s) continue;
-    const Eigen::Vector3d truth = up_in_base(s.T_world_base), estimate = up_in_base(s.T_odom_base);
-    worst = std::max(worst, std::acos(std::clamp(truth.dot(estimate), -1.0, 1.0)) * 180 / M_PI);
-  }
-  return worst;
+// The angle between the true and the estimated up [deg].
+double tilt_error_deg(const sim::TrajectorySample& s) {
+  const Eigen::Vector3d truth = up_in_base(s.T_world_base), estimate = up_in_base(s.T_odom_base);
+  return std::acos(std::clamp(truth.dot(estimate), -1.0, 1.0)) * 180 / M_PI;
 }
 
 TEST(Odometry, ARoverThatLevelsAtRestBeforeDrivingKnowsItsTiltFromTheStart) {
   // Held still for 0.5 s, the odometry takes gravity from the mean of every sample, the drop
   // onto the wheels and its ringing included; driving off at once, it levels from the launch,
   // where spinning wheels hide the acceleration.
-  double moved = 0.0, moved_at_once = 0.0;
-  const double levelled = worst_early_tilt_error_deg(0.5, 0.5, 2.0, &moved);
-  const double during = worst_early_tilt_error_deg(0.5, 0.1, 0.5, &moved);
-  const double at_once = worst_early_tilt_error_deg(0.0, 0.1, 2.0, &moved_at_once);
+  const auto levelled = drive_on_cross_slope({}, 3.0, 2.0, 0.5);
+  const auto at_once = drive_on_cross_slope({}, 3.0, 2.0, 0.0);
+  const Eigen::Vector3d start = levelled.front().T_world_base.translation();
+  double moved = 0.0, while_levelling = 0.0, driving = 0.0, worst_at_once = 0.0;
+  for (const auto& s : levelled) {
+    const double t = robot::to_seconds(s.stamp);
+    if (t < 0.5) moved = std::max(moved, (s.T_world_base.translation() - start).head<2>().norm());
+    if (t < 0.1) continue;  // the drop onto the wheels
+    double& worst = t < 0.5 ? while_levelling : driving;
+    worst = std::max(worst, tilt_error_deg(s));
+  }
+  for (const auto& s : at_once) {
+    if (robot::to_seconds(s.stamp) >= 0.1)
+      worst_at_once = std::max(worst_at_once, tilt_error_deg(s));
+  }
   std::printf(
       "tilt error, levelled 0.5 s: worst %.2f deg while levelling (0.1-0.5 s), %.2f deg "
       "driving (0.5-2 s), moved %.3f m while held; driving at once: worst %.2f deg (0.1-2 s)\n",
-      during, levelled, moved, at_once);
+      while_levelling, driving, moved, worst_at_once);
   EXPECT_LT(moved, 0.01);
-  EXPECT_LT(levelled, 0.5);
-  EXPECT_LT(during, 1.0);
-  EXPECT_GT(at_once,
-            2.0 * levelled);  // what the levelling is for, on this ground (levelling_s = 0)
+  EXPECT_LT(driving, 0.5);
+  EXPECT_LT(while_levelling, 1.0);
+  EXPECT_GT(worst_at_once, 2.0 * driving);  // what the levelling is for, on this ground
 }
-
 }  // namespace
 }  // namespace crossbench::test
