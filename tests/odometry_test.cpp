@@ -68,6 +68,12 @@ Eigen::Vector3d up_in_base(const Eigen::Isometry3d& T) {
   return T.linear().transpose() * Eigen::Vector3d::UnitZ();
 }
 
+// The angle between the true and the estimated up [deg].
+double tilt_error_deg(const sim::TrajectorySample& s) {
+  const Eigen::Vector3d truth = up_in_base(s.T_world_base), estimate = up_in_base(s.T_odom_base);
+  return std::acos(std::clamp(truth.dot(estimate), -1.0, 1.0)) * 180 / M_PI;
+}
+
 // The rover on a 4 deg cross-slope (left side up) with 2 cm of roughness that shakes the
 // accelerometer, plus `extra` terrain, sent from x = -3 m to (goal_x, 0) by go-to-goal.
 std::vector<sim::TrajectorySample> drive_on_cross_slope(
@@ -100,8 +106,8 @@ TEST(Odometry, TiltLevelsAtOnceWhileDrivingAndReadsARampUnbiased) {
   int climb_samples = 0;
   for (const auto& s : samples) {
     const double t = robot::to_seconds(s.stamp);
+    const double error_deg = tilt_error_deg(s);
     const Eigen::Vector3d truth = up_in_base(s.T_world_base), estimate = up_in_base(s.T_odom_base);
-    const double error_deg = std::acos(std::clamp(truth.dot(estimate), -1.0, 1.0)) * 180 / M_PI;
     if (t >= 1.0) worst_after_1s = std::max(worst_after_1s, error_deg);
     // Mid-ramp, all four wheels on the 15 deg: the pitch's error, signed.
     const double x = s.T_world_base.translation().x();
@@ -124,12 +130,6 @@ TEST(Odometry, TiltLevelsAtOnceWhileDrivingAndReadsARampUnbiased) {
   // axis, 0.12 deg, at one sigma; the bound is 1.7 sigma): measured +0.11 deg. The old filter
   // read it +0.34 deg off.
   EXPECT_LT(std::abs(climb_error_sum / climb_samples), 0.2);
-}
-
-// The angle between the true and the estimated up [deg].
-double tilt_error_deg(const sim::TrajectorySample& s) {
-  const Eigen::Vector3d truth = up_in_base(s.T_world_base), estimate = up_in_base(s.T_odom_base);
-  return std::acos(std::clamp(truth.dot(estimate), -1.0, 1.0)) * 180 / M_PI;
 }
 
 TEST(Odometry, ARoverThatLevelsAtRestBeforeDrivingKnowsItsTiltFromTheStart) {
@@ -156,9 +156,12 @@ TEST(Odometry, ARoverThatLevelsAtRestBeforeDrivingKnowsItsTiltFromTheStart) {
       "driving (0.5-2 s), moved %.3f m while held; driving at once: worst %.2f deg (0.1-2 s)\n",
       while_levelling, driving, moved, worst_at_once);
   EXPECT_LT(moved, 0.01);
+  // The accelerometer's bias alone leaves 0.12 deg at one sigma (0.02 m/s^2 per axis): 0.5 deg
+  // is four sigmas. While levelling, the mean's first samples after the drop count too.
   EXPECT_LT(driving, 0.5);
   EXPECT_LT(while_levelling, 1.0);
   EXPECT_GT(worst_at_once, 2.0 * driving);  // what the levelling is for, on this ground
 }
+
 }  // namespace
 }  // namespace crossbench::test
