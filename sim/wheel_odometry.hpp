@@ -37,10 +37,18 @@ struct OdometryConfig {
   // launch (wheels spinning up, the chassis bouncing on its drop onto the wheels). Over the
   // 22 suite worlds, the tilt's worst error from 0.5 s on: driving at once, median 1.5 deg,
   // worst 17 deg (the fast world, whose odometry then climbed 0.5 m), and 1-30 deg before;
-  // held for 0.5 s, median 0.29 deg, worst 0.64 deg.
+  // held for 0.5 s, median 0.29 deg, worst 0.64 deg. The maps show it: on the ramp world's
+  // flat ground at 20 s (seeds 1, 2, 5), 61-369 planning cells read over 8 cm high (726-1550
+  // over 4 cm) driving at once, 0-1 (16-23) levelled, 0 (7) on the true pose; at 16 s
+  // (seeds 5, 8), the ramp's known cells allowed the climb east in 62 % driving at once,
+  // 83-87 % levelled, 91-92 % on the true pose.
   // Off (0) by default: over seeds 1-16, 0.5 s took the ramp world from 7 to 10 successes
-  // but the rubble world from 14 to 10 (odometry drift, arrived off the goal), and the
-  // suite's ramp run (seed 1) ended 0.51 m from its goal, outside the 0.5 m tolerance.
+  // but the rubble world (SLAM, held for its first scan) from 14 to 10 (arrived off the
+  // goal, the odometry under the SLAM 0.6-1.5 m off), and the suite's ramp run (seed 1)
+  // ended 0.51 m from its goal, outside the 0.5 m tolerance. The ramp world's tip-overs, with
+  // it or without, are the rover leaving the world at y = 12 m: after failing to climb the
+  // ramp for tens of seconds (rows of its cells forbid the climb), it plans round the ramp's end
+  // through unknown cells.
   double levelling_s = 0.0;
 };
 
