@@ -141,12 +141,6 @@ void evaluate_band(const HeightGrid& heights, const CrossabilityMap::Rules& rule
       }
     }
     const std::ptrdiff_t first_start = -na * s, first_tail = (na - tail + 1) * s;
-    const auto profile_rise = [&](std::ptrdiff_t c) {
-      return std::max(rise[c + first_start], tail_rise[c + first_tail]);  // rise: -inf if no starts
-    };
-    const auto profile_drop = [&](std::ptrdiff_t c) {
-      return std::max(drop[c + first_start], tail_drop[c + first_tail]);
-    };
     const float tan_climb = static_cast<float>(rules.tan_climb);
     const float tan_descent = static_cast<float>(rules.tan_descent);
     const float tan_roll = static_cast<float>(rules.tan_roll);
@@ -157,35 +151,53 @@ void evaluate_band(const HeightGrid& heights, const CrossabilityMap::Rules& rule
     const std::ptrdiff_t track = nc * perp;
     const std::ptrdiff_t along_first = -(na + 1) * s,
                          across_first = -(nc + 1) * stride[(a + 2) % 4];
+    const int forward_shift = 2 * a, backward_shift = 2 * (a + 4);
     for (int j = 0; j < height; ++j) {
+      // One row as runs of constant offset from its first centre and without a branch, so
+      // that GCC vectorizes it: planning_bench's sweep 3.16 -> 1.84 ms (the skip of unknown
+      // cells, a branch per cell and a scalar loop, was most of the sweep's time).
+      const std::ptrdiff_t c0 = centre_of(0, j);
+      const float* const hc = h.data() + c0;
+      const std::uint8_t* const au = along_unknown.data() + c0;
+      const std::uint8_t* const cu = across_unknown.data() + c0;
+      const float* const rs = rise.data() + c0 + first_start;
+      const float* const rt = tail_rise.data() + c0 + first_tail;
+      const float* const ds = drop.data() + c0 + first_start;
+      const float* const dt = tail_drop.data() + c0 + first_tail;
+      std::uint16_t* const row = out + static_cast<std::size_t>(j) * width;  // zeroed by the caller
       for (int i = 0; i < width; ++i) {
-        const std::ptrdiff_t c = centre_of(i, j);
         // Unknown if a sample of the along, across or either track's profile is.
-        if (along_unknown[c + along_first] || across_unknown[c + across_first] ||
-            along_unknown[c + track + along_first] || along_unknown[c - track + along_first]) {
-          continue;
-        }
+        const int unknown_here = au[i + along_first] | cu[i + across_first] |
+                                 au[i + track + along_first] | au[i - track + along_first];
         // As evaluate(): the mean heights under the two ends over the baseline.
         const auto slope = [&](std::ptrdiff_t d, int half, float scale) {
-          return ((h[c + half * d] + h[c + (half - 1) * d] + h[c + (half - 2) * d]) -
-                  (h[c - half * d] + h[c - (half - 1) * d] + h[c - (half - 2) * d])) *
+          return ((hc[i + half * d] + hc[i + (half - 1) * d] + hc[i + (half - 2) * d]) -
+                  (hc[i - half * d] + hc[i - (half - 1) * d] + hc[i - (half - 2) * d])) *
                  scale;
         };
         const float along = slope(s, na + 1, along_scale);
         const float across = slope(perp, nc + 1, across_scale);
+        // rise: -inf where there are no starts. kMax by value: std::max's references kept
+        // the loop from being vectorized.
         const float r =
-            std::max({0.f, profile_rise(c), profile_rise(c + track), profile_rise(c - track)});
+            kMax(kMax(kMax(0.f, kMax(rs[i], rt[i])), kMax(rs[i + track], rt[i + track])),
+                 kMax(rs[i - track], rt[i - track]));
         const float d =
-            std::max({0.f, profile_drop(c), profile_drop(c + track), profile_drop(c - track)});
-        const bool rolls = std::abs(across) > tan_roll;
-        const bool forward_ok = !rolls && along <= tan_climb && -along <= tan_descent &&
-                                r <= up_limit && d <= down_limit;
-        const bool backward_ok = !rolls && -along <= tan_climb && along <= tan_descent &&
-                                 d <= up_limit && r <= down_limit;
-        const auto code = [](bool ok) { return static_cast<std::uint16_t>(ok ? 1 : 2); };
-        std::uint16_t& bits = out[static_cast<std::size_t>(j) * width + i];  // zeroed by the caller
-        bits |= static_cast<std::uint16_t>(code(forward_ok) << (2 * a));
-        bits |= static_cast<std::uint16_t>(code(backward_ok) << (2 * (a + 4)));
+            kMax(kMax(kMax(0.f, kMax(ds[i], dt[i])), kMax(ds[i + track], dt[i + track])),
+                 kMax(ds[i - track], dt[i - track]));
+        // In ints, not bools: the compiler turns a chain of bools back into branches.
+        const int rolls = std::abs(across) > tan_roll;
+        const int forward_ok = (1 - rolls) & (along <= tan_climb) & (-along <= tan_descent) &
+                               (r <= up_limit) & (d <= down_limit);
+        const int backward_ok = (1 - rolls) & (-along <= tan_climb) & (along <= tan_descent) &
+                                (d <= up_limit) & (r <= down_limit);
+        // Traversable 01, blocked 10, unknown 00 (all of a cell with an unknown sample).
+        const int bits =
+            ((2 - forward_ok) << forward_shift) | ((2 - backward_ok) << backward_shift);
+        // A mask, not a select: behind a select GCC sinks the float work into a branch, and
+        // float operations (which may trap) cannot be if-converted out of it.
+        const int known_mask = (unknown_here != 0) - 1;  // 0 if unknown, all ones if not
+        row[i] = static_cast<std::uint16_t>(row[i] | (bits & known_mask));
       }
     }
   }
