@@ -36,7 +36,7 @@ std::vector<T> squared_distances(const std::vector<std::uint8_t>& source, int n,
     const std::uint8_t* from = source.data() + static_cast<std::size_t>(j) * n;
     T* to = column.data() + static_cast<std::size_t>(j) * padded + reach;
     for (int i = 0; i < n; ++i) {
-      if (from[i]) last[i] = j;
+      last[i] = from[i] ? j : last[i];  // a store either way: GCC vectorizes it
       const int d = std::min(far, j - last[i]);
       to[i] = static_cast<T>(d * d);
     }
@@ -46,7 +46,7 @@ std::vector<T> squared_distances(const std::vector<std::uint8_t>& source, int n,
     const std::uint8_t* from = source.data() + static_cast<std::size_t>(j) * n;
     T* to = column.data() + static_cast<std::size_t>(j) * padded + reach;
     for (int i = 0; i < n; ++i) {
-      if (from[i]) last[i] = j;
+      last[i] = from[i] ? j : last[i];  // a store either way: GCC vectorizes it
       const int d = std::min(far, last[i] - j);
       to[i] = std::min(to[i], static_cast<T>(d * d));
     }
@@ -143,6 +143,7 @@ CostMap build_cost_map(const mapping::HeightGrid& heights,
   // way; the cost only says it is rough.
   const float sum_weights =
       static_cast<float>(config.drivability.small.weight + config.drivability.large.weight);
+  const float unknown_cell_cost = optimistic ? config.unknown_cost : kLethal;
   for (std::size_t k = 0; k < w.cell_count(); ++k) {
     // Two bits per heading: traversable is 01, unknown 00. Each heading's pair folded to one
     // bit, then the eight bits gathered into a byte.
@@ -155,13 +156,12 @@ CostMap build_cost_map(const mapping::HeightGrid& heights,
     }
     const bool cell_unknown =
         heights.state[k] == mapping::HeightState::kUnknown || std::isnan(drivability[k]);
-    if (cell_unknown || unknown == 0xFF) {
-      map.set_stored(k, optimistic ? config.unknown_cost : kLethal, allowed);
-    } else if (allowed == 0) {
-      map.set_stored(k, kLethal, 0);
-    } else {
-      map.set_stored(k, std::isinf(drivability[k]) ? sum_weights : drivability[k], allowed);
-    }
+    // Chosen, not branched to: the loop stays one straight line.
+    const float known_cost = std::isinf(drivability[k]) ? sum_weights : drivability[k];
+    const float cost = cell_unknown || unknown == 0xFF ? unknown_cell_cost
+                       : allowed == 0                  ? kLethal
+                                                       : known_cost;
+    map.set_stored(k, cost, allowed);
   }
   map.inflate(config.inflation_radius_m);
   map.add_caution(config.caution_radius_m, config.caution_cost);
