@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace crossbench::navigation {
 
@@ -27,57 +28,85 @@ mapping::HeightGrid planning_grid(const mapping::HeightGrid& fine,
     return to;
   };
   const std::vector<int> coarse_column = coarse_of(true), coarse_row = coarse_of(false);
-  // The coarse cell's storage index, split as index() is: row base plus column.
-  std::vector<std::size_t> row_base(fw.cells()), column(fw.cells());
-  for (int i = 0; i < fw.cells(); ++i) {
-    if (coarse_row[i] >= 0)
-      row_base[i] = static_cast<std::size_t>(cw.storage_row(coarse_row[i])) * cells;
-    if (coarse_column[i] >= 0)
-      column[i] = static_cast<std::size_t>(cw.storage_column(coarse_column[i]));
+  // Coarse column k pools the fine columns [begin[k], end[k]) (window order; the mapping
+  // only grows with the column, so they are one run).
+  std::vector<int> begin(cells, 0), end(cells, 0);
+  for (int i = fw.cells() - 1; i >= 0; --i) {
+    if (coarse_column[i] >= 0) begin[coarse_column[i]] = i;
   }
-  // Raw pointers: through the vectors, every store to a state (a byte) would make the
-  // compiler reload every vector's data pointer.
+  for (int i = 0; i < fw.cells(); ++i) {
+    if (coarse_column[i] >= 0) end[coarse_column[i]] = i + 1;
+  }
+  // Row by row: the fine row's seen heights (-inf where not seen) in window order, without a
+  // branch, then each coarse cell's run of them into its highest. A branch per fine cell on
+  // whether it was seen (the scan lines' pattern) and a store per fine cell were most of
+  // the pooling's time.
+  constexpr float kNone = -std::numeric_limits<float>::infinity();
+  std::vector<float> seen(fw.cells());
+  std::vector<float> highest(static_cast<std::size_t>(cells) * cells, kNone);  // window order
   const mapping::HeightState* const fine_state = fine.state.data();
   const float* const fine_height = fine.height.data();
-  mapping::HeightState* const pooled_state = pooled.state.data();
-  float* const pooled_height = pooled.height.data();
-  const int* const to_row = coarse_row.data();
-  const int* const to_column = coarse_column.data();
-  fw.for_each_position([&](int i, int j, std::size_t fi) {
+  const int split = fw.cells() - fw.storage_column(0);
+  for (int j = 0; j < fw.cells(); ++j) {
+    if (coarse_row[j] < 0) continue;
+    const std::size_t row = static_cast<std::size_t>(fw.storage_row(j)) * fw.cells();
+    const std::size_t first = row + static_cast<std::size_t>(fw.storage_column(0));
     // Only what was seen: an occluded cell's estimate is a bound (the lowest beam over it)
     // or a guess, and planning on it walls off every shadow; the unknown policy decides.
-    if (to_row[j] < 0 || to_column[i] < 0) return;
-    if (fine_state[fi] != mapping::HeightState::kKnown) return;
-    const std::size_t ci = row_base[j] + column[i];
-    if (pooled_state[ci] != mapping::HeightState::kKnown || fine_height[fi] > pooled_height[ci])
-      pooled_height[ci] = fine_height[fi];
-    pooled_state[ci] = mapping::HeightState::kKnown;  // seen beats guessed
+    for (int i = 0; i < split; ++i) {
+      const std::size_t fi = first + static_cast<std::size_t>(i);
+      seen[i] = fine_state[fi] == mapping::HeightState::kKnown ? fine_height[fi] : kNone;
+    }
+    for (int i = split; i < fw.cells(); ++i) {
+      const std::size_t fi = row + static_cast<std::size_t>(i - split);
+      seen[i] = fine_state[fi] == mapping::HeightState::kKnown ? fine_height[fi] : kNone;
+    }
+    float* const top = highest.data() + static_cast<std::size_t>(coarse_row[j]) * cells;
+    for (int k = 0; k < cells; ++k) {
+      float m = top[k];
+      for (int i = begin[k]; i < end[k]; ++i) m = m < seen[i] ? seen[i] : m;
+      top[k] = m;
+    }
+  }
+  cw.for_each_position([&](int i, int j, std::size_t k) {
+    const float h = highest[static_cast<std::size_t>(j) * cells + i];
+    if (h == kNone) return;
+    pooled.height[k] = h;
+    pooled.state[k] = mapping::HeightState::kKnown;  // seen beats guessed
   });
-  // Fill: unknown cells take the mean of the known cells within the radius. On a dense copy
-  // with a margin of the radius; a summed count of known cells skips, in one look, the many
-  // cells with none in reach.
-  mapping::HeightGrid filled = pooled;
+  // Fill, in place: unknown cells take the mean of the known cells within the radius. On a
+  // dense copy with a margin of the radius; a dilation of the known cells skips, in one look,
+  // the many cells with none in reach.
   // The 1e-9: 0.3 / 0.1 is 2.9999999999999996 in floating point, and 0.3 m means three cells.
   const int r = static_cast<int>(std::floor(config.fill_radius_m / res + 1e-9));
   const int dense = cells + 2 * r;
-  std::vector<float> height(static_cast<std::size_t>(dense) * dense, 0.f);
-  std::vector<std::int32_t> known_sum(static_cast<std::size_t>(dense + 1) * (dense + 1), 0);
-  std::vector<std::uint8_t> known(static_cast<std::size_t>(dense) * dense, 0);
-  cw.for_each_position([&](int i, int j, std::size_t k) {
-    if (pooled.state[k] == mapping::HeightState::kUnknown) return;
-    const std::size_t d = static_cast<std::size_t>(j + r) * dense + (i + r);
-    known[d] = 1;
-    height[d] = pooled.height[k];
-  });
-  const auto sum_at = [&](int i, int j) -> std::int32_t& {
-    return known_sum[static_cast<std::size_t>(j) * (dense + 1) + i];
-  };
-  for (int j = 0; j < dense; ++j) {
-    for (int i = 0; i < dense; ++i) {
-      sum_at(i + 1, j + 1) = known[static_cast<std::size_t>(j) * dense + i] + sum_at(i, j + 1) +
-                             sum_at(i + 1, j) - sum_at(i, j);
+  const std::size_t dense_cells = static_cast<std::size_t>(dense) * dense;
+  std::vector<float> height(dense_cells, 0.f);
+  std::vector<std::uint8_t> known(dense_cells, 0);
+  // From the pooled heights in window order, row by row and without a branch.
+  for (int j = 0; j < cells; ++j) {
+    const float* const from = highest.data() + static_cast<std::size_t>(j) * cells;
+    const std::size_t d = static_cast<std::size_t>(j + r) * dense + r;
+    for (int i = 0; i < cells; ++i) {
+      known[d + i] = from[i] != kNone;
+      height[d + i] = from[i] != kNone ? from[i] : 0.f;
     }
   }
+  // any_near[x]: a known cell in the square of side 2r + 1 whose lower-left cell is x. By
+  // runs doubled along the rows, then the columns (contiguous, vectorized passes); the runs
+  // of the last rows and columns leave the array partial, and none of them is read.
+  std::vector<std::uint8_t> any_near = known;
+  const auto or_runs = [&](std::size_t stride) {
+    const int length = 2 * r + 1;
+    int have = 1;
+    const auto pass = [&](std::size_t offset) {
+      for (std::size_t x = 0; x + offset < dense_cells; ++x) any_near[x] |= any_near[x + offset];
+    };
+    for (; 2 * have <= length; have *= 2) pass(static_cast<std::size_t>(have) * stride);
+    if (have < length) pass(static_cast<std::size_t>(length - have) * stride);
+  };
+  or_runs(1);
+  or_runs(static_cast<std::size_t>(dense));
   std::vector<std::ptrdiff_t> disc;  // in the order the sum runs: rows up, then columns
   for (int dy = -r; dy <= r; ++dy) {
     for (int dx = -r; dx <= r; ++dx) {
@@ -87,11 +116,7 @@ mapping::HeightGrid planning_grid(const mapping::HeightGrid& fine,
   cw.for_each_position([&](int i, int j, std::size_t k) {
     if (pooled.state[k] != mapping::HeightState::kUnknown) return;
     // Dense cell (i + r, j + r); its square of half-width r spans dense i .. i + 2r.
-    if (sum_at(i + 2 * r + 1, j + 2 * r + 1) - sum_at(i, j + 2 * r + 1) - sum_at(i + 2 * r + 1, j) +
-            sum_at(i, j) ==
-        0) {
-      return;
-    }
+    if (!any_near[static_cast<std::size_t>(j) * dense + i]) return;
     const std::ptrdiff_t d = static_cast<std::ptrdiff_t>(j + r) * dense + (i + r);
     double sum = 0.0;
     int n = 0;
@@ -102,10 +127,10 @@ mapping::HeightGrid planning_grid(const mapping::HeightGrid& fine,
       n += known[d + o];
     }
     if (n == 0) return;
-    filled.height[k] = static_cast<float>(sum / n);
-    filled.state[k] = mapping::HeightState::kOccluded;  // estimated, not seen
+    pooled.height[k] = static_cast<float>(sum / n);
+    pooled.state[k] = mapping::HeightState::kOccluded;  // estimated, not seen
   });
-  return filled;
+  return pooled;
 }
 
 }  // namespace crossbench::navigation
