@@ -30,6 +30,11 @@ void MixedPixelFilter::mark(const robot::LaserScan& scan, std::vector<std::uint8
     const robot::LaserReturn& r = returns[i];
     Point& q = points_[i];
     q.range = r.range > 0.f ? r.range : 0.f;
+    // No echo, no point: side() never reads it (most pulses of a scan up into the sky).
+    if (q.range == 0.f) {
+      q.p.setZero();
+      continue;
+    }
     const float ce = std::cos(r.elevation);
     q.p = q.range * Eigen::Vector3f(ce * std::cos(r.azimuth), ce * std::sin(r.azimuth),
                                     std::sin(r.elevation));
