@@ -88,21 +88,18 @@ std::vector<float> drivability_cost(const HeightGrid& heights, const Drivability
   const std::vector<float>& small = ranges.small;
   const std::vector<float>& large = ranges.large;
   std::vector<float> cost(small.size());
-  const double full_small = config.small.full_cost_difference_m;
-  const double full_large = config.large.full_cost_difference_m;
-  const double w_small = config.small.weight, w_large = config.large.weight;
-  const double lethal_step = config.lethal_step_m;
-  // Every value computed and then chosen, without a branch, so that GCC vectorizes the loop
-  // (float work under a branch cannot be if-converted: it may trap).
   for (std::size_t i = 0; i < cost.size(); ++i) {
-    // As std::min(1.0, q), by value.
-    const double qs = small[i] / full_small, ql = large[i] / full_large;
-    const double s = qs < 1.0 ? qs : 1.0;
-    // Near the edge of the known area the large square may be unknown: the small one speaks.
-    const double l = std::isnan(large[i]) ? s : (ql < 1.0 ? ql : 1.0);
-    const float rough = static_cast<float>(w_small * s + w_large * l);
-    const float known = small[i] > lethal_step ? kLethalCost : rough;
-    cost[i] = std::isnan(small[i]) ? small[i] : known;
+    if (std::isnan(small[i])) {
+      cost[i] = small[i];
+    } else if (small[i] > config.lethal_step_m) {
+      cost[i] = kLethalCost;
+    } else {
+      const double s = std::min(1.0, small[i] / config.small.full_cost_difference_m);
+      // Near the edge of the known area the large square may be unknown: the small one speaks.
+      const double l =
+          std::isnan(large[i]) ? s : std::min(1.0, large[i] / config.large.full_cost_difference_m);
+      cost[i] = static_cast<float>(config.small.weight * s + config.large.weight * l);
+    }
   }
   return cost;
 }
