@@ -38,9 +38,9 @@ mapping::HeightGrid planning_grid(const mapping::HeightGrid& fine,
     if (coarse_column[i] >= 0) end[coarse_column[i]] = i + 1;
   }
   // Row by row: the fine row's seen heights (-inf where not seen) in window order, without a
-  // branch, then each coarse cell's run of them into its highest. A branch per fine cell on
-  // whether it was seen (the scan lines' pattern) and a store per fine cell were most of
-  // the pooling's time.
+  // branch (vectorized), then each coarse cell's run of them into its highest. A branch per
+  // fine cell on whether it was seen (the scan lines' pattern) and a store per fine cell
+  // were most of the pooling's time; what is left is reading the fine map (1.2 MB a plan).
   constexpr float kNone = -std::numeric_limits<float>::infinity();
   std::vector<float> seen(fw.cells());
   std::vector<float> highest(static_cast<std::size_t>(cells) * cells, kNone);  // window order
@@ -55,11 +55,13 @@ mapping::HeightGrid planning_grid(const mapping::HeightGrid& fine,
     // or a guess, and planning on it walls off every shadow; the unknown policy decides.
     for (int i = 0; i < split; ++i) {
       const std::size_t fi = first + static_cast<std::size_t>(i);
-      seen[i] = fine_state[fi] == mapping::HeightState::kKnown ? fine_height[fi] : kNone;
+      const float h = fine_height[fi];  // loaded either way: a select, not a branch
+      seen[i] = fine_state[fi] == mapping::HeightState::kKnown ? h : kNone;
     }
     for (int i = split; i < fw.cells(); ++i) {
       const std::size_t fi = row + static_cast<std::size_t>(i - split);
-      seen[i] = fine_state[fi] == mapping::HeightState::kKnown ? fine_height[fi] : kNone;
+      const float h = fine_height[fi];  // loaded either way: a select, not a branch
+      seen[i] = fine_state[fi] == mapping::HeightState::kKnown ? h : kNone;
     }
     float* const top = highest.data() + static_cast<std::size_t>(coarse_row[j]) * cells;
     for (int k = 0; k < cells; ++k) {
