@@ -52,15 +52,29 @@ void evaluate_band(const HeightGrid& heights, const CrossabilityMap::Rules& rule
   h.assign(n, 0.f);
   unknown.assign(n, 1);
   const GridWindow& w = heights.window;
-  for (int j = 0; j < dh; ++j) {
-    for (int i = 0; i < dw; ++i) {
-      const CellIndex c{lo.x - margin + i, lo.y - margin + j};
-      if (!w.contains(c)) continue;
-      const std::size_t k = w.index(c);
-      if (heights.state[k] == HeightState::kUnknown) continue;
-      h[static_cast<std::size_t>(j) * dw + i] = heights.height[k];
-      unknown[static_cast<std::size_t>(j) * dw + i] = 0;
+  // Row by row, the part of each row inside the window in its two storage runs (split where
+  // the storage wraps), without a branch per cell.
+  const int x0 = lo.x - margin - w.origin().x;  // window column of dense column 0
+  const int i_begin = std::max(0, -x0), i_end = std::min(dw, w.cells() - x0);
+  const int wrap_at = w.cells() - w.storage_column(0);  // the first window column stored at 0
+  const HeightState* const stored_state = heights.state.data();
+  const float* const stored_height = heights.height.data();
+  const auto copy_run = [&](std::size_t d, std::size_t k, int count) {
+    for (int q = 0; q < count; ++q) {
+      const bool seen = stored_state[k + q] != HeightState::kUnknown;
+      const float z = stored_height[k + q];  // loaded either way: a select, not a branch
+      h[d + q] = seen ? z : 0.f;
+      unknown[d + q] = !seen;
     }
+  };
+  for (int j = 0; j < dh; ++j) {
+    const int y = lo.y - margin + j - w.origin().y;
+    if (y < 0 || y >= w.cells() || i_begin >= i_end) continue;
+    const std::size_t row = static_cast<std::size_t>(w.storage_row(y)) * w.cells();
+    const std::size_t d = static_cast<std::size_t>(j) * dw;
+    const int i_wrap = std::clamp(wrap_at - x0, i_begin, i_end);
+    copy_run(d + i_begin, row + w.storage_column(x0 + i_begin), i_wrap - i_begin);
+    if (i_wrap < i_end) copy_run(d + i_wrap, row + w.storage_column(x0 + i_wrap), i_end - i_wrap);
   }
   std::ptrdiff_t stride[4];
   for (int a = 0; a < 4; ++a) {
