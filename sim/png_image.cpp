@@ -106,8 +106,11 @@ void write_png(const std::filesystem::path& file, int width, int height, int bit
   png_set_IHDR(png, info, width, height, bit_depth, color_type, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   // Pictures of run records: zlib's fastest level writes them several times faster than its
-  // default, for files a little larger.
+  // default, for files a little larger. No row filter: libpng's adaptive choice among the
+  // five was half of the writing, and on these pictures of flat colours the unfiltered rows
+  // compress better at that level (the flagship's five: 795 -> 661 kB).
   png_set_compression_level(png, 1);
+  png_set_filter(png, 0, PNG_FILTER_NONE);
   png_write_info(png, info);
   png_write_image(png, rows.data());
   png_write_end(png, nullptr);
