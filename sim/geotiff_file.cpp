@@ -240,6 +240,7 @@ void write_geotiff(const std::filesystem::path& file, const ElevationRaster& ras
   TIFFSetField(tif, TIFFTAG_PHOTOMETRIC, PHOTOMETRIC_MINISBLACK);
   TIFFSetField(tif, TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG);
   TIFFSetField(tif, TIFFTAG_COMPRESSION, COMPRESSION_ADOBE_DEFLATE);
+  TIFFSetField(tif, TIFFTAG_ZIPQUALITY, 1);  // zlib's fastest level, as for the PNG pictures
   TIFFSetField(tif, TIFFTAG_ROWSPERSTRIP, TIFFDefaultStripSize(tif, 0));
   const double scale[3] = {raster.dx, -raster.dy, 0.0};
   TIFFSetField(tif, TIFFTAG_GEOPIXELSCALE, 3, scale);

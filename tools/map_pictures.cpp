@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <string>
 
 #include "sim/elevation_raster.hpp"
 #include "sim/geotiff_file.hpp"
@@ -98,15 +99,18 @@ void write_map_server(const std::filesystem::path& dir, const mapping::Occupancy
   // with negate 0 and the thresholds that separate them.
   std::ofstream pgm(dir / "occupancy.pgm", std::ios::binary);
   pgm << "P5\n" << crop.width << " " << crop.height << "\n255\n";
+  std::string pixels;  // written at once: a put() per pixel went through the stream's checks
+  pixels.reserve(static_cast<std::size_t>(crop.width) * crop.height);
   for (int py = 0; py < crop.height; ++py) {
     for (int px = 0; px < crop.width; ++px) {
       const mapping::CellState s = grid.state(crop.cell(px, py), config);
       const unsigned char v = s == mapping::CellState::kOccupied ? 0
                               : s == mapping::CellState::kFree   ? 254
                                                                  : 205;
-      pgm.put(static_cast<char>(v));
+      pixels.push_back(static_cast<char>(v));
     }
   }
+  pgm.write(pixels.data(), static_cast<std::streamsize>(pixels.size()));
   const double res = grid.window().resolution();
   std::ofstream yaml(dir / "occupancy.yaml");
   yaml << "image: occupancy.pgm\nresolution: " << res << "\norigin: [" << crop.x0 * res << ", "
