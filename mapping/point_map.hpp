@@ -31,10 +31,11 @@ class PointMap {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     std::uint32_t count = 0;
   };
-  // Voxels in dense blocks of 8 x 8 x 8 found by hashing: the returns of a scan line fall
+  // Voxels in dense blocks of 4 x 4 x 4 found by hashing: the returns of a scan line fall
   // into few blocks, so most need no lookup, where one hash lookup per voxel (a cache miss
-  // or two) was the point map's whole cost.
-  static constexpr int kBlockBits = 3;
+  // or two) was the point map's whole cost. Blocks of 8^3 were a little faster but mostly
+  // empty on surfaces: peak memory +14 MB on the flagship, +24 MB on prior_map (4^3: +4, +8).
+  static constexpr int kBlockBits = 2;
   using Block = std::array<Sum, 1u << (3 * kBlockBits)>;
   double inverse_voxel_;
   std::unordered_map<std::uint64_t, std::unique_ptr<Block>> blocks_;
