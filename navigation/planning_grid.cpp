@@ -38,9 +38,10 @@ mapping::HeightGrid planning_grid(const mapping::HeightGrid& fine,
     if (coarse_column[i] >= 0) end[coarse_column[i]] = i + 1;
   }
   // Row by row: the fine row's seen heights (-inf where not seen) in window order, without a
-  // branch (vectorized), then each coarse cell's run of them into its highest. A branch per
-  // fine cell on whether it was seen (the scan lines' pattern) and a store per fine cell
-  // were most of the pooling's time; what is left is reading the fine map (1.2 MB a plan).
+  // branch (vectorized), then each coarse cell's run of them into its highest, in window
+  // order, from which the fill's dense copy is taken directly. The pooling itself is bound
+  // by reading the fine map (1.2 MB a plan): on the flagship it went from 29 to 25 ms over
+  // the run's 35 plans, the fill's preparation from 25 to 5 ms and the fill from 11 to 7.
   constexpr float kNone = -std::numeric_limits<float>::infinity();
   std::vector<float> seen(fw.cells());
   std::vector<float> highest(static_cast<std::size_t>(cells) * cells, kNone);  // window order
