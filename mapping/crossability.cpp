@@ -231,11 +231,15 @@ void CrossabilityMap::mark_blocks(std::int32_t bx0, std::int32_t bx1, std::int32
   const int slots = window_.cells() / kBlock + 2;
   if (pending_slot_.empty()) pending_slot_.assign(static_cast<std::size_t>(slots) * slots, 0);
   const auto slot_of = [&](std::int32_t b) { return ((b % slots) + slots) % slots; };
-  for (std::int32_t by = by0; by <= by1; ++by) {
-    for (std::int32_t bx = bx0; bx <= bx1; ++bx) {
-      std::uint8_t& flag = pending_slot_[slot_of(by) * slots + slot_of(bx)];
-      if (flag) continue;
-      flag = 1;
+  // Slots stepped along with the blocks, wrapped by hand, not two modulos per block: the
+  // flagship's samples in mark_blocks 116 -> 43.
+  const int first_sx = slot_of(bx0);
+  for (std::int32_t by = by0, sy = slot_of(by0); by <= by1;
+       ++by, sy = sy + 1 == slots ? 0 : sy + 1) {
+    std::uint8_t* const row = pending_slot_.data() + static_cast<std::size_t>(sy) * slots;
+    for (std::int32_t bx = bx0, sx = first_sx; bx <= bx1; ++bx, sx = sx + 1 == slots ? 0 : sx + 1) {
+      if (row[sx]) continue;
+      row[sx] = 1;
       pending_.push_back(block_key(bx, by));
     }
   }
