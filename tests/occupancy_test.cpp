@@ -71,6 +71,19 @@ TEST(GridWindow, ScrollingKeepsCellsThatStayAndResetsThoseThatLeave) {
   }
 }
 
+TEST(GridWindow, EveryStorageIndexMapsBackToItsCell) {
+  // Composite-sized and odd windows, scrolled so that storage wraps in both axes: every map
+  // update that walks a list of changed storage indices relies on it.
+  for (const int cells : {7, 480, 2001, 2000}) {
+    mapping::GridWindow w(0.05, cells, Eigen::Vector2d(1.0, -2.0));
+    w.move_origin(CellIndex{w.origin().x + cells / 3, w.origin().y - cells / 5},
+                  [](std::size_t) {});
+    int wrong = 0;
+    for (std::size_t k = 0; k < w.cell_count(); ++k) wrong += w.index(w.cell_at_storage(k)) != k;
+    EXPECT_EQ(wrong, 0) << cells << " cells";
+  }
+}
+
 // The report's world: carton boxes on a flat floor, the spiral scanner on a rover that
 // turns on the spot. At 750 rpm the nod moves 9 deg per revolution, so a parked scanner sees
 // the floor and the box tops in rings 9 deg apart; turning shifts the rings by 9 deg per turn
