@@ -79,7 +79,10 @@ TEST(GridWindow, EveryStorageIndexMapsBackToItsCell) {
     w.move_origin(CellIndex{w.origin().x + cells / 3, w.origin().y - cells / 5},
                   [](std::size_t) {});
     int wrong = 0;
-    for (std::size_t k = 0; k < w.cell_count(); ++k) wrong += w.index(w.cell_at_storage(k)) != k;
+    for (std::size_t k = 0; k < w.cell_count(); ++k) {
+      const CellIndex c = w.cell_at_storage(k);
+      wrong += !w.contains(c) || w.index(c) != k;
+    }
     EXPECT_EQ(wrong, 0) << cells << " cells";
   }
 }
