@@ -26,18 +26,21 @@ void MixedPixelFilter::mark(const robot::LaserScan& scan, std::vector<std::uint8
   const std::size_t n = returns.size();
   keep.assign(n, 1);
   points_.resize(n);
+  trig_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const robot::LaserReturn& r = returns[i];
     Point& q = points_[i];
+    ReturnTrig& t = trig_[i];
     q.range = r.range > 0.f ? r.range : 0.f;
     // No echo, no point: side() never reads it (most pulses of a scan up into the sky).
     if (q.range == 0.f) {
       q.p.setZero();
+      t = ReturnTrig{};
       continue;
     }
-    const float ce = std::cos(r.elevation);
-    q.p = q.range * Eigen::Vector3f(ce * std::cos(r.azimuth), ce * std::sin(r.azimuth),
-                                    std::sin(r.elevation));
+    t = {std::cos(r.elevation), std::cos(r.azimuth), std::sin(r.azimuth), std::sin(r.elevation)};
+    q.p = q.range * Eigen::Vector3f(t.cos_elevation * t.cos_azimuth,
+                                    t.cos_elevation * t.sin_azimuth, t.sin_elevation);
   }
   // A lost slice breaks the chain of neighbours.
   const bool continues = have_tail_ && scan.sequence == next_sequence_;

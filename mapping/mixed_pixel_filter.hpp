@@ -24,6 +24,13 @@ struct MixedPixelFilterConfig {
   double min_jump_sigmas = 4.0;
 };
 
+// A return's direction in the sensor frame as its trigonometry: computed once per return by
+// the filter, and read again by the projection (two sincos per return were a tenth of the
+// maps' time when each computed its own).
+struct ReturnTrig {
+  float cos_elevation = 0.f, cos_azimuth = 0.f, sin_azimuth = 0.f, sin_elevation = 0.f;
+};
+
 class MixedPixelFilter {
  public:
   MixedPixelFilter(int stride, double range_sigma_m, const MixedPixelFilterConfig& config = {});
@@ -32,6 +39,8 @@ class MixedPixelFilter {
   // before (when none was lost between), and its last ones are judged by those alone.
   void mark(const robot::LaserScan& scan, std::vector<std::uint8_t>& keep);
   std::uint64_t dropped() const { return dropped_; }
+  // Per return of the last slice marked; zeros for returns without an echo.
+  const std::vector<ReturnTrig>& trig() const { return trig_; }
 
  private:
   struct Point {
@@ -45,7 +54,8 @@ class MixedPixelFilter {
   float min_jump_m_;
   float sin_max_angle_;
   std::vector<Point> points_;  // of the slice being marked
-  std::vector<Point> tail_;    // the previous slice's last `stride` returns
+  std::vector<ReturnTrig> trig_;
+  std::vector<Point> tail_;  // the previous slice's last `stride` returns
   std::uint64_t next_sequence_ = 0;
   bool have_tail_ = false;
   std::uint64_t dropped_ = 0;

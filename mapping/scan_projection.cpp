@@ -40,6 +40,7 @@ void ScanProjection::project(const robot::LaserScan& scan, const PoseBuffer& pos
   const std::uint64_t mixed_before = mixed_pixels.dropped();
   mixed_pixels.mark(scan, keep_);
   stats_.mixed_pixels += mixed_pixels.dropped() - mixed_before;
+  const std::vector<ReturnTrig>& trig = mixed_pixels.trig();
   const Eigen::Isometry3d& T_base_sensor = mount->T_base_sensor;
   const float origin_height = static_cast<float>(T_base_sensor.translation().z() - ground_z_base_);
   const double range_var = mount->range_sigma_m * mount->range_sigma_m;
@@ -65,12 +66,12 @@ void ScanProjection::project(const robot::LaserScan& scan, const PoseBuffer& pos
         continue;
       }
       if (!keep_[i]) continue;
-      const double ce = std::cos(r.elevation);
+      const ReturnTrig& t = trig[i];  // the filter's, as it computed them
+      const double ce = t.cos_elevation;
       const Eigen::Vector3d u_sensor =
           mount->correction
               ? corrected_direction(r, mount->correction->mount, mount->correction->characteristic)
-              : Eigen::Vector3d(ce * std::cos(r.azimuth), ce * std::sin(r.azimuth),
-                                std::sin(r.elevation));
+              : Eigen::Vector3d(ce * t.cos_azimuth, ce * t.sin_azimuth, t.sin_elevation);
       const Eigen::Vector3d p_sensor = u_sensor * double(r.range);
       const Eigen::Vector3d p_base = T_base_sensor * p_sensor;
       if (self_filter_.is_robot(p_base, self_margin)) {
