@@ -25,8 +25,8 @@ struct MixedPixelFilterConfig {
 };
 
 // A return's direction in the sensor frame as its trigonometry: computed once per return by
-// the filter, and read again by the projection (two sincos per return were a tenth of the
-// maps' time when each computed its own).
+// the filter, and read again by the projection, which computed its own before (its share of
+// the flagship's loop samples: 6.4 % -> 4.9-6.3 %).
 struct ReturnTrig {
   float cos_elevation = 0.f, cos_azimuth = 0.f, sin_azimuth = 0.f, sin_elevation = 0.f;
 };
