@@ -4,30 +4,13 @@
 #include <cmath>
 #include <limits>
 
+#include "mapping/combine_runs.hpp"
+
 namespace crossbench::mapping {
 
 namespace {
 float median3(float p, float q, float r) {
   return std::max(std::min(p, q), std::min(std::max(p, q), r));
-}
-
-// In place, v[i] becomes the combination (max, or) of v[i + t * stride], t = 0..length-1, by
-// doubling runs: log2(length) passes over contiguous memory, which the compiler vectorizes,
-// instead of `length` scattered reads per cell. The last entries, whose run would leave the
-// array, are left partial; callers read only cells whose runs stay inside.
-template <class T, class Op>
-void combine_runs(std::vector<T>& v, std::ptrdiff_t stride, int length, Op op) {
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(v.size());
-  T* x = v.data();
-  int have = 1;
-  const auto pass = [&](std::ptrdiff_t offset) {
-    for (std::ptrdiff_t i = 0; i + offset < n; ++i) x[i] = op(x[i], x[i + offset]);
-  };
-  while (2 * have <= length) {
-    pass(have * stride);
-    have *= 2;
-  }
-  if (have < length) pass((length - have) * stride);  // overlapping runs: max and or allow it
 }
 
 const auto kMax = [](float a, float b) { return std::max(a, b); };

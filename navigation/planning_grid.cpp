@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "mapping/combine_runs.hpp"
+
 namespace crossbench::navigation {
 
 mapping::HeightGrid planning_grid(const mapping::HeightGrid& fine,
@@ -99,17 +101,11 @@ mapping::HeightGrid planning_grid(const mapping::HeightGrid& fine,
   // runs doubled along the rows, then the columns (contiguous, vectorized passes); the runs
   // of the last rows and columns leave the array partial, and none of them is read.
   std::vector<std::uint8_t> any_near = known;
-  const auto or_runs = [&](std::size_t stride) {
-    const int length = 2 * r + 1;
-    int have = 1;
-    const auto pass = [&](std::size_t offset) {
-      for (std::size_t x = 0; x + offset < dense_cells; ++x) any_near[x] |= any_near[x + offset];
-    };
-    for (; 2 * have <= length; have *= 2) pass(static_cast<std::size_t>(have) * stride);
-    if (have < length) pass(static_cast<std::size_t>(length - have) * stride);
+  const auto either = [](std::uint8_t a, std::uint8_t b) {
+    return static_cast<std::uint8_t>(a | b);
   };
-  or_runs(1);
-  or_runs(static_cast<std::size_t>(dense));
+  mapping::combine_runs(any_near, 1, 2 * r + 1, either);
+  mapping::combine_runs(any_near, dense, 2 * r + 1, either);
   std::vector<std::ptrdiff_t> disc;  // in the order the sum runs: rows up, then columns
   for (int dy = -r; dy <= r; ++dy) {
     for (int dx = -r; dx <= r; ++dx) {

@@ -45,7 +45,9 @@ struct OdometryConfig {
   // Off (0) by default: over seeds 1-16, 0.5 s took the ramp world from 7 to 10 successes
   // but the rubble world (SLAM, held for its first scan) from 14 to 10 (arrived off the
   // goal, the odometry under the SLAM 0.6-1.5 m off), and the suite's ramp run (seed 1)
-  // ended 0.51 m from its goal, outside the 0.5 m tolerance. The ramp world's tip-overs, with
+  // ended 0.51 m from its goal, outside the 0.5 m tolerance: a turn in place on the ramp at
+  // 25 s slid it 0.22 m with the odometry reading no motion (without levelling that run
+  // climbs straight and ends 0.49984 m off: it passes by 0.16 mm). The ramp world's tip-overs, with
   // it or without, are the rover leaving the world at y = 12 m: after failing to climb the
   // ramp for tens of seconds (rows of its cells forbid the climb), it plans round the ramp's end
   // through unknown cells.
