@@ -22,6 +22,7 @@ CrossabilityMap::Rules::Rules(double resolution, const CrossabilityLimits& limit
     : tan_climb(std::tan(limits.climb_rad)),
       tan_descent(std::tan(limits.descent_rad)),
       tan_roll(std::tan(limits.roll_rad)),
+      tan_ramp(std::tan(limits.ramp_rad)),
       step_up(limits.step_up_m),
       step_down(limits.step_down_m) {
   constexpr int kMaxHalf = 64;  // profiles of up to 2 * 64 + 1 samples
@@ -34,6 +35,7 @@ CrossabilityMap::Rules::Rules(double resolution, const CrossabilityLimits& limit
     across[a] = cells(limits.baseline_across_m / 2);
     window[a] = std::max(2, cells(limits.step_window_m));
     along_scale[a] = 1.0 / (3.0 * 2 * along[a] * step[a]);
+    half_scale[a] = 1.0 / (3.0 * along[a] * step[a]);
     across_scale[a] = 1.0 / (3.0 * 2 * across[a] * step[a]);
     // The profiles reach one cell beyond each baseline; the tracks' run a track out.
     reach = std::max(reach, along[a] + across[a] + 1);
@@ -59,12 +61,15 @@ std::uint16_t CrossabilityMap::evaluate(const HeightGrid& heights, CellIndex c,
   const int margin = rules.reach + 1;
   const bool inside = w.contains(CellIndex{c.x - margin, c.y - margin}) &&
                       w.contains(CellIndex{c.x + margin, c.y + margin});
-  const auto profile = [&](int dx, int dy, int n, float* out, int ox = 0, int oy = 0) {
+  // `occluded` (if given) is set when a sample is occluded.
+  const auto profile = [&](int dx, int dy, int n, float* out, int ox = 0, int oy = 0,
+                           bool* occluded = nullptr) {
     for (int k = -n; k <= n; ++k) {
       const CellIndex q{c.x + ox + k * dx, c.y + oy + k * dy};
       if (!inside && !w.contains(q)) return false;
       const std::size_t i = w.index(q);
       if (heights.state[i] == HeightState::kUnknown) return false;
+      if (occluded && heights.state[i] == HeightState::kOccluded) *occluded = true;
       out[k + n] = heights.height[i];
     }
     return true;
@@ -76,19 +81,37 @@ std::uint16_t CrossabilityMap::evaluate(const HeightGrid& heights, CellIndex c,
   const auto slope = [](const float* h, int n, float scale) {
     return ((h[2 * n] + h[2 * n - 1] + h[2 * n - 2]) - (h[0] + h[1] + h[2])) * scale;
   };
+  // The pitch a profile shares over both halves of its baseline (the slopes from the rear
+  // three cells to the middle three and from those to the front three, `half` = 1 / their
+  // run): the smaller when both are steeper than a ramp's least slope the same way, else none.
+  const float tan_ramp = static_cast<float>(rules.tan_ramp);
+  const auto ramp_pitch = [tan_ramp](const float* h, int n, float half) {
+    const float rear = ((h[n - 1] + h[n] + h[n + 1]) - (h[0] + h[1] + h[2])) * half;
+    const float front =
+        ((h[2 * n] + h[2 * n - 1] + h[2 * n - 2]) - (h[n - 1] + h[n] + h[n + 1])) * half;
+    const float even = rear * front > 0.f ? (std::abs(rear) < std::abs(front) ? rear : front) : 0.f;
+    return std::abs(even) > tan_ramp ? even : 0.f;
+  };
   // In float, as the heights are, and as the sweep (crossability_sweep.cpp) computes them:
   // bit for bit the same, and twice as many lanes per vector there.
   const float tan_climb = static_cast<float>(rules.tan_climb);
   const float tan_descent = static_cast<float>(rules.tan_descent);
   const float tan_roll = static_cast<float>(rules.tan_roll);
   constexpr int kMaxSamples = 131;
-  float along_h[kMaxSamples], across_h[kMaxSamples], track_h[kMaxSamples], median[kMaxSamples];
+  float along_h[kMaxSamples], across_h[kMaxSamples], left_h[kMaxSamples], right_h[kMaxSamples],
+      median[kMaxSamples];
   std::uint16_t bits = 0;
   for (int a = 0; a < 4; ++a) {
     const int na = rules.along[a], nc = rules.across[a];
     const int dx = kAxisStep[a][0], dy = kAxisStep[a][1];
-    if (!profile(dx, dy, na + 1, along_h) || !profile(-dy, dx, nc + 1, across_h)) {
+    bool occluded = false;  // under the centre line or a track
+    if (!profile(dx, dy, na + 1, along_h, 0, 0, &occluded) || !profile(-dy, dx, nc + 1, across_h)) {
       continue;  // both headings of the axis stay unknown
+    }
+    // A track over unknown cells: both headings stay unknown.
+    if (!profile(dx, dy, na + 1, left_h, dy * nc, -dx * nc, &occluded) ||
+        !profile(dx, dy, na + 1, right_h, -dy * nc, dx * nc, &occluded)) {
+      continue;
     }
     const float along = slope(along_h, na + 1, static_cast<float>(rules.along_scale[a]));
     const float across = slope(across_h, nc + 1, static_cast<float>(rules.across_scale[a]));
@@ -98,26 +121,23 @@ std::uint16_t CrossabilityMap::evaluate(const HeightGrid& heights, CellIndex c,
     // monotone, survives it.
     const int count = 2 * na + 3;
     const int window = rules.window[a];
-    float rise = 0.f, drop = 0.f;  // along +axis
-    bool known = true;
-    for (int side = -1; side <= 1 && known; ++side) {
-      const float* h = along_h;
-      if (side != 0) {
-        known = profile(dx, dy, na + 1, track_h, -dy * nc * side, dx * nc * side);
-        h = track_h;
-      }
+    // Rises and drops from the robot's pitch line on a ramp over seen cells (see the header).
+    const float pitch =
+        occluded ? 0.f : ramp_pitch(along_h, na + 1, static_cast<float>(rules.half_scale[a]));
+    float rise = 0.f, drop = 0.f;  // along +axis, from the pitch line
+    for (const float* h : {left_h, along_h, right_h}) {
       for (int k = 1; k + 1 < count; ++k) {
         const float p = h[k - 1], q = h[k], r = h[k + 1];
         median[k] = std::max(std::min(p, q), std::min(std::max(p, q), r));
       }
       for (int k = 1; k + 2 < count; ++k) {
         for (int m = k + 1; m + 1 < count && m <= k + window; ++m) {
-          rise = std::max(rise, median[m] - median[k]);
-          drop = std::max(drop, median[k] - median[m]);
+          const float pitch_rise = pitch * rules.pitch_run(a, m - k);
+          rise = std::max(rise, (median[m] - median[k]) - pitch_rise);
+          drop = std::max(drop, (median[k] - median[m]) + pitch_rise);
         }
       }
     }
-    if (!known) continue;  // a track runs over unknown cells: both headings stay unknown
     const bool rolls = std::abs(across) > tan_roll;
     const float up = static_cast<float>(rules.step_up);
     const float down = static_cast<float>(rules.step_down);

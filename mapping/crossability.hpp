@@ -11,9 +11,16 @@
 //     line or either track, exceeds step_up, and no drop exceeds step_down, on the
 //     profiles' 3-medians (a one-cell spike is noise, not a step). The window spans at least two
 //     cells, never neighbours only: range noise, mixed pixels and pooling spread a sharp edge over
-//     two cells, and an 18 cm step must not pass as two of 9. On a coarse grid that makes steep
-//     slopes read as steps: at 0.1 m, slopes over atan(step_up / 0.2 m), 23 deg, along an axis and
-//     17 deg on a diagonal; the careful side;
+//     two cells, and an 18 cm step must not pass as two of 9. On a ramp (both halves of the
+//     baseline rising the same way by more than ramp_rad, over seen cells only) rises and drops
+//     are measured from the robot's pitch line, the smaller of the two halves' slopes, as a wheel
+//     meets them: else a 15 deg ramp's own rise takes 5.4 cm of 8.5 over the 0.1 m planning
+//     grid's two-cell window, and the map's few centimetres of noise blocked the climb (ramp
+//     world, seeds 1-32: 15 successes, 30 with it). Gentler ground keeps the raw rise, the
+//     careful side: credited there too, the rubble world's rover drove onto rocks it could not
+//     climb (22 successes of 32 against 23). A lone rock or a step rises under one half only
+//     and gets no credit; an occluded cell's height (the lowest beam over it) can spread a
+//     step's foot into a slope, hence seen cells only;
 // non-traversable otherwise, and unknown if any cell used is unknown. Occluded cells count
 // with their estimated heights. So a ramp steeper than the roll limit is crossable up and
 // down but not across, and a step that may be descended but not climbed is crossable in one
@@ -33,7 +40,10 @@ struct CrossabilityLimits {
   double roll_rad = 0.262;     // 15 deg
   double step_up_m = 0.08;
   double step_down_m = 0.2;
-  double step_window_m = 0.1;       // a 20 deg ramp rises 3.6 cm over it
+  double step_window_m = 0.1;  // a 20 deg ramp rises 3.6 cm over it
+  // A ramp: both halves of the baseline rising the same way more steeply than this. Its
+  // steps are measured from the robot's pitch line (see the header comment).
+  double ramp_rad = 0.1396;         // 8 deg
   double baseline_along_m = 0.56;   // the wheelbase
   double baseline_across_m = 0.74;  // the track
 };
@@ -72,12 +82,16 @@ class CrossabilityMap {
 
   // The limits turned into cell counts and tangents for one resolution.
   struct Rules {
-    double tan_climb = 0, tan_descent = 0, tan_roll = 0, step_up = 0, step_down = 0;
+    double tan_climb = 0, tan_descent = 0, tan_roll = 0, tan_ramp = 0, step_up = 0, step_down = 0;
     int along[4] = {}, across[4] = {}, window[4] = {};  // per axis, in cells
     double step[4] = {};                                // cell spacing along each axis [m]
     // A profile's slope is (sum of its last three heights - sum of its first three) times
     // this: the mean heights' difference over the baseline, with one multiplication.
     double along_scale[4] = {}, across_scale[4] = {};
+    double half_scale[4] = {};  // the same over half the baseline
+    // The run of d cells along axis a [m], in float as the heights are: a rise over d cells
+    // is measured from the robot's pitch line, which rises along * pitch_run(a, d) over it.
+    float pitch_run(int a, int d) const { return static_cast<float>(d * step[a]); }
     int reach = 0;  // farthest cell a profile reads, in cells along x or y
     Rules(double resolution, const CrossabilityLimits& limits);
   };

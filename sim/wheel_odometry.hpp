@@ -43,14 +43,14 @@ struct OdometryConfig {
   // (seeds 5, 8), the ramp's known cells allowed the climb east in 62 % driving at once,
   // 83-87 % levelled, 91-92 % on the true pose.
   // Off (0) by default: over seeds 1-16, 0.5 s took the ramp world from 7 to 10 successes
-  // but the rubble world (SLAM, held for its first scan) from 14 to 10 (arrived off the
-  // goal, the odometry under the SLAM 0.6-1.5 m off), and the suite's ramp run (seed 1)
-  // ended 0.51 m from its goal, outside the 0.5 m tolerance: a turn in place on the ramp at
-  // 25 s slid it 0.22 m with the odometry reading no motion (without levelling that run
-  // climbs straight and ends 0.49984 m off: it passes by 0.16 mm). The ramp world's tip-overs, with
-  // it or without, are the rover leaving the world at y = 12 m: after failing to climb the
-  // ramp for tens of seconds (rows of its cells forbid the climb), it plans round the ramp's end
-  // through unknown cells.
+  // (before crossability measured a ramp's steps from the robot's pitch; without levelling it
+  // now passes 14) but the rubble world (SLAM, held for its first scan) from 14 to 10
+  // (arrived off the goal, the odometry under the SLAM 0.6-1.5 m off), and the suite's ramp
+  // run (seed 1) ended arrived_off_goal 0.51 m from its goal: a turn in place on the ramp at
+  // 25 s slid it 0.22 m with the odometry reading no motion. The ramp world's tip-overs were
+  // the rover leaving the world at y = 12 m: after failing to climb the ramp for tens of
+  // seconds (the map's noise read as steps on it), it planned round the ramp's end through
+  // unknown cells.
   double levelling_s = 0.0;
 };
 

@@ -220,8 +220,9 @@ TEST(ElevationMap, OccludedCellsGetHeightsByBothMethods) {
 }
 
 // Crossability on exact heights: a grid filled from a height function.
-mapping::HeightGrid exact_grid(const std::function<double(double, double)>& height) {
-  mapping::HeightGrid g(mapping::GridWindow(0.05, 200, Eigen::Vector2d::Zero()));
+mapping::HeightGrid exact_grid(const std::function<double(double, double)>& height,
+                               double resolution = 0.05) {
+  mapping::HeightGrid g(mapping::GridWindow(resolution, 200, Eigen::Vector2d::Zero()));
   for (int j = 0; j < 200; ++j) {
     for (int i = 0; i < 200; ++i) {
       const CellIndex c = g.window.at(i, j);
@@ -271,6 +272,70 @@ TEST(Crossability, AStepBetweenTheLimitsIsCrossableDownButNotUp) {
   EXPECT_EQ(crossing(bits, 5), Crossing::kUnknown);
   EXPECT_EQ(crossing(bits, kNorth), Crossing::kBlocked);  // the baselines of N, S, E and W miss it
   EXPECT_EQ(crossing(bits, kEast), Crossing::kTraversable);
+}
+
+// On the navigator's 0.1 m planning grid, whose step window is two cells (0.2 m).
+constexpr double kPlanningGrid = 0.1;
+
+TEST(Crossability, ARampsOwnRiseIsNotAStepOnThePlanningGrid) {
+  // 22 deg, under the 25 deg climb limit: it rises 8.1 cm over the window, more than the
+  // 8 cm step limit, which is the climb check's business, not the step check's.
+  const double slope = std::tan(22 * kDeg);  // uphill to the east
+  const auto g = exact_grid([&](double x, double) { return slope * x; }, kPlanningGrid);
+  const auto bits = mapping::CrossabilityMap::evaluate(g, CellIndex{0, 0}, kLimits);
+  EXPECT_EQ(crossing(bits, kEast), Crossing::kTraversable);
+  EXPECT_EQ(crossing(bits, kWest), Crossing::kTraversable);
+  EXPECT_EQ(crossing(bits, kNorth), Crossing::kBlocked);  // rolls 22 deg
+  // A 15 deg ramp mapped with 2 cm of noise (uniform, +-2.5 cm at most): climbable in every
+  // cell; measured from the level instead (no ramp credit), noise blocks most (69 %).
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> noise(-0.025, 0.025);
+  const double ramp = std::tan(15 * kDeg);
+  const auto noisy =
+      exact_grid([&](double x, double) { return ramp * x + noise(rng); }, kPlanningGrid);
+  mapping::CrossabilityLimits level = kLimits;
+  level.ramp_rad = 89 * kDeg;
+  int climbable = 0, climbable_from_level = 0, cells = 0;
+  for (int y = -20; y <= 20; ++y) {
+    for (int x = -20; x <= 20; ++x, ++cells) {
+      climbable += crossing(mapping::CrossabilityMap::evaluate(noisy, CellIndex{x, y}, kLimits),
+                            kEast) == Crossing::kTraversable;
+      climbable_from_level +=
+          crossing(mapping::CrossabilityMap::evaluate(noisy, CellIndex{x, y}, level), kEast) ==
+          Crossing::kTraversable;
+    }
+  }
+  EXPECT_EQ(climbable, cells);
+  EXPECT_LT(climbable_from_level, cells / 2) << climbable_from_level << " of " << cells;
+}
+
+TEST(Crossability, AStepOnARampIsStillAStep) {
+  // 12 cm up at x = 0 on a 15 deg ramp: blocked up wherever the wheelbase straddles it, as on
+  // the level; allowed down (under the 20 cm drop limit).
+  const double ramp = std::tan(15 * kDeg);
+  const auto g = exact_grid([&](double x, double) { return ramp * x + (x > 0.0 ? 0.12 : 0.0); },
+                            kPlanningGrid);
+  for (int x = -2; x <= 2; ++x) {
+    const auto bits = mapping::CrossabilityMap::evaluate(g, CellIndex{x, 0}, kLimits);
+    EXPECT_EQ(crossing(bits, kEast), Crossing::kBlocked) << x;
+    EXPECT_EQ(crossing(bits, kWest), Crossing::kTraversable) << x;
+  }
+}
+
+TEST(Crossability, AStepsOccludedFootIsNotARamp) {
+  // 20 cm up over three cells whose heights are guesses (occluded: the lowest beams over a
+  // step's foot, seen from its top), the rest level: seen, those cells would be a short
+  // 27 deg ramp the rover may climb; guessed, they are a step.
+  const auto height = [](double x, double) { return std::clamp(0.5 * (x + 0.05), 0.0, 0.2); };
+  auto g = exact_grid(height, kPlanningGrid);
+  const auto east_at = [&](const mapping::HeightGrid& grid) {
+    return crossing(mapping::CrossabilityMap::evaluate(grid, CellIndex{1, 0}, kLimits), kEast);
+  };
+  EXPECT_EQ(east_at(g), Crossing::kTraversable);
+  for (int y = -10; y <= 10; ++y) {
+    for (int x = 0; x <= 2; ++x) g.state[g.window.index(CellIndex{x, y})] = HeightState::kOccluded;
+  }
+  EXPECT_EQ(east_at(g), Crossing::kBlocked);
 }
 
 // Rough random ground with steps, spikes and holes of unknown cells, on a window whose

@@ -572,6 +572,7 @@ class ScenarioParser {
     l.climb_rad = m.angle_deg("climb_deg", l.climb_rad / kDeg, Range::between(0.0, 89.0));
     l.descent_rad = m.angle_deg("descent_deg", l.descent_rad / kDeg, Range::between(0.0, 89.0));
     l.roll_rad = m.angle_deg("roll_deg", l.roll_rad / kDeg, Range::between(0.0, 89.0));
+    l.ramp_rad = m.angle_deg("ramp_deg", l.ramp_rad / kDeg, Range::between(0.0, 89.0));
     step_up_ = m.optional_number("step_up_m", Range::between(0.0, 5.0));
     step_down_ = m.optional_number("step_down_m", Range::between(0.0, 5.0));
     step_window_ = m.optional_number("step_window_m", Range::between(0.01, 2.0));
