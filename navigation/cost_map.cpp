@@ -88,6 +88,14 @@ void CostMap::set_lethal_disc(const Eigen::Vector2d& centre, double radius_m) {
   }
 }
 
+void CostMap::keep_inside(const Eigen::Vector2d& min, const Eigen::Vector2d& max) {
+  window_.for_each_position([&](int i, int j, std::size_t k) {
+    const Eigen::Vector2d p = window_.centre_of(window_.at(i, j));
+    if (p.x() < min.x() || p.x() > max.x() || p.y() < min.y() || p.y() > max.y())
+      set_stored(k, kLethal, 0);
+  });
+}
+
 void CostMap::inflate(double radius_m) {
   const int n = window_.cells();
   const int r = static_cast<int>(std::ceil(radius_m / window_.resolution()));

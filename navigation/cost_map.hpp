@@ -75,6 +75,8 @@ class CostMap {
   std::span<const std::uint8_t> stored_headings() const { return headings_; }
   // Every cell whose centre lies within `radius_m` of `centre` becomes lethal.
   void set_lethal_disc(const Eigen::Vector2d& centre, double radius_m);
+  // Every cell whose centre lies outside the rectangle [min, max] becomes lethal.
+  void keep_inside(const Eigen::Vector2d& min, const Eigen::Vector2d& max);
   // The footprint: every cell within `radius_m` of a lethal cell becomes lethal.
   void inflate(double radius_m);
   // Cells within `radius_m` of a hazard (lethal, or not every heading allowed) cost up to

@@ -181,6 +181,10 @@ bool Navigator::plan(const Eigen::Vector2d& goal, robot::TimeNs now) {
   crossability.update_all(heights);
   CostMap map = build_cost_map(heights, crossability, config_.cost);
   for (const Eigen::Vector3d& o : unseen_obstacles_) map.set_lethal_disc(o.head<2>(), o.z());
+  if (goal_.area) {
+    const Eigen::Vector2d margin = Eigen::Vector2d::Constant(config_.area_margin_m);
+    map.keep_inside(goal_.area->min + margin, goal_.area->max - margin);
+  }
   const mapping::GridWindow& w = map.window();
   const Eigen::Vector2d here = odometry_.T_odom_base.translation().head<2>();
   // A goal beyond the window: the farthest cell of the line to it still inside, a cell in.

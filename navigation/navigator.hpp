@@ -76,6 +76,9 @@ struct NavigatorConfig {
   double jump_m = 0.10;
   double jump_rad = 0.03490658503988659;  // 2 deg of heading
   double remap_hold_s = 1.0;
+  // The base stays this far inside the mission's area (MissionGoal::area): the rover's
+  // half-length to its tyres' fronts (0.28 + 0.17 m) and half a planning cell.
+  double area_margin_m = 0.5;
 };
 
 // One recovery from being stuck: when, where, and what was learned.

@@ -16,9 +16,20 @@ namespace crossbench::robot {
 // What the operator tells the robot: waypoints in the odometry frame, visited in order.
 // The odometry frame starts at the robot's start pose in the world (the operator knows where
 // the robot was put down), so goals given in world coordinates are valid in it at t = 0.
+// The field the robot is to keep to, as the operator marks it out: an axis-aligned rectangle
+// in the same frame. Past a simulated terrain's edge there is no ground, and no return says
+// so: without the area, a planner that takes unknown ground as passable plans off the world.
+struct OperatingArea {
+  Eigen::Vector2d min = Eigen::Vector2d::Zero(), max = Eigen::Vector2d::Zero();
+  bool contains(const Eigen::Vector2d& p) const {
+    return p.x() >= min.x() && p.x() <= max.x() && p.y() >= min.y() && p.y() <= max.y();
+  }
+};
+
 struct MissionGoal {
   std::vector<Eigen::Vector2d> waypoints;
-  double tolerance = 0.5;  // [m], planar distance to the last waypoint
+  double tolerance = 0.5;             // [m], planar distance to the last waypoint
+  std::optional<OperatingArea> area;  // none: the robot may go anywhere
 };
 
 class Autonomy {

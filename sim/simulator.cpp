@@ -192,7 +192,8 @@ EndReason Simulator::step(robot::Autonomy& autonomy) {
   Impl& s = *impl_;
   if (s.reason != EndReason::kNone) return s.reason;
   if (!s.started) {
-    autonomy.start(robot::MissionGoal{s.config.mission.waypoints, s.config.mission.tolerance_m});
+    autonomy.start(robot::MissionGoal{s.config.mission.waypoints, s.config.mission.tolerance_m,
+                                      s.config.mission.area});
     Impl::timed(s.compute.autonomy_s, [&] { autonomy.on_odometry(s.last_odometry); });
     s.next_odometry = period_ns(s.config.odometry.rate_hz);
     s.started = true;

@@ -2,9 +2,11 @@
 // How a run ends: the reasons of the one documented vocabulary, and the monitor that watches
 // ground truth for them.
 #include <Eigen/Geometry>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "robot/autonomy.hpp"
 #include "robot/messages.hpp"
 #include "robot/time.hpp"
 
@@ -31,6 +33,7 @@ struct MissionConfig {
   std::vector<Eigen::Vector2d> waypoints;  // world frame, visited in order; the last is the goal
   double tolerance_m = 0.5;
   double time_limit_s = 120.0;
+  std::optional<robot::OperatingArea> area;  // told to the autonomy; the verdicts ignore it
 };
 
 struct VerdictConfig {

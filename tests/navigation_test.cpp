@@ -215,6 +215,26 @@ TEST(GridAStar, GoesThroughTheGapNeverThroughTheWall) {
   EXPECT_FALSE(navigation::plan_grid_path(map, w.at(5, 10), w.at(55, 10)));
 }
 
+TEST(GridAStar, NeverLeavesTheOperatingArea) {
+  // A wall across the window with its gap beyond the mission's area (past the terrain's
+  // edge, say): the plan through the gap exists until the area rules the gap out.
+  CostMap map(mapping::GridWindow(0.1, 60, Eigen::Vector2d::Zero()));
+  const auto& w = map.window();
+  for (int j = 0; j < 55; ++j) map.set(w.at(30, j), kLethal);  // the gap: rows 55-59
+  const CellIndex start = w.at(5, 10), goal = w.at(55, 10);
+  const auto around = navigation::plan_grid_path(map, start, goal);
+  ASSERT_TRUE(around);
+  const Eigen::Vector2d lo = w.centre_of(w.at(0, 0)), hi = w.centre_of(w.at(59, 50));
+  bool left_area = false;
+  for (const CellIndex& c : around->cells) left_area = left_area || w.centre_of(c).y() > hi.y();
+  EXPECT_TRUE(left_area);
+  map.keep_inside(lo, hi);
+  EXPECT_FALSE(navigation::plan_grid_path(map, start, goal));
+  for (int j = 0; j < 60; ++j) {  // inside the area nothing changed; outside is lethal
+    EXPECT_EQ(std::isinf(map.cost(w.at(10, j))), j > 50) << j;
+  }
+}
+
 TEST(GridAStar, OneWayCellsArePassedOnlyTheirWay) {
   // A band across the map that may be entered heading south only (a step down, seen from
   // the north): from the south the planner must find the detour round its end.

@@ -96,6 +96,30 @@ TEST(Scenario, ReportsEveryProblemOfAFileWithItsLineAndColumn) {
   for (const auto& p : problems) EXPECT_EQ(p.file, file.string());
 }
 
+TEST(Scenario, TheMissionsAreaIsTheTerrainUnlessGivenAndHoldsItsWaypoints) {
+  const std::string terrain = "world:\n  terrain: {size_x_m: 20, size_y_m: 10}\n";
+  const tools::Scenario s = tools::load_scenario(write_scenario(
+      "area_default.yaml", robot_line() + terrain + "mission:\n  goal: {x: 3, y: 1}\n"));
+  ASSERT_TRUE(s.simulation.mission.area);
+  EXPECT_EQ(s.simulation.mission.area->min, Eigen::Vector2d(-10, -5));
+  EXPECT_EQ(s.simulation.mission.area->max, Eigen::Vector2d(10, 5));
+  const auto outside = problems_of(
+      write_scenario("area_outside.yaml", robot_line() + terrain +  // lines 1-4
+                                              "mission:\n"          // 5
+                                              "  waypoints: [{x: 3, y: 1}, {x: 9, y: 1}]\n"
+                                              "  area: {x_m: [0, 8], y_m: [-2, 2]}\n"));
+  ASSERT_EQ(outside.size(), 1u);
+  EXPECT_EQ(outside[0].key, "mission.waypoints");
+  EXPECT_EQ(outside[0].line, 6);
+  EXPECT_NE(outside[0].message.find("(9, 1) lies outside the mission's area, x in [0, 8]"),
+            std::string::npos)
+      << outside[0].message;
+  const auto reversed = problems_of(write_scenario(
+      "area_reversed.yaml",
+      robot_line() + terrain + "mission:\n  goal: {x: 3, y: 1}\n  area: {x_m: [8, 0]}\n"));
+  ASSERT_NE(find(reversed, "mission.area.x_m"), nullptr);
+}
+
 TEST(Scenario, FaultProblemsAreReportedWithTheirLines) {
   const auto file =
       write_scenario("faults.yaml",

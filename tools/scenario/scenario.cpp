@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -32,7 +33,8 @@ class ScenarioParser {
     s.simulation.seed = s.seed;
     read_world(root.map("world"), s.world);
     read_robot(root.map("robot"), s);
-    read_mission(root.map("mission"), s.simulation.mission, s.navigator, s.prior_map_cell_m);
+    read_mission(root.map("mission"), s.world.terrain, s.simulation.mission, s.navigator,
+                 s.prior_map_cell_m);
     read_verdicts(root.map("verdicts"), s.simulation.verdicts);
     read_simulation(root.map("simulation"), s.simulation);
     s.autonomy = root.choice("autonomy", "go_to_goal", {"go_to_goal", "navigator"});
@@ -248,20 +250,28 @@ class ScenarioParser {
     return p;
   }
 
-  // `region: {x_m: [min, max], y_m: [min, max]}`, either interval optional.
-  static sim::Region read_region(MapReader& g) {
-    sim::Region region;
-    if (!g.has("region")) return region;
-    MapReader r = g.map("region");
+  // `{x_m: [min, max], y_m: [min, max]}` into min[axis], max[axis]; an interval not given (or
+  // given wrong, which is reported) leaves its axis as it was.
+  template <class Corner>
+  static void read_box(MapReader r, Corner& min, Corner& max) {
     for (int axis = 0; axis < 2; ++axis) {
       const std::string key = axis == 0 ? "x_m" : "y_m";
       if (const auto v = r.vector(key, 2)) {
-        if (!((*v)[1] > (*v)[0])) r.error(key, "must be [min, max] with max > min");
-        region.min[axis] = (*v)[0];
-        region.max[axis] = (*v)[1];
+        if (!((*v)[1] > (*v)[0])) {
+          r.error(key, "must be [min, max] with max > min");
+          continue;
+        }
+        min[axis] = (*v)[0];
+        max[axis] = (*v)[1];
       }
     }
     r.finish();
+  }
+
+  // `region: {x_m: [min, max], y_m: [min, max]}`, either interval optional.
+  static sim::Region read_region(MapReader& g) {
+    sim::Region region;
+    if (g.has("region")) read_box(g.map("region"), region.min, region.max);
     return region;
   }
 
@@ -355,7 +365,7 @@ class ScenarioParser {
     r.finish();
   }
 
-  void read_mission(MapReader m, sim::MissionConfig& mission,
+  void read_mission(MapReader m, const sim::TerrainConfig& terrain, sim::MissionConfig& mission,
                     navigation::NavigatorConfig& navigator, double& prior_map_cell_m) {
     if (m.has("goal")) {
       MapReader goal = m.map("goal");
@@ -369,6 +379,23 @@ class ScenarioParser {
     if (m.has("goal") && m.has("waypoints"))
       m.error("waypoints", "give either goal or waypoints, not both");
     if (mission.waypoints.empty()) m.error("goal", "the mission needs a goal or waypoints");
+    // The field to keep to: by default the terrain, centred on the world origin.
+    robot::OperatingArea area;
+    area.max = 0.5 * Eigen::Vector2d(terrain.size_x_m, terrain.size_y_m);
+    area.min = -area.max;
+    if (m.has("area")) read_box(m.map("area"), area.min, area.max);
+    for (std::size_t i = 0; i < mission.waypoints.size(); ++i) {
+      const Eigen::Vector2d& w = mission.waypoints[i];
+      if (area.contains(w)) continue;
+      char what[200];
+      std::snprintf(
+          what, sizeof what,
+          "(%g, %g) lies outside the mission's area, x in [%g, %g] and y in [%g, %g] (%s)", w.x(),
+          w.y(), area.min.x(), area.max.x(), area.min.y(), area.max.y(),
+          m.has("area") ? "mission.area" : "the terrain, the default");
+      m.error(m.has("goal") ? "goal" : "waypoints", what);
+    }
+    mission.area = area;
     mission.tolerance_m = m.number("tolerance_m", mission.tolerance_m, Range::positive());
     mission.time_limit_s = m.number("time_limit_s", mission.time_limit_s, Range::between(0.1, 1e6));
     navigator.recovery_timeout_s =
