@@ -89,6 +89,10 @@ void CostMap::set_lethal_disc(const Eigen::Vector2d& centre, double radius_m) {
 }
 
 void CostMap::keep_inside(const Eigen::Vector2d& min, const Eigen::Vector2d& max) {
+  const int last = window_.cells() - 1;
+  const Eigen::Vector2d lo = window_.centre_of(window_.at(0, 0));
+  const Eigen::Vector2d hi = window_.centre_of(window_.at(last, last));
+  if ((lo.array() >= min.array()).all() && (hi.array() <= max.array()).all()) return;
   window_.for_each_position([&](int i, int j, std::size_t k) {
     const Eigen::Vector2d p = window_.centre_of(window_.at(i, j));
     if (p.x() < min.x() || p.x() > max.x() || p.y() < min.y() || p.y() > max.y())
