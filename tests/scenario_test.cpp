@@ -103,6 +103,7 @@ TEST(Scenario, TheMissionsAreaIsTheTerrainUnlessGivenAndHoldsItsWaypoints) {
   ASSERT_TRUE(s.simulation.mission.area);
   EXPECT_EQ(s.simulation.mission.area->min, Eigen::Vector2d(-10, -5));
   EXPECT_EQ(s.simulation.mission.area->max, Eigen::Vector2d(10, 5));
+  EXPECT_NE(s.resolved_yaml.find("x_m: [-10, 10]"), std::string::npos) << s.resolved_yaml;
   const auto outside = problems_of(
       write_scenario("area_outside.yaml", robot_line() + terrain +  // lines 1-4
                                               "mission:\n"          // 5

@@ -251,12 +251,16 @@ class ScenarioParser {
   }
 
   // `{x_m: [min, max], y_m: [min, max]}` into min[axis], max[axis]; an interval not given (or
-  // given wrong, which is reported) leaves its axis as it was.
+  // given wrong, which is reported) leaves its axis as it was, and with `record_defaults` the
+  // resolved copy shows it.
   template <class Corner>
-  static void read_box(MapReader r, Corner& min, Corner& max) {
+  static void read_box(MapReader r, Corner& min, Corner& max, bool record_defaults = false) {
     for (int axis = 0; axis < 2; ++axis) {
       const std::string key = axis == 0 ? "x_m" : "y_m";
-      if (const auto v = r.vector(key, 2)) {
+      const auto v = record_defaults
+                         ? std::optional(r.vector(key, Eigen::Vector2d(min[axis], max[axis])))
+                         : r.vector(key, 2);
+      if (v) {
         if (!((*v)[1] > (*v)[0])) {
           r.error(key, "must be [min, max] with max > min");
           continue;
@@ -383,7 +387,7 @@ class ScenarioParser {
     robot::OperatingArea area;
     area.max = 0.5 * Eigen::Vector2d(terrain.size_x_m, terrain.size_y_m);
     area.min = -area.max;
-    if (m.has("area")) read_box(m.map("area"), area.min, area.max);
+    read_box(m.map("area"), area.min, area.max, /*record_defaults=*/true);
     for (std::size_t i = 0; i < mission.waypoints.size(); ++i) {
       const Eigen::Vector2d& w = mission.waypoints[i];
       if (area.contains(w)) continue;

@@ -176,6 +176,18 @@ std::optional<Eigen::VectorXd> MapReader::vector(const std::string& key, int n, 
   return v;
 }
 
+Eigen::VectorXd MapReader::vector(const std::string& key, const Eigen::VectorXd& fallback,
+                                  Range range) {
+  if (child(key).IsDefined()) {
+    return vector(key, static_cast<int>(fallback.size()), range).value_or(fallback);
+  }
+  YAML::Node list(YAML::NodeType::Sequence);
+  for (int i = 0; i < fallback.size(); ++i) list.push_back(fallback[i]);
+  list.SetStyle(YAML::EmitterStyle::Flow);
+  out_[key] = list;
+  return fallback;
+}
+
 MapReader MapReader::map(const std::string& key) {
   const YAML::Node node = child(key);
   out_[key] = YAML::Node(YAML::NodeType::Map);

@@ -59,6 +59,8 @@ class MapReader {
                      const std::vector<std::string>& choices);
   // A list of `n` numbers, e.g. [x, y].
   std::optional<Eigen::VectorXd> vector(const std::string& key, int n, Range range = {});
+  // The same with a fallback (its size is n), which the resolved copy records when missing.
+  Eigen::VectorXd vector(const std::string& key, const Eigen::VectorXd& fallback, Range range = {});
   MapReader map(const std::string& key);
   std::vector<MapReader> maps(const std::string& key);
   // Reports keys that no read asked for.
