@@ -297,5 +297,30 @@ TEST(Scenario, MeshObjectsAndHeightmapsAreFoundRelativeToTheFile) {
   EXPECT_EQ(object->line, 8);
 }
 
+// A run's scenario.resolved.yaml lies in the run's folder, not beside the scenario: its
+// files must still be found from there, and resolving it again changes nothing.
+TEST(Scenario, TheResolvedCopyRunsFromAnotherFolder) {
+  const fs::path folder = fs::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / "scenarios";
+  const fs::path source = fs::relative(source_dir(), folder);  // relative paths only
+  const auto original = write_scenario(
+      "relative_files.yaml",
+      "robot:\n  urdf: " + (source / "robot/models/field_rover.urdf").string() + "\n" +
+          "mission: {goal: {x: 3, y: 1}}\n"
+          "world:\n"
+          "  objects:\n"
+          "    - {shape: mesh, file: " +
+          (source / "tests/data/meshes/tetra.obj").string() + ", pose: {x: 4, y: 0}}\n");
+  const tools::Scenario s = tools::load_scenario(original);
+
+  const fs::path run = folder / "runs" / "deeper";
+  fs::create_directories(run);
+  std::ofstream(run / "scenario.resolved.yaml") << s.resolved_yaml;
+  const tools::Scenario again = tools::load_scenario(run / "scenario.resolved.yaml");
+  EXPECT_TRUE(fs::equivalent(again.urdf, s.urdf));
+  const sim::World world = sim::World::build(again.world, again.seed);
+  EXPECT_EQ(world.static_mesh().triangles.size(), world.terrain_triangle_count() + 4);
+  EXPECT_EQ(again.resolved_yaml, s.resolved_yaml);
+}
+
 }  // namespace
 }  // namespace crossbench::test

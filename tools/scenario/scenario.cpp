@@ -78,10 +78,6 @@ class ScenarioParser {
  private:
   YAML::Node autonomy_node_;
   YAML::Node localization_node_;
-  fs::path relative(const std::string& path) const {
-    const fs::path p(path);
-    return p.is_absolute() ? p : dir_ / p;
-  }
 
   void read_world(MapReader w, sim::WorldConfig& world) {
     world.materials.clear();
@@ -201,10 +197,9 @@ class ScenarioParser {
         terrain.generators.push_back(r);
       } else if (type == "heightmap") {
         sim::HeightmapTerrain h;
-        const std::string file = g.text("file", "");
-        if (file.empty()) g.error("file", "a heightmap needs a PNG file");
-        h.file = relative(file);
-        if (!file.empty() && !fs::is_regular_file(h.file))
+        h.file = g.file("file", dir_);
+        if (h.file.empty()) g.error("file", "a heightmap needs a PNG file");
+        if (!h.file.empty() && !fs::is_regular_file(h.file))
           g.error("file", "file not found: " + h.file.string());
         h.metres_per_pixel = g.number("metres_per_pixel", h.metres_per_pixel, Range::positive());
         h.height_scale_m = g.number("height_scale_m", h.height_scale_m);
@@ -213,10 +208,9 @@ class ScenarioParser {
         terrain.generators.push_back(h);
       } else if (type == "geotiff") {
         sim::GeoTiffTerrain h;
-        const std::string file = g.text("file", "");
-        if (file.empty()) g.error("file", "a geotiff terrain needs a GeoTIFF file");
-        h.file = relative(file);
-        if (!file.empty() && !fs::is_regular_file(h.file))
+        h.file = g.file("file", dir_);
+        if (h.file.empty()) g.error("file", "a geotiff terrain needs a GeoTIFF file");
+        if (!h.file.empty() && !fs::is_regular_file(h.file))
           g.error("file", "file not found: " + h.file.string());
         if (g.has("origin")) h.origin = read_xy(g.map("origin"));
         h.offset_m = g.number("offset_m", h.offset_m);
@@ -225,10 +219,9 @@ class ScenarioParser {
         terrain.generators.push_back(h);
       } else if (type == "mesh") {
         sim::MeshTerrain m;
-        const std::string file = g.text("file", "");
-        if (file.empty()) g.error("file", "a mesh terrain needs a mesh file (STL, OBJ, ...)");
-        m.file = relative(file);
-        if (!file.empty() && !fs::is_regular_file(m.file))
+        m.file = g.file("file", dir_);
+        if (m.file.empty()) g.error("file", "a mesh terrain needs a mesh file (STL, OBJ, ...)");
+        if (!m.file.empty() && !fs::is_regular_file(m.file))
           g.error("file", "file not found: " + m.file.string());
         if (auto scale = g.vector("scale", 3, Range::positive()))
           for (int k = 0; k < 3; ++k) m.scale[k] = (*scale)[k];
@@ -294,10 +287,9 @@ class ScenarioParser {
       obj.length_m = o.number("length_m", obj.length_m, Range::positive());
     } else {
       obj.kind = sim::ObjectConfig::Kind::kMesh;
-      const std::string file = o.text("file", "");
-      obj.mesh_file = relative(file);
-      if (file.empty() || !fs::is_regular_file(obj.mesh_file))
-        o.error("file", "mesh file not found: '" + file + "'");
+      obj.mesh_file = o.file("file", dir_);
+      if (obj.mesh_file.empty() || !fs::is_regular_file(obj.mesh_file))
+        o.error("file", "mesh file not found: '" + obj.mesh_file.string() + "'");
       if (auto scale = o.vector("scale", 3, Range::positive())) obj.mesh_scale = *scale;
     }
     MapReader pose = o.map("pose");
@@ -320,10 +312,9 @@ class ScenarioParser {
   }
 
   void read_robot(MapReader r, Scenario& s) {
-    const std::string urdf = r.text("urdf", "");
-    if (urdf.empty()) r.error("urdf", "the robot needs a URDF file");
-    s.urdf = urdf.empty() ? fs::path() : relative(urdf);
-    if (!urdf.empty() && !fs::is_regular_file(s.urdf))
+    s.urdf = r.file("urdf", dir_);
+    if (s.urdf.empty()) r.error("urdf", "the robot needs a URDF file");
+    if (!s.urdf.empty() && !fs::is_regular_file(s.urdf))
       r.error("urdf", "file not found: " + s.urdf.string());
     MapReader start = r.map("start");
     s.simulation.start_xy_yaw = Eigen::Vector3d(start.number("x", 0.0), start.number("y", 0.0),
@@ -481,14 +472,14 @@ class ScenarioParser {
       p.azimuth_step = m.angle_deg("azimuth_step_deg", 0.2, Range::between(0.01, 10.0));
       c = laser::multi_beam16(p);
     } else {
-      const std::string file = m.text("file", "");
+      const fs::path file = m.file("file", dir_);
       const double period = m.number("period_s", 0.0, Range::non_negative());
       c = laser::helpmate_spiral();
       c.name = "csv";
       try {
         if (file.empty())
           throw robot::InputError(InputProblem{d_.file(), 0, 0, "", "a csv pattern needs a file"});
-        c.pattern = laser::make_csv_pattern(relative(file), period);
+        c.pattern = laser::make_csv_pattern(file, period);
       } catch (const InputError& e) {
         m.error("file", e.what());
       }
@@ -526,12 +517,12 @@ class ScenarioParser {
     fan_configs_.push_back(fan);
     spiral_configs_.push_back(spiral);
     calibrations_.push_back(std::nullopt);
-    const std::string calibration = m.text("calibration", "");
+    const fs::path calibration = m.file("calibration", dir_);
     if (!calibration.empty()) {
       if (!fan)
         m.error("calibration", "a mount calibration is for the rotating_utm30 preset only");
       else
-        calibrations_.back() = read_calibration(m, relative(calibration), c.name);
+        calibrations_.back() = read_calibration(m, calibration, c.name);
     }
     m.finish();
     return c;

@@ -131,6 +131,18 @@ std::string MapReader::text(const std::string& key, const std::string& fallback)
   return v.value_or(fallback);
 }
 
+std::filesystem::path MapReader::file(const std::string& key, const std::filesystem::path& base) {
+  const auto v = scalar<std::string>(key, "a string");
+  if (!v || v->empty()) {
+    out_[key] = "";
+    return {};
+  }
+  const std::filesystem::path p(*v);
+  const std::filesystem::path resolved = p.is_absolute() ? p : base / p;
+  out_[key] = std::filesystem::absolute(resolved).lexically_normal().string();
+  return resolved;
+}
+
 std::string MapReader::choice(const std::string& key, const std::string& fallback,
                               const std::vector<std::string>& choices) {
   const auto v = scalar<std::string>(key, "a string");

@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <optional>
@@ -54,6 +55,9 @@ class MapReader {
   std::uint64_t unsigned_integer(const std::string& key, std::uint64_t fallback);
   bool boolean(const std::string& key, bool fallback);
   std::string text(const std::string& key, const std::string& fallback);
+  // A file named relative to `base` (the scenario's folder) unless absolute; empty when
+  // missing. The resolved copy records it absolute, so that it runs from anywhere.
+  std::filesystem::path file(const std::string& key, const std::filesystem::path& base);
   // One of `choices`; the fallback when missing.
   std::string choice(const std::string& key, const std::string& fallback,
                      const std::vector<std::string>& choices);
