@@ -419,6 +419,14 @@ TEST(Cli, InvalidInputIsAnErrorWithExitCodeTwoAndASummary) {
   EXPECT_EQ(run({"run", kWorld, "--threads", "zero"}), 2);
 }
 
+TEST(Cli, HelpAfterACommandPrintsTheUsageAndRunsNothing) {
+  const fs::path dir = run_dir("help");
+  EXPECT_EQ(run({"run", kWorld, "--out", dir.string(), "--help"}), 0);
+  EXPECT_FALSE(fs::exists(dir));
+  EXPECT_EQ(run({"sweep", "-h"}), 0);
+  EXPECT_EQ(run({"--help"}), 0);
+}
+
 TEST(Cli, ScanWritesTheReturnsAndTheTrueHitsAsPly) {
   const fs::path dir = run_dir("scan");
   ASSERT_EQ(run({"scan", kWorld, "--out", dir.string()}), 0);

@@ -90,6 +90,13 @@ int main(int argc, char** argv) {
     const std::vector<std::string> args(argv + 2, argv + argc);
     return crossbench::tools::eval_command(args);
   }
+  // `crossbench run --help` and the like: the usage, as for `crossbench --help`.
+  for (int i = 2; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+  }
   if (command == "validate") {
     crossbench::tools::ValidateOptions validate;
     for (int i = 2; i < argc; ++i) {
