@@ -140,6 +140,25 @@ void CostMap::add_caution(double radius_m, float cost) {
   });
 }
 
+void CostMap::set_step_free(const mapping::CrossabilityMap& steps) {
+  if (steps.window().cells() != window_.cells() || steps.window().origin() != window_.origin() ||
+      steps.window().index(window_.origin()) != window_.index(window_.origin()))
+    throw std::invalid_argument("CostMap::set_step_free: crossability on another window");
+  const std::span<const std::uint16_t> bits = steps.stored_bits();
+  step_free_.resize(bits.size());
+  for (std::size_t k = 0; k < bits.size(); ++k) {
+    // Blocked is 10 in a heading's pair of bits: free is every other pair.
+    const std::uint32_t low = bits[k] & 0x5555u, high = (bits[k] >> 1) & 0x5555u;
+    step_free_[k] = static_cast<std::uint8_t>(~gather_pair_bits(high & ~low));
+  }
+}
+
+mapping::CrossabilityLimits steps_only(mapping::CrossabilityLimits limits) {
+  constexpr double kOutOfTheWay = 89.0 * std::numbers::pi / 180.0;
+  limits.climb_rad = limits.descent_rad = limits.roll_rad = kOutOfTheWay;
+  return limits;
+}
+
 CostMap build_cost_map(const mapping::HeightGrid& heights,
                        const mapping::CrossabilityMap& crossability, const CostMapConfig& config) {
   CostMap map(heights.window);

@@ -70,6 +70,17 @@ class CostMap {
     cost_[k] = cost;
     headings_[k] = headings;
   }
+  // May the robot meet `c` along heading k without a step in the way, whatever the slope and
+  // roll there? A step is met at any angle, while a slope's roll grows smoothly with the
+  // heading, so a motion between two headings' bins must be step-free in both (the OMPL
+  // planner's segments). Every heading unless set_step_free() was called.
+  bool step_free(mapping::CellIndex c, int heading) const {
+    return window_.contains(c) &&
+           (step_free_.empty() || ((step_free_[window_.index(c)] >> heading) & 1));
+  }
+  // The headings that the crossability of the same heights under steps_only() limits does not
+  // block (unknown counts as free: the policy for unknown cells is the allowed headings').
+  void set_step_free(const mapping::CrossabilityMap& steps);
   // Every cell's cost and allowed headings, by storage index (GridWindow::index).
   std::span<const float> stored_costs() const { return cost_; }
   std::span<const std::uint8_t> stored_headings() const { return headings_; }
@@ -86,8 +97,13 @@ class CostMap {
  private:
   mapping::GridWindow window_;
   std::vector<float> cost_;
-  std::vector<std::uint8_t> headings_;  // bit k: heading k allowed
+  std::vector<std::uint8_t> headings_;   // bit k: heading k allowed
+  std::vector<std::uint8_t> step_free_;  // bit k: no step along heading k; empty: all free
 };
+
+// The limits with slopes and roll out of the way (their limits at 89 deg): crossability under
+// them blocks a heading for a step alone.
+mapping::CrossabilityLimits steps_only(mapping::CrossabilityLimits limits);
 
 // The cost map of a height grid and its crossability (same window).
 CostMap build_cost_map(const mapping::HeightGrid& heights,

@@ -180,6 +180,12 @@ bool Navigator::plan(const Eigen::Vector2d& goal, robot::TimeNs now) {
   mapping::CrossabilityMap crossability(heights.window, limits);
   crossability.update_all(heights);
   CostMap map = build_cost_map(heights, crossability, config_.cost);
+  if (config_.ompl && config_.cost.use_crossability) {
+    // The OMPL planner's segments lie between bins: they need the steps apart (CostMap).
+    mapping::CrossabilityMap steps(heights.window, steps_only(limits));
+    steps.update_all(heights);
+    map.set_step_free(steps);
+  }
   for (const Eigen::Vector3d& o : unseen_obstacles_) map.set_lethal_disc(o.head<2>(), o.z());
   if (goal_.area) {
     const Eigen::Vector2d margin = Eigen::Vector2d::Constant(config_.area_margin_m);

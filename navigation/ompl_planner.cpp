@@ -54,11 +54,24 @@ bool drivable(const CostMap& map, double x, double y, double yaw) {
   return map.window().contains(c) && !std::isinf(map.cost(c)) && map.allows(c, heading_bin(yaw));
 }
 
+// How far a segment's direction may lie off its heading bin's before the next bin's steps
+// are its own too (of 22.5 deg). From 0 deg, the ramp world's climbs, whose profiles carry
+// the map's noise, passed a little less often (OMPL's three planners, seeds 1-6: 11 of 18
+// against 12 at 10 deg); the step world's was the same.
+constexpr double kSideBinFrom = 10.0 * std::numbers::pi / 180.0;
+
 // Whether the segment from p to q may be driven, along its own direction, through every cell
 // it crosses; if not, `valid_until` gets the fraction of it before the first cell that forbids.
 bool drivable_segment(const CostMap& map, const Pose& p, const Pose& q,
                       double* valid_until = nullptr) {
-  const int heading = heading_bin(std::atan2(q.y - p.y, q.x - p.x));
+  const double direction = std::atan2(q.y - p.y, q.x - p.x);
+  const int heading = heading_bin(direction);
+  // A segment well off its bin's heading turns towards the next bin's: a step met there is
+  // met by the segment too (at 112 deg, in the 90 deg bin along a step, the RRT*s drove
+  // straight over the step world's edge). Its slopes and roll are the bin's own.
+  const double off =
+      std::remainder(direction - heading * (std::numbers::pi / 4.0), 2.0 * std::numbers::pi);
+  const int side = std::abs(off) <= kSideBinFrom ? -1 : (heading + (off > 0.0 ? 1 : 7)) % 8;
   const mapping::GridWindow& w = map.window();
   double t_begin = 0.0, t_end = 1.0;
   if (!mapping::clip_to_window(w, p.x, p.y, q.x, q.y, t_begin, t_end) || t_begin != 0.0 ||
@@ -67,13 +80,15 @@ bool drivable_segment(const CostMap& map, const Pose& p, const Pose& q,
     return false;
   }
   bool valid = true;
-  mapping::for_each_beam_cell(
-      w, p.x, p.y, q.x, q.y, 0.0, 1.0, [&](mapping::CellIndex c, double t_in, double) {
-        if (w.contains(c) && !std::isinf(map.cost(c)) && map.allows(c, heading)) return true;
-        valid = false;
-        if (valid_until) *valid_until = t_in;
-        return false;
-      });
+  mapping::for_each_beam_cell(w, p.x, p.y, q.x, q.y, 0.0, 1.0,
+                              [&](mapping::CellIndex c, double t_in, double) {
+                                if (w.contains(c) && !std::isinf(map.cost(c)) &&
+                                    map.allows(c, heading) && (side < 0 || map.step_free(c, side)))
+                                  return true;
+                                valid = false;
+                                if (valid_until) *valid_until = t_in;
+                                return false;
+                              });
   return valid;
 }
 

@@ -530,6 +530,68 @@ TEST(OmplPlanner, OneWayBandIsNotCrossedAgainstItsWay) {
   }
 }
 
+// An 18 cm step along x = 0, its top to the west, for y < 2.5, and north of it a gentle slope
+// between the same levels (3.4 deg, climbable at any heading): the step world's edge.
+mapping::HeightGrid step_edge_heights() {
+  mapping::HeightGrid g(mapping::GridWindow(0.1, 100, Eigen::Vector2d::Zero()));
+  g.window.for_each_position([&](int, int, std::size_t k) {
+    const Eigen::Vector2d p = g.window.centre_of(g.window.cell_at_storage(k));
+    g.height[k] = p.y() < 2.5
+                      ? (p.x() < 0.0 ? 0.18f : 0.f)
+                      : static_cast<float>(0.18 * std::clamp((1.5 - p.x()) / 3.0, 0.0, 1.0));
+    g.state[k] = mapping::HeightState::kKnown;
+  });
+  return g;
+}
+
+TEST(OmplPlanner, NeverClimbsAStepAtAShallowAngleFromAlongIt) {
+  const mapping::HeightGrid heights = step_edge_heights();
+  const mapping::CrossabilityLimits limits;
+  mapping::CrossabilityMap crossability(heights.window, limits);
+  crossability.update_all(heights);
+  // Pessimistic: the headings that the window's edge leaves unknown are no way round.
+  navigation::CostMapConfig careful;
+  careful.unknown = navigation::UnknownPolicy::kPessimistic;
+  CostMap map = navigation::build_cost_map(heights, crossability, careful);
+  // Driven north along the edge, the rover straddles it within its roll limit: the bin at
+  // 90 deg allows the edge's cells, as the bin at 180 deg (up the step) does not.
+  const CellIndex edge = heights.window.cell_of(0.05, -1.0);
+  ASSERT_TRUE(map.allows(edge, 2));
+  ASSERT_FALSE(map.allows(edge, 4));
+  // A segment at 104 deg lies in the 90 deg bin yet climbs the step: once the map knows its
+  // steps apart from its slopes, it is not drivable; one due north beside the edge still is.
+  const auto shallow = straight_poses({0.5, -3.0}, {-0.5, 1.0});
+  const auto beside = straight_poses({0.5, -3.0}, {0.5, 1.0});
+  EXPECT_TRUE(navigation::ompl_path_cost(map, shallow));
+  mapping::CrossabilityMap steps(heights.window, navigation::steps_only(limits));
+  steps.update_all(heights);
+  map.set_step_free(steps);
+  EXPECT_FALSE(navigation::ompl_path_cost(map, shallow));
+  EXPECT_TRUE(navigation::ompl_path_cost(map, beside));
+
+  // From the foot of the step to its top: every planner goes round by the slope.
+  const Eigen::Vector3d start(2.0, -3.5, M_PI / 2);
+  const Eigen::Vector2d goal(-2.0, -1.0);
+  using navigation::OmplPlannerType;
+  for (const auto type :
+       {OmplPlannerType::kRrtStar, OmplPlannerType::kInformedRrtStar, OmplPlannerType::kBitStar}) {
+    navigation::OmplPlannerConfig config;
+    config.type = type;
+    const auto path = navigation::plan_ompl_path(map, start, goal, config);
+    ASSERT_TRUE(path) << static_cast<int>(type);
+    double lowest_crossing = 1e9;
+    for (std::size_t i = 1; i < path->poses.size(); ++i) {
+      const Eigen::Vector2d a = path->poses[i - 1].head<2>(), b = path->poses[i].head<2>();
+      if (a.x() > 0.0 && b.x() <= 0.0)
+        lowest_crossing =
+            std::min(lowest_crossing, a.y() + (b.y() - a.y()) * a.x() / (a.x() - b.x()));
+    }
+    std::printf("type %d: a path of %.2f m, crossing x = 0 westwards at y = %.2f m\n",
+                static_cast<int>(type), path->length_m, lowest_crossing);
+    EXPECT_GE(lowest_crossing, 2.5) << static_cast<int>(type);
+  }
+}
+
 TEST(PathFollower, TracksAStraightPath) {
   // 5 m ahead; the rover is 0.6 m wide, so 5 cm off the line is a tight tolerance.
   follow({{0.0, 0.0}, {5.0, 0.0}}, 0.05);
