@@ -496,6 +496,23 @@ void follow(const std::vector<Eigen::Vector2d>& path, double max_cross_track_m) 
   EXPECT_LT(worst, max_cross_track_m);
 }
 
+// The skid-steer paths from `start` to `goal` of RRT*, Informed RRT* and BIT*, each with its
+// planner's type as a number.
+std::vector<std::pair<int, navigation::OmplPath>> paths_of_each_planner(
+    const CostMap& map, const Eigen::Vector3d& start, const Eigen::Vector2d& goal) {
+  using navigation::OmplPlannerType;
+  std::vector<std::pair<int, navigation::OmplPath>> paths;
+  for (const auto type :
+       {OmplPlannerType::kRrtStar, OmplPlannerType::kInformedRrtStar, OmplPlannerType::kBitStar}) {
+    navigation::OmplPlannerConfig config;
+    config.type = type;
+    auto path = navigation::plan_ompl_path(map, start, goal, config);
+    EXPECT_TRUE(path) << static_cast<int>(type);
+    if (path) paths.emplace_back(static_cast<int>(type), std::move(*path));
+  }
+  return paths;
+}
+
 TEST(OmplPlanner, OneWayBandIsNotCrossedAgainstItsWay) {
   // |y| <= 1 may be driven south only, as a step is driven down, but for a gap at x >= 3
   // that may be crossed either way, as a ramp beside the step: from the south, the way
@@ -512,21 +529,15 @@ TEST(OmplPlanner, OneWayBandIsNotCrossedAgainstItsWay) {
   });
   const Eigen::Vector3d start(-2.5, -3.0, 0.0);
   const Eigen::Vector2d goal(-2.5, 3.0);
-  using navigation::OmplPlannerType;
-  for (const auto type :
-       {OmplPlannerType::kRrtStar, OmplPlannerType::kInformedRrtStar, OmplPlannerType::kBitStar}) {
-    navigation::OmplPlannerConfig config;
-    config.type = type;
-    const auto path = navigation::plan_ompl_path(map, start, goal, config);
-    ASSERT_TRUE(path) << static_cast<int>(type);
-    std::printf("type %d: a path of %.2f m\n", static_cast<int>(type), path->length_m);
+  for (const auto& [type, path] : paths_of_each_planner(map, start, goal)) {
+    std::printf("type %d: a path of %.2f m\n", type, path.length_m);
     int against = 0;
-    for (std::size_t i = 1; i < path->poses.size(); ++i) {
-      const Eigen::Vector2d a = path->poses[i - 1].head<2>(), b = path->poses[i].head<2>();
+    for (std::size_t i = 1; i < path.poses.size(); ++i) {
+      const Eigen::Vector2d a = path.poses[i - 1].head<2>(), b = path.poses[i].head<2>();
       if (b.y() > a.y() + 1e-6 && (in_band(a) || in_band(b))) ++against;
     }
-    EXPECT_EQ(against, 0) << static_cast<int>(type);
-    EXPECT_TRUE(navigation::ompl_path_cost(map, path->poses)) << static_cast<int>(type);
+    EXPECT_EQ(against, 0) << type;
+    EXPECT_TRUE(navigation::ompl_path_cost(map, path.poses)) << type;
   }
 }
 
@@ -572,23 +583,17 @@ TEST(OmplPlanner, NeverClimbsAStepAtAShallowAngleFromAlongIt) {
   // From the foot of the step to its top: every planner goes round by the slope.
   const Eigen::Vector3d start(2.0, -3.5, M_PI / 2);
   const Eigen::Vector2d goal(-2.0, -1.0);
-  using navigation::OmplPlannerType;
-  for (const auto type :
-       {OmplPlannerType::kRrtStar, OmplPlannerType::kInformedRrtStar, OmplPlannerType::kBitStar}) {
-    navigation::OmplPlannerConfig config;
-    config.type = type;
-    const auto path = navigation::plan_ompl_path(map, start, goal, config);
-    ASSERT_TRUE(path) << static_cast<int>(type);
+  for (const auto& [type, path] : paths_of_each_planner(map, start, goal)) {
     double lowest_crossing = 1e9;
-    for (std::size_t i = 1; i < path->poses.size(); ++i) {
-      const Eigen::Vector2d a = path->poses[i - 1].head<2>(), b = path->poses[i].head<2>();
+    for (std::size_t i = 1; i < path.poses.size(); ++i) {
+      const Eigen::Vector2d a = path.poses[i - 1].head<2>(), b = path.poses[i].head<2>();
       if (a.x() > 0.0 && b.x() <= 0.0)
         lowest_crossing =
             std::min(lowest_crossing, a.y() + (b.y() - a.y()) * a.x() / (a.x() - b.x()));
     }
-    std::printf("type %d: a path of %.2f m, crossing x = 0 westwards at y = %.2f m\n",
-                static_cast<int>(type), path->length_m, lowest_crossing);
-    EXPECT_GE(lowest_crossing, 2.5) << static_cast<int>(type);
+    std::printf("type %d: a path of %.2f m, crossing x = 0 westwards at y = %.2f m\n", type,
+                path.length_m, lowest_crossing);
+    EXPECT_GE(lowest_crossing, 2.5) << type;
   }
 }
 
