@@ -16,6 +16,13 @@ std::uint8_t gather_pair_bits(std::uint32_t pairs) {
   return static_cast<std::uint8_t>(pairs);
 }
 
+// Whether two windows cover the same cells in the same storage order, so that one storage
+// index serves both.
+bool same_storage(const mapping::GridWindow& a, const mapping::GridWindow& b) {
+  return a.cells() == b.cells() && a.origin() == b.origin() &&
+         a.index(b.origin()) == b.index(b.origin());
+}
+
 // Squared distance, in cells, from every cell of an n x n grid (row-major window positions)
 // to the nearest source cell; exact up to `reach` cells along either axis, and beyond that
 // more than reach^2, which every caller treats as far. Per column the distance to the
@@ -141,8 +148,7 @@ void CostMap::add_caution(double radius_m, float cost) {
 }
 
 void CostMap::set_step_free(const mapping::CrossabilityMap& steps) {
-  if (steps.window().cells() != window_.cells() || steps.window().origin() != window_.origin() ||
-      steps.window().index(window_.origin()) != window_.index(window_.origin()))
+  if (!same_storage(steps.window(), window_))
     throw std::invalid_argument("CostMap::set_step_free: crossability on another window");
   const std::span<const std::uint16_t> bits = steps.stored_bits();
   step_free_.resize(bits.size());
@@ -165,8 +171,7 @@ CostMap build_cost_map(const mapping::HeightGrid& heights,
   const std::vector<float> drivability = mapping::drivability_cost(heights, config.drivability);
   const mapping::GridWindow& w = heights.window;
   // Cell by cell in storage order: the three grids share the window, so one index.
-  if (crossability.window().cells() != w.cells() || crossability.window().origin() != w.origin() ||
-      crossability.window().index(w.origin()) != w.index(w.origin()))
+  if (!same_storage(crossability.window(), w))
     throw std::invalid_argument("build_cost_map: crossability on another window than the heights");
   const std::span<const std::uint16_t> bits = crossability.stored_bits();
   const bool optimistic = config.unknown == UnknownPolicy::kOptimistic;
