@@ -395,6 +395,51 @@ TEST(Laser, TheScannerSeesItsOwnMastAndChassis) {
   EXPECT_GT(self, 100);  // looking down past 30 deg behind, it sees the chassis
 }
 
+// How many of the model's last hits differ (in range by over 0.1 mm, or in being the
+// robot's) from the same rays traced against the whole scene, the robot's base included.
+int hits_unlike_whole_scene(const LaserModel& laser, const EmbreeScene& scene, int* self) {
+  const std::vector<Ray> rays = laser.last_rays();
+  const std::vector<Hit> hits = laser.last_hits();
+  std::vector<TracedRay> traced(rays.size());
+  for (std::size_t i = 0; i < rays.size(); ++i)
+    traced[i].set(rays[i].origin, rays[i].direction, rays[i].t_near, rays[i].t_far);
+  scene.trace(traced, 0, traced.size());
+  int unlike = 0;
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    const Hit whole = scene.hit(traced[i]);
+    unlike += std::abs(whole.range - hits[i].range) > 1e-4f || whole.robot != hits[i].robot;
+    *self += hits[i].robot;
+  }
+  return unlike;
+}
+
+// The model traces the robot's base once per row of its pattern's table (it is rigid about
+// the sensor); wherever the rover goes, and when the sensor is moved on it, its returns are
+// those of the whole scene traced pulse by pulse.
+TEST(Laser, TheBaseTracedOncePerTableRowIsWhereTheWholeSceneHasIt) {
+  const sim::World world = sim::World::build(world_with(sim::FlatTerrain{}, 20.0), 1);
+  const robot::RobotModel rover = load_rover();
+  EmbreeScene scene(world, rover);
+  LaserModel laser(exact(rotating_utm30()), world.materials(), robot_material(), 1);
+  const robot::TimeNs step = 6'250'000;
+  const Eigen::Isometry3d T_base_mount = rover.T_base_link("laser_mount").value();
+  std::vector<robot::LaserReturn> out;
+  int unlike = 0, self = 0;
+  for (int k = 0; k < 400; ++k) {  // two mount turns: every row twice, the second from cache
+    // The sensor 0.3 m higher on its mast from the second turn: the base's echoes change.
+    const Eigen::Isometry3d T_base_sensor =
+        k < 200 ? T_base_mount : Eigen::Translation3d(0, 0, 0.3) * T_base_mount;
+    const Eigen::Isometry3d T_world_base =
+        at(0.05 * k, 0.02 * k, 0.17) * Eigen::AngleAxisd(0.01 * k, Eigen::Vector3d::UnitZ());
+    scene.update(k * step, T_world_base, std::vector<double>(4, 0.0));
+    const Eigen::Isometry3d T = T_world_base * T_base_sensor;
+    laser.scan(k * step, (k + 1) * step, T, T, scene, 1, out);
+    unlike += hits_unlike_whole_scene(laser, scene, &self);
+  }
+  EXPECT_GT(self, 20000);  // a quarter of the pulses end on the rover
+  EXPECT_EQ(unlike, 0);
+}
+
 // The range from 1 m in front of a wheel's centre back along the rover at it, with the wheel
 // turned to each of `angles` (the other wheels at 0), and whether the rover was what it hit.
 std::vector<std::pair<float, bool>> ranges_to_wheel(const robot::RobotModel& rover,

@@ -49,8 +49,9 @@ robot::TriangleMesh shape_mesh(const robot::Shape& shape) {
 // Whether a body is a wheel that turns on the base about an axis its every collision shape
 // is round about (cylinders along it, spheres, centred on it): turning leaves its surface
 // where it is, to the 1.5 mm of a 24-sided cylinder's facets, so it can ride in the base's
-// instance. The top level then has one robot instance to move each step, not one per
-// wheel: laser 3.3 against 3.6 ms per simulated second on the flagship (alternating runs).
+// scene, which is rigid about the sensor (as one instance, before the base had a scene of
+// its own: laser 3.3 against 3.6 ms per simulated second on the flagship with one instance
+// per wheel, alternating runs).
 bool turns_in_place(const robot::Body& body) {
   if (body.parent != 0 || body.joint_type != robot::JointType::kContinuous) return false;
   const Eigen::Vector3d& axis = body.axis_body;
@@ -79,10 +80,23 @@ void check(RTCDevice device, const char* what) {
 
 struct EmbreeScene::Impl {
   RTCDevice device = nullptr;
+  // The static triangles, traced directly: no instance level and no commit after the build.
+  RTCScene statics = nullptr;
+  // The robot's base with its wheels that are round about their axles, in the base frame:
+  // rays are brought into that frame instead of the scene being moved, so it is never
+  // committed again either.
+  RTCScene robot_scene = nullptr;
+  Eigen::AlignedBox3f robot_box;  // its bounds, base frame
+  // Moving objects and the robot's other bodies as instances, committed each step; traced
+  // only when it holds any.
   RTCScene top = nullptr;
   std::vector<RTCScene> scenes;  // released at the end
   const World* world = nullptr;
   const robot::RobotModel* robot = nullptr;
+  // The robot's base pose as of the last update(), and as floats for the rays.
+  Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();
+  Eigen::Matrix3f R_world_base = Eigen::Matrix3f::Identity();
+  Eigen::Vector3f t_world_base = Eigen::Vector3f::Zero();
 
   // Per top-level instance: what it is.
   struct Instance {
@@ -93,10 +107,10 @@ struct EmbreeScene::Impl {
   };
   std::vector<Instance> instances;
   // Per instance, beside `instances` as HitLookup reads them: object to world rotation (for
-  // normals) and material.
+  // normals) and material; one entry more, robot_hit's, for hits on robot_scene.
   std::vector<Eigen::Matrix3f> rotations;
   std::vector<int> materials;
-  unsigned static_instance = 0;
+  unsigned robot_hit = 0;  // the inst_id given to hits on robot_scene
 
   RTCScene make_scene(const robot::TriangleMesh& mesh, RTCBuildQuality quality) {
     RTCScene scene = rtcNewScene(device);
@@ -152,6 +166,20 @@ struct EmbreeScene::Impl {
     rtcCommitGeometry(instances[id].geometry);
     rotations[id] = m.leftCols<3>();
   }
+
+  // Rays [begin, end), already traced against the statics, against the robot's base: those
+  // that can reach its bounds go, in the base frame, as one more stream; a nearer hit there
+  // replaces theirs, with its normal turned into the world frame.
+  void trace_robot(std::vector<TracedRay>& rays, std::size_t begin, std::size_t end) const;
+
+  void set_base_hit(TracedRay& ray, float range, const Eigen::Vector3f& normal,
+                    unsigned primitive) const {
+    ray.t_far = range;
+    ray.ng_x = normal.x(), ray.ng_y = normal.y(), ray.ng_z = normal.z();
+    ray.prim_id = primitive;
+    ray.geom_id = 0;
+    ray.inst_id = robot_hit;
+  }
 };
 
 EmbreeScene::EmbreeScene(const World& world, const robot::RobotModel& robot)
@@ -162,13 +190,13 @@ EmbreeScene::EmbreeScene(const World& world, const robot::RobotModel& robot)
   s.device = rtcNewDevice(kEmbreeDeviceConfig);
   if (s.device == nullptr) throw std::runtime_error("Embree: cannot create a device");
   s.top = rtcNewScene(s.device);
-  // Dynamic: the top level is committed every physics step (the robot's bodies move); the
-  // flag makes that commit cheaper (laser 5.2-5.3 against 5.5-5.6 ms per simulated second on
-  // the flagship, alternating runs). LOW quality on it as well was slower (6.1-6.3 ms).
+  // Dynamic: the top level is committed every physics step (its instances move); the flag
+  // makes that commit cheaper (laser 5.2-5.3 against 5.5-5.6 ms per simulated second on the
+  // flagship, alternating runs, when the robot was one of them). LOW quality on it as well
+  // was slower (6.1-6.3 ms).
   rtcSetSceneFlags(s.top, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_DYNAMIC);
   // LOW builds 2.5x faster than MEDIUM and traces terrain as fast (measured, DESIGN.md).
-  RTCScene statics = s.make_scene(world.static_mesh(), RTC_BUILD_QUALITY_LOW);
-  s.static_instance = s.add_instance(statics, {});
+  s.statics = s.make_scene(world.static_mesh(), RTC_BUILD_QUALITY_LOW);
   for (std::size_t i = 0; i < world.moving_objects().size(); ++i) {
     const MovingObject& m = world.moving_objects()[i];
     s.add_instance(s.make_scene(m.mesh, RTC_BUILD_QUALITY_MEDIUM),
@@ -186,9 +214,21 @@ EmbreeScene::EmbreeScene(const World& world, const robot::RobotModel& robot)
         mesh.append(shape_mesh(c.shape), wheel.T_parent_body * c.T_body_shape);
     }
     if (mesh.empty()) continue;
+    if (b == 0) {
+      s.robot_scene = s.make_scene(mesh, RTC_BUILD_QUALITY_MEDIUM);
+      for (const auto& v : mesh.vertices) s.robot_box.extend(v.cast<float>());
+      continue;
+    }
     s.add_instance(s.make_scene(mesh, RTC_BUILD_QUALITY_MEDIUM),
                    {nullptr, -1, static_cast<int>(b), robot_material()});
   }
+  s.robot_hit = static_cast<unsigned>(s.instances.size());
+  s.rotations.resize(s.robot_hit + 1, Eigen::Matrix3f::Identity());
+  s.materials.resize(s.robot_hit + 1, -1);
+  s.materials[s.robot_hit] = robot_material();
+  s.instances.resize(s.robot_hit + 1);
+  s.instances[s.robot_hit].robot_body = 0;
+  rtcCommitScene(s.top);
   update(0, Eigen::Isometry3d::Identity(), std::vector<double>(robot.wheels.size(), 0.0));
 }
 
@@ -206,7 +246,11 @@ int EmbreeScene::robot_material() const {
 void EmbreeScene::update(robot::TimeNs t, const Eigen::Isometry3d& T_world_base,
                          const std::vector<double>& wheel_angles) {
   Impl& s = *impl_;
-  for (unsigned id = 0; id < s.instances.size(); ++id) {
+  s.T_world_base = T_world_base;
+  s.R_world_base = T_world_base.linear().cast<float>();
+  s.t_world_base = T_world_base.translation().cast<float>();
+  if (s.robot_hit == 0) return;  // no instance: nothing to move or commit
+  for (unsigned id = 0; id < s.robot_hit; ++id) {
     const Impl::Instance& instance = s.instances[id];
     if (instance.geometry == nullptr) continue;
     if (instance.object >= 0) {
@@ -247,22 +291,95 @@ static_assert(offsetof(TracedRay, geom_id) == offsetof(RTCRayHit, hit.geomID));
 static_assert(offsetof(TracedRay, inst_id) == offsetof(RTCRayHit, hit.instID));
 static_assert(RTC_INVALID_GEOMETRY_ID == 0xFFFFFFFFu);
 
-void EmbreeScene::trace(std::vector<TracedRay>& rays, std::size_t begin, std::size_t end) const {
-  if (begin >= end) return;
-  // Rays go to Embree as one stream in emission order with the COHERENT flag: neighbouring
-  // pulses of a scanner cross the same BVH nodes, and rtcIntersect1M on such streams traced
-  // 3.6x faster than single rays here, while 8/16-wide packets gained only 1.2-1.4x.
+namespace {
+
+// Rays go to Embree as one stream in emission order with the COHERENT flag: neighbouring
+// pulses of a scanner cross the same BVH nodes, and rtcIntersect1M on such streams traced
+// 3.6x faster than single rays here, while 8/16-wide packets gained only 1.2-1.4x.
+void intersect(RTCScene scene, TracedRay* rays, std::size_t count) {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  rtcIntersect1M(impl_->top, &context, reinterpret_cast<RTCRayHit*>(rays.data() + begin),
-                 static_cast<unsigned>(end - begin), sizeof(RTCRayHit));
+  rtcIntersect1M(scene, &context, reinterpret_cast<RTCRayHit*>(rays), static_cast<unsigned>(count),
+                 sizeof(RTCRayHit));
 }
+
+// Whether the segment from `o` along `d` up to `t` meets the box (slabs).
+bool reaches(const Eigen::AlignedBox3f& box, const Eigen::Vector3f& o, const Eigen::Vector3f& d,
+             float t_near, float t) {
+  float lo = t_near, hi = t;
+  for (int k = 0; k < 3; ++k) {
+    const float inverse = 1.f / d[k];  // +-inf for d[k] = 0: the slab is all or nothing
+    float a = (box.min()[k] - o[k]) * inverse, b = (box.max()[k] - o[k]) * inverse;
+    if (a > b) std::swap(a, b);
+    lo = std::max(lo, a);
+    hi = std::min(hi, b);
+  }
+  return lo <= hi;
+}
+
+}  // namespace
+
+void EmbreeScene::Impl::trace_robot(std::vector<TracedRay>& rays, std::size_t begin,
+                                    std::size_t end) const {
+  // Per thread: trace() runs on several threads at once over parts of one ray vector.
+  thread_local std::vector<TracedRay> local;
+  thread_local std::vector<std::size_t> which;
+  local.clear();
+  which.clear();
+  const Eigen::Matrix3f R_base_world = R_world_base.transpose();
+  for (std::size_t i = begin; i < end; ++i) {
+    const TracedRay& r = rays[i];
+    const Eigen::Vector3f o =
+        R_base_world * (Eigen::Vector3f(r.org_x, r.org_y, r.org_z) - t_world_base);
+    const Eigen::Vector3f d = R_base_world * Eigen::Vector3f(r.dir_x, r.dir_y, r.dir_z);
+    if (!reaches(robot_box, o, d, r.t_near, r.t_far)) continue;
+    local.emplace_back().set(o, d, r.t_near, r.t_far);
+    which.push_back(i);
+  }
+  if (local.empty()) return;
+  intersect(robot_scene, local.data(), local.size());
+  for (std::size_t k = 0; k < local.size(); ++k) {
+    const TracedRay& q = local[k];
+    if (!q.hit()) continue;  // nothing nearer than the statics' hit
+    set_base_hit(rays[which[k]], q.t_far, R_world_base * Eigen::Vector3f(q.ng_x, q.ng_y, q.ng_z),
+                 q.prim_id);
+  }
+}
+
+void EmbreeScene::trace(std::vector<TracedRay>& rays, std::size_t begin, std::size_t end) const {
+  if (begin >= end) return;
+  const Impl& s = *impl_;
+  // The statics first, then whatever is nearer: the robot's base, then the instances. A
+  // hit on the statics keeps inst_id invalid.
+  intersect(s.statics, rays.data() + begin, end - begin);
+  if (s.robot_scene != nullptr) s.trace_robot(rays, begin, end);
+  if (s.robot_hit > 0) intersect(s.top, rays.data() + begin, end - begin);
+}
+
+void EmbreeScene::trace_except_base(std::vector<TracedRay>& rays, std::size_t begin,
+                                    std::size_t end) const {
+  if (begin >= end) return;
+  const Impl& s = *impl_;
+  intersect(s.statics, rays.data() + begin, end - begin);
+  if (s.robot_hit > 0) intersect(s.top, rays.data() + begin, end - begin);
+}
+
+void EmbreeScene::trace_base(std::vector<TracedRay>& rays) const {
+  if (impl_->robot_scene != nullptr && !rays.empty())
+    intersect(impl_->robot_scene, rays.data(), rays.size());
+}
+
+void EmbreeScene::set_base_hit(TracedRay& ray, float range, const Eigen::Vector3f& normal,
+                               unsigned primitive) const {
+  impl_->set_base_hit(ray, range, normal, primitive);
+}
+
+Eigen::Isometry3d EmbreeScene::T_world_base() const { return impl_->T_world_base; }
 
 HitLookup EmbreeScene::lookup() const {
   const Impl& s = *impl_;
   HitLookup l;
-  l.static_instance = s.static_instance;
   l.terrain_triangles = s.world->terrain_triangle_count();
   l.triangle_material = s.world->triangle_material().data();
   // Terrain triangles come first and share one material: no lookup in tables of millions
@@ -277,16 +394,18 @@ Hit EmbreeScene::hit(const TracedRay& ray) const {
   Hit h;
   if (!ray.hit()) return h;
   const Impl& s = *impl_;
-  // The static scene is instanced with the identity; a moving instance's normal (given by
-  // Embree in the instanced scene's frame) turns with it.
+  // The static scene's normals are in the world frame, as are those of the robot's base (see
+  // trace_robot); a moving instance's normal (given by Embree in the instanced scene's frame)
+  // turns with it.
+  const bool on_statics = ray.inst_id == TracedRay::kInvalid;
   Eigen::Vector3f n(ray.ng_x, ray.ng_y, ray.ng_z);
-  if (ray.inst_id != s.static_instance) n = s.rotations[ray.inst_id] * n;
+  if (!on_statics) n = s.rotations[ray.inst_id] * n;
   n.normalize();
   if (n.x() * ray.dir_x + n.y() * ray.dir_y + n.z() * ray.dir_z > 0.f) n = -n;
   h.range = ray.t_far;
   h.normal = n;
   h.material = lookup().incidence(ray).material;
-  if (ray.inst_id == s.static_instance) {
+  if (on_statics) {
     if (ray.prim_id >= s.world->terrain_triangle_count())
       h.object = s.world->triangle_object()[ray.prim_id];
   } else {

@@ -1,9 +1,10 @@
 #pragma once
-// The laser's view of the world (Embree, kept behind this interface): a two-level scene of
-// the static triangles (terrain and objects, the very set physics collides with) instanced
-// once, plus one instance per moving body (scripted objects, the robot's own chassis with the
-// wheels that are round about their axle, any other wheel) whose transforms are updated each
-// step instead of rebuilding anything.
+// The laser's view of the world (Embree, kept behind this interface): the static triangles
+// (terrain and objects, the very set physics collides with) as one scene traced directly;
+// the robot's chassis, with the wheels that are round about their axle, as one scene in the
+// base frame that rays are brought into; and one instance per other moving body (scripted
+// objects, any other wheel) in a top-level scene whose transforms are updated each step.
+// Nothing is rebuilt, and without such bodies nothing is committed after the build.
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -42,17 +43,18 @@ struct alignas(16) TracedRay {
   unsigned mask = 0xFFFFFFFFu;  // Debian's Embree checks masks: 0 would hit nothing
   unsigned id = 0, flags = 0;
   float ng_x = 0.f, ng_y = 0.f, ng_z = 0.f, u = 0.f, v = 0.f;
+  static constexpr unsigned kInvalid = 0xFFFFFFFFu;  // Embree's RTC_INVALID_GEOMETRY_ID
   unsigned prim_id = 0;
-  unsigned geom_id = 0xFFFFFFFFu;  // stays so when nothing is hit
-  unsigned inst_id = 0xFFFFFFFFu;
+  unsigned geom_id = kInvalid;  // stays so when nothing is hit
+  unsigned inst_id = kInvalid;  // so for a hit on the static triangles
 
   void set(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float near, float far) {
     org_x = origin.x(), org_y = origin.y(), org_z = origin.z(), t_near = near;
     dir_x = direction.x(), dir_y = direction.y(), dir_z = direction.z();
     t_far = far;
-    geom_id = inst_id = 0xFFFFFFFFu;
+    geom_id = inst_id = kInvalid;
   }
-  bool hit() const { return geom_id != 0xFFFFFFFFu; }
+  bool hit() const { return geom_id != kInvalid; }
   Ray ray() const { return {{org_x, org_y, org_z}, {dir_x, dir_y, dir_z}, t_near, t_far}; }
 };
 
@@ -70,18 +72,17 @@ struct Incidence {
 // model's hot loop to read inline, without a call per ray (EmbreeScene::lookup(); valid
 // while the scene lives; the rotations follow update()).
 struct HitLookup {
-  unsigned static_instance = 0;
   std::size_t terrain_triangles = 0;  // the static scene's first triangles: one material
   int terrain_material = 0;
   const std::uint16_t* triangle_material = nullptr;    // the static scene's, per triangle
-  const Eigen::Matrix3f* instance_rotation = nullptr;  // per instance: object to world
+  const Eigen::Matrix3f* instance_rotation = nullptr;  // per inst_id: object to world
   const int* instance_material = nullptr;
 
   // A ray that hit (ray.hit()); Embree's normal faces either way.
   Incidence incidence(const TracedRay& ray) const {
     Eigen::Vector3f n(ray.ng_x, ray.ng_y, ray.ng_z);
     int material = terrain_material;
-    if (ray.inst_id != static_instance) {
+    if (ray.inst_id != TracedRay::kInvalid) {
       n = instance_rotation[ray.inst_id] * n;
       material = instance_material[ray.inst_id];
     } else if (ray.prim_id >= terrain_triangles) {
@@ -109,11 +110,21 @@ class EmbreeScene {
   EmbreeScene& operator=(const EmbreeScene&) = delete;
 
   // Moves the instances to time `t` and the robot to its pose; then re-commits the small
-  // top-level scene (microseconds), never the static one.
+  // top-level scene if it holds any instance (microseconds), never the static one.
   void update(robot::TimeNs t, const Eigen::Isometry3d& T_world_base,
               const std::vector<double>& wheel_angles);
   // Traces rays [begin, end) in place, given in emission order. Thread-safe.
   void trace(std::vector<TracedRay>& rays, std::size_t begin, std::size_t end) const;
+  // For a caller that knows the robot's base hits of its rays already: the same without the
+  // base (its chassis and round wheels). Thread-safe.
+  void trace_except_base(std::vector<TracedRay>& rays, std::size_t begin, std::size_t end) const;
+  // Rays given in the base frame, traced against the base alone; normals in that frame.
+  void trace_base(std::vector<TracedRay>& rays) const;
+  // Makes `ray` a hit on the base at `range`, with its normal in the world frame.
+  void set_base_hit(TracedRay& ray, float range, const Eigen::Vector3f& normal,
+                    unsigned primitive) const;
+  // The robot's pose as of the last update().
+  Eigen::Isometry3d T_world_base() const;
   HitLookup lookup() const;
   // The whole hit record of a traced ray, for ground truth.
   Hit hit(const TracedRay& ray) const;

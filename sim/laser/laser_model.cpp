@@ -74,6 +74,42 @@ std::vector<Hit> LaserModel::last_hits() const {
   return hits;
 }
 
+void LaserModel::trace_base_echoes(const EmbreeScene& scene,
+                                   const Eigen::Isometry3d& T_world_sensor) {
+  const Eigen::Isometry3d T_base_sensor = scene.T_world_base().inverse() * T_world_sensor;
+  if (!(T_base_sensor.matrix() - T_base_sensor_of_echoes_.matrix()).isZero(1e-9)) {
+    base_echoes_.clear();
+    T_base_sensor_of_echoes_ = T_base_sensor;
+  }
+  const Eigen::Matrix3f R = T_base_sensor.linear().cast<float>();
+  const Eigen::Vector3f o = T_base_sensor.translation().cast<float>();
+  const float near = static_cast<float>(config_.min_range_m);
+  const float far = static_cast<float>(config_.max_range_m);
+  base_rays_.clear();
+  base_rows_.clear();
+  for (const PulseRun& run : runs_) {
+    const std::size_t first = static_cast<std::size_t>(run.first_row);
+    if (base_echoes_.size() < first + run.count) base_echoes_.resize(first + run.count);
+    for (std::size_t j = 0; j < run.count; ++j) {
+      BaseEcho& echo = base_echoes_[first + j];
+      if (echo.range >= 0.f) continue;
+      echo.range = 0.f;  // traced below, once even if the row comes twice
+      const Pulse& p = run.first[j];
+      base_rays_.emplace_back().set(
+          o, R * Eigen::Vector3f(p.direction[0], p.direction[1], p.direction[2]), near, far);
+      base_rows_.push_back(first + j);
+    }
+  }
+  scene.trace_base(base_rays_);
+  const Eigen::Matrix3f R_sensor_base = R.transpose();
+  for (std::size_t k = 0; k < base_rays_.size(); ++k) {
+    const TracedRay& r = base_rays_[k];
+    if (!r.hit()) continue;
+    base_echoes_[base_rows_[k]] = {r.t_far, R_sensor_base * Eigen::Vector3f(r.ng_x, r.ng_y, r.ng_z),
+                                   r.prim_id};
+  }
+}
+
 void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3d& T_world_sensor0,
                       const Eigen::Isometry3d& T_world_sensor1, const EmbreeScene& scene,
                       int threads, std::vector<robot::LaserReturn>& out) {
@@ -97,14 +133,23 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
   const double per_ns = t1 > t0 ? 1.0 / static_cast<double>(t1 - t0) : 0.0;
   const float near = static_cast<float>(config_.min_range_m);
   const float far = static_cast<float>(config_.max_range_m);
+  bool tabulated = true;
+  for (const PulseRun& run : runs_) tabulated = tabulated && run.first_row >= 0;
+  if (tabulated) trace_base_echoes(scene, T_world_sensor1);
   TracedRay* ray = rays_.data();
   for (const PulseRun& run : runs_) {
     const Pulse* const end = run.first + run.count;
+    // A pulse with an echo on the base looks for nearer hits only.
+    const BaseEcho* echo = tabulated ? base_echoes_.data() + run.first_row : nullptr;
+    const auto reach = [&] {
+      const float base = echo != nullptr ? (echo++)->range : 0.f;
+      return base > 0.f ? base : far;
+    };
     if (R0 == R1 && o0 == o1) {
       // A sensor at rest (a standing robot, the scan command): one pose for all pulses.
       for (const Pulse* p = run.first; p != end; ++p, ++ray) {
         const Eigen::Vector3f d(p->direction[0], p->direction[1], p->direction[2]);
-        ray->set(o0, R0 * d, near, far);
+        ray->set(o0, R0 * d, near, reach());
       }
       continue;
     }
@@ -112,22 +157,43 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
       const float a =
           static_cast<float>(static_cast<double>(p->time + run.time_offset - t0) * per_ns);
       const Eigen::Vector3f d(p->direction[0], p->direction[1], p->direction[2]);
-      ray->set((1.f - a) * o0 + a * o1, (1.f - a) * (R0 * d) + a * (R1 * d), near, far);
+      ray->set((1.f - a) * o0 + a * o1, (1.f - a) * (R0 * d) + a * (R1 * d), near, reach());
     }
   }
 
   // Rays are independent and their noise is keyed by pulse number, so splitting the work
   // over threads changes nothing in the result.
+  const auto trace = [&](std::size_t begin, std::size_t end) {
+    if (tabulated)
+      scene.trace_except_base(rays_, begin, end);
+    else
+      scene.trace(rays_, begin, end);
+  };
   const int workers = std::clamp(threads, 1, 64);
   if (workers == 1 || n < 4096) {
-    scene.trace(rays_, 0, n);
+    trace(0, n);
   } else {
     std::vector<std::thread> pool;
     for (int w = 0; w < workers; ++w) {
       const std::size_t begin = n * w / workers, end = n * (w + 1) / workers;
-      pool.emplace_back([&, begin, end] { scene.trace(rays_, begin, end); });
+      pool.emplace_back([&, begin, end] { trace(begin, end); });
     }
     for (auto& t : pool) t.join();
+  }
+  // Where nothing nearer was hit, a known echo on the base is the hit, its normal turned
+  // with the sensor as the pulse's direction was.
+  if (tabulated) {
+    std::size_t i = 0;
+    for (const PulseRun& run : runs_) {
+      for (std::size_t j = 0; j < run.count; ++j, ++i) {
+        const BaseEcho& echo = base_echoes_[static_cast<std::size_t>(run.first_row) + j];
+        if (echo.range <= 0.f || rays_[i].hit()) continue;
+        const float a = static_cast<float>(
+            static_cast<double>(run.first[j].time + run.time_offset - t0) * per_ns);
+        scene.set_base_hit(rays_[i], echo.range,
+                           (1.f - a) * (R0 * echo.normal) + a * (R1 * echo.normal), echo.primitive);
+      }
+    }
   }
   last_scene_ = &scene;
   const HitLookup lookup = scene.lookup();

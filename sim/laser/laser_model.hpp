@@ -76,6 +76,22 @@ class LaserModel {
   std::vector<PulseRun> runs_;
   std::vector<TracedRay> rays_;
   const EmbreeScene* last_scene_ = nullptr;
+  // The robot's base is rigid about the sensor, so a tabulated pulse meets it alike on every
+  // pass through the table: its echo is traced once per table row (range -1: not yet, 0:
+  // none; normal in the sensor frame), for the base's pose about the sensor at that time.
+  // A quarter of the flagship's pulses end on the rover itself.
+  struct BaseEcho {
+    float range = -1.f;
+    Eigen::Vector3f normal = Eigen::Vector3f::Zero();
+    unsigned primitive = 0;
+  };
+  std::vector<BaseEcho> base_echoes_;
+  Eigen::Isometry3d T_base_sensor_of_echoes_ = Eigen::Isometry3d::Identity();
+  std::vector<TracedRay> base_rays_;
+  std::vector<std::size_t> base_rows_;
+  // Traces the base's echo of every row in runs_ not traced yet, for the sensor at
+  // T_world_sensor and the base where the scene has it; forgets all if that pose changed.
+  void trace_base_echoes(const EmbreeScene& scene, const Eigen::Isometry3d& T_world_sensor);
   // The previous scan's last ranges, so that neighbours across calls are seen too.
   std::vector<float> tail_;
 };

@@ -54,7 +54,8 @@ void append_table_runs(const std::vector<Pulse>& table, robot::TimeNs table_peri
   for (std::uint64_t k = first; k < end; row = 0, ++round) {
     const std::uint64_t count = std::min(end - k, size - row);
     runs.push_back({table.data() + row, static_cast<std::size_t>(count), round * size,
-                    static_cast<robot::TimeNs>(round) * table_period});
+                    static_cast<robot::TimeNs>(round) * table_period,
+                    static_cast<std::int64_t>(row)});
     k += count;
   }
 }

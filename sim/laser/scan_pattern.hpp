@@ -29,6 +29,9 @@ struct PulseRun {
   std::size_t count = 0;
   std::uint64_t index_offset = 0;
   robot::TimeNs time_offset = 0;
+  // The row of `first` in the pattern's one-period table, so that a pulse's row is
+  // first_row + j; -1 for pulses computed one by one.
+  std::int64_t first_row = -1;
 };
 
 class ScanPattern {

@@ -1,8 +1,9 @@
 // Laser benchmark: pulses per second of the whole laser model (pattern, per-pulse poses,
 // tracing, noise, materials) against raw Embree tracing of the very same rays on the same
-// kind of two-level scene, in its fastest call pattern (rtcIntersect1M, COHERENT), in the
-// same run, alternating scan by scan. Scene: 100 x 100 m of rough terrain at 0.1 m (2,000,000
-// triangles) and 300 objects; the sensor 1 m above the ground at the centre.
+// kind of scene (the static triangles traced directly, as EmbreeScene does), in its fastest
+// call pattern (rtcIntersect1M, COHERENT), in the same run, alternating scan by scan. Scene: 100 x
+// 100 m of rough terrain at 0.1 m (2,000,000 triangles) and 300 objects; the sensor 1 m above the
+// ground at the centre.
 #include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>
 
@@ -36,7 +37,6 @@ struct Fixture {
     build_raw_scene();
   }
   ~Fixture() {
-    rtcReleaseScene(raw_top);
     rtcReleaseScene(raw_static);
     rtcReleaseDevice(device);
   }
@@ -82,16 +82,6 @@ struct Fixture {
     rtcAttachGeometry(raw_static, g);
     rtcReleaseGeometry(g);
     rtcCommitScene(raw_static);
-    raw_top = rtcNewScene(device);
-    rtcSetSceneFlags(raw_top, RTC_SCENE_FLAG_ROBUST);
-    RTCGeometry instance = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_INSTANCE);
-    rtcSetGeometryInstancedScene(instance, raw_static);
-    const float identity[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
-    rtcSetGeometryTransform(instance, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, identity);
-    rtcCommitGeometry(instance);
-    rtcAttachGeometry(raw_top, instance);
-    rtcReleaseGeometry(instance);
-    rtcCommitScene(raw_top);
   }
 
   sim::World world;
@@ -99,7 +89,7 @@ struct Fixture {
   sim::laser::EmbreeScene scene;
   Eigen::Isometry3d T_world_sensor;
   RTCDevice device = nullptr;
-  RTCScene raw_static = nullptr, raw_top = nullptr;
+  RTCScene raw_static = nullptr;
 };
 
 Fixture& fixture() {
@@ -164,8 +154,8 @@ std::size_t raw_scan(std::vector<std::vector<RTCRayHit>>& work) {
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   std::size_t rays = 0;
   for (auto& batch : work) {
-    rtcIntersect1M(fixture().raw_top, &context, batch.data(), static_cast<unsigned>(batch.size()),
-                   sizeof(RTCRayHit));
+    rtcIntersect1M(fixture().raw_static, &context, batch.data(),
+                   static_cast<unsigned>(batch.size()), sizeof(RTCRayHit));
     rays += batch.size();
   }
   return rays;
