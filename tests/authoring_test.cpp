@@ -170,6 +170,24 @@ TEST(Suite, IndexLinksEveryRunsReport) {
       << "a thumbnail of the run that mapped";
 }
 
+// Every --set reaches every run: the same two scenarios that pass above, with a time limit
+// of 1 s, both end in failure, and the suite says so.
+TEST(Suite, OverridesReachEveryRun) {
+  const fs::path dir = scratch("suite_set");
+  const Result r =
+      crossbench({"suite", source_dir() + "/worlds/flat.yaml", source_dir() + "/worlds/narrow.yaml",
+                  "-j", "2", "--out", dir.string(), "--set", "mission.time_limit_s=1"});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  for (const std::string name : {"flat", "narrow"}) {
+    std::ifstream in(dir / name / "summary.json");
+    std::stringstream summary;
+    summary << in.rdbuf();
+    EXPECT_NE(summary.str().find("\"reason\": \"time_limit\""), std::string::npos) << name;
+  }
+  EXPECT_EQ(crossbench({"suite", source_dir() + "/worlds/flat.yaml", "--set", "mission"}).exit_code,
+            2);
+}
+
 TEST(New, EveryTemplateIsAValidCommentedScenario) {
   const fs::path dir = scratch("new");
   std::vector<std::string> validate{"validate"};

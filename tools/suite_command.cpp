@@ -55,9 +55,11 @@ Row run_one(const SuiteOptions& options, const fs::path& scenario) {
   const fs::path dir = options.out / row.name;
   std::error_code ec;
   fs::remove_all(dir, ec);
+  std::string sets;
+  for (const auto& o : options.overrides) sets += " --set " + shell_quote(o);
   const std::string command = shell_quote(options.binary.string()) + " run " +
                               shell_quote(scenario.string()) + " --out " +
-                              shell_quote(dir.string()) + " --quiet > " +
+                              shell_quote(dir.string()) + sets + " --quiet > " +
                               shell_quote((options.out / (row.name + ".log")).string()) + " 2>&1";
   const int status = std::system(command.c_str());
   row.ran = WIFEXITED(status);

@@ -17,6 +17,9 @@ struct SuiteOptions {
   int jobs = 1;
   std::filesystem::path out = "runs/suite";
   std::optional<std::filesystem::path> junit;
+  // PATH=VALUE overrides passed to every run (`crossbench run --set`), e.g.
+  // localization.method=slam to run the whole suite with the SLAM.
+  std::vector<std::string> overrides;
 };
 
 // Exit code: 0 when every scenario met its expectations, 1 otherwise, 2 for bad arguments.

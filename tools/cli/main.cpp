@@ -26,6 +26,7 @@ constexpr const char* kUsage =
     "[--quiet]\n"
     "       crossbench scan SCENARIO [--out DIR] [--seed N] [--set PATH=VALUE]...\n"
     "       crossbench suite SCENARIO... [-j N] [--out DIR] [--junit FILE]\n"
+    "                            [--set PATH=VALUE]...\n"
     "       crossbench sweep SCENARIO --param PATH=START:STOP:STEP [--seeds N] [-j N] [--out DIR]\n"
     "                            [--set PATH=VALUE]...\n"
     "       crossbench eval ate|rpe --gt A.tum --est B.tum [options]   (crossbench eval --help)\n"
@@ -39,8 +40,9 @@ constexpr const char* kUsage =
     "run      runs the closed-loop mission of SCENARIO (a YAML file, see worlds/README.md) and\n"
     "         writes summary.json, scenario.resolved.yaml, trajectory_gt.tum and odometry.tum\n"
     "         into DIR (default runs/<scenario>-<time>/). Exit 0 success, 1 failure, 2 error.\n"
-    "suite    runs each SCENARIO (N at a time) into DIR/<name>/ (default runs/suite), prints a\n"
-    "         table, writes JUnit XML to FILE; exit 0 only if every scenario met its expect:.\n"
+    "suite    runs each SCENARIO (N at a time, every --set applied to each) into DIR/<name>/\n"
+    "         (default runs/suite), prints a table, writes JUnit XML to FILE; exit 0 only if\n"
+    "         every scenario met its expect:.\n"
     "sweep    runs SCENARIO for every value of one --set PATH (START to STOP by STEP) and seeds\n"
     "         1..N, N at a time, into DIR (default runs/sweep); writes sweep.csv,\n"
     "         success_rate.csv and success_rate.png (the success rate against the value).\n"
@@ -262,6 +264,10 @@ int main(int argc, char** argv) {
         const char* v = value();
         if (!v) return usage_error("--junit needs a file");
         suite.junit = v;
+      } else if (arg == "--set") {
+        const char* v = value();
+        if (!v || !std::strchr(v, '=')) return usage_error("--set needs PATH=VALUE");
+        suite.overrides.push_back(v);
       } else if (!arg.empty() && arg[0] == '-') {
         return usage_error("unknown option '" + arg + "'");
       } else {
