@@ -131,6 +131,10 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
   const Eigen::Vector3f o0 = T_world_sensor0.translation().cast<float>();
   const Eigen::Vector3f o1 = T_world_sensor1.translation().cast<float>();
   const double per_ns = t1 > t0 ? 1.0 / static_cast<double>(t1 - t0) : 0.0;
+  // How far into [t0, t1] a pulse leaves, 0 to 1.
+  const auto fraction = [&](const Pulse& p, const PulseRun& run) {
+    return static_cast<float>(static_cast<double>(p.time + run.time_offset - t0) * per_ns);
+  };
   const float near = static_cast<float>(config_.min_range_m);
   const float far = static_cast<float>(config_.max_range_m);
   bool tabulated = true;
@@ -154,8 +158,7 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
       continue;
     }
     for (const Pulse* p = run.first; p != end; ++p, ++ray) {
-      const float a =
-          static_cast<float>(static_cast<double>(p->time + run.time_offset - t0) * per_ns);
+      const float a = fraction(*p, run);
       const Eigen::Vector3f d(p->direction[0], p->direction[1], p->direction[2]);
       ray->set((1.f - a) * o0 + a * o1, (1.f - a) * (R0 * d) + a * (R1 * d), near, reach());
     }
@@ -188,8 +191,7 @@ void LaserModel::scan(robot::TimeNs t0, robot::TimeNs t1, const Eigen::Isometry3
       for (std::size_t j = 0; j < run.count; ++j, ++i) {
         const BaseEcho& echo = base_echoes_[static_cast<std::size_t>(run.first_row) + j];
         if (echo.range <= 0.f || rays_[i].hit()) continue;
-        const float a = static_cast<float>(
-            static_cast<double>(run.first[j].time + run.time_offset - t0) * per_ns);
+        const float a = fraction(run.first[j], run);
         scene.set_base_hit(rays_[i], echo.range,
                            (1.f - a) * (R0 * echo.normal) + a * (R1 * echo.normal), echo.primitive);
       }
