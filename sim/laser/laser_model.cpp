@@ -79,8 +79,10 @@ void LaserModel::trace_base_echoes(const EmbreeScene& scene,
   const Eigen::Isometry3d T_base_sensor = scene.T_world_base().inverse() * T_world_sensor;
   if (!(T_base_sensor.matrix() - T_base_sensor_of_echoes_.matrix()).isZero(1e-9)) {
     base_echoes_.clear();
+    echoes_traced_ = 0;
     T_base_sensor_of_echoes_ = T_base_sensor;
   }
+  if (!runs_.empty() && echoes_traced_ == runs_.front().table_rows) return;  // every row known
   const Eigen::Matrix3f R = T_base_sensor.linear().cast<float>();
   const Eigen::Vector3f o = T_base_sensor.translation().cast<float>();
   const float near = static_cast<float>(config_.min_range_m);
@@ -89,11 +91,12 @@ void LaserModel::trace_base_echoes(const EmbreeScene& scene,
   base_rows_.clear();
   for (const PulseRun& run : runs_) {
     const std::size_t first = static_cast<std::size_t>(run.first_row);
-    if (base_echoes_.size() < first + run.count) base_echoes_.resize(first + run.count);
+    base_echoes_.resize(run.table_rows);
     for (std::size_t j = 0; j < run.count; ++j) {
       BaseEcho& echo = base_echoes_[first + j];
       if (echo.range >= 0.f) continue;
       echo.range = 0.f;  // traced below, once even if the row comes twice
+      ++echoes_traced_;
       const Pulse& p = run.first[j];
       base_rays_.emplace_back().set(
           o, R * Eigen::Vector3f(p.direction[0], p.direction[1], p.direction[2]), near, far);

@@ -85,7 +85,8 @@ class LaserModel {
     Eigen::Vector3f normal = Eigen::Vector3f::Zero();
     unsigned primitive = 0;
   };
-  std::vector<BaseEcho> base_echoes_;
+  std::vector<BaseEcho> base_echoes_;  // one per table row
+  std::size_t echoes_traced_ = 0;      // rows whose echo is known
   Eigen::Isometry3d T_base_sensor_of_echoes_ = Eigen::Isometry3d::Identity();
   std::vector<TracedRay> base_rays_;
   std::vector<std::size_t> base_rows_;

@@ -55,7 +55,7 @@ void append_table_runs(const std::vector<Pulse>& table, robot::TimeNs table_peri
     const std::uint64_t count = std::min(end - k, size - row);
     runs.push_back({table.data() + row, static_cast<std::size_t>(count), round * size,
                     static_cast<robot::TimeNs>(round) * table_period,
-                    static_cast<std::int64_t>(row)});
+                    static_cast<std::int64_t>(row), table.size()});
     k += count;
   }
 }

@@ -30,8 +30,9 @@ struct PulseRun {
   std::uint64_t index_offset = 0;
   robot::TimeNs time_offset = 0;
   // The row of `first` in the pattern's one-period table, so that a pulse's row is
-  // first_row + j; -1 for pulses computed one by one.
+  // first_row + j, and the table's length; -1 and 0 for pulses computed one by one.
   std::int64_t first_row = -1;
+  std::size_t table_rows = 0;
 };
 
 class ScanPattern {
