@@ -397,7 +397,11 @@ TEST(Laser, TheScannerSeesItsOwnMastAndChassis) {
 
 // How many of the model's last hits differ (in range by over 0.1 mm, or in being the
 // robot's) from the same rays traced against the whole scene, the robot's base included.
-int hits_unlike_whole_scene(const LaserModel& laser, const EmbreeScene& scene, int* self) {
+// A hit within a millimetre of the near limit is left out: whether a ray that starts inside
+// the mast (past its top face within the limit) leaves it just before or after the limit is
+// float rounding, and the two traces round differently.
+int hits_unlike_whole_scene(const LaserModel& laser, const EmbreeScene& scene, float near,
+                            int* self) {
   const std::vector<Ray> rays = laser.last_rays();
   const std::vector<Hit> hits = laser.last_hits();
   std::vector<TracedRay> traced(rays.size());
@@ -407,6 +411,9 @@ int hits_unlike_whole_scene(const LaserModel& laser, const EmbreeScene& scene, i
   int unlike = 0;
   for (std::size_t i = 0; i < rays.size(); ++i) {
     const Hit whole = scene.hit(traced[i]);
+    if (std::min(whole.range, hits[i].range) > 0.f &&
+        std::abs(std::min(whole.range, hits[i].range) - near) < 1e-3f)
+      continue;
     unlike += std::abs(whole.range - hits[i].range) > 1e-4f || whole.robot != hits[i].robot;
     *self += hits[i].robot;
   }
@@ -425,18 +432,22 @@ TEST(Laser, TheBaseTracedOncePerTableRowIsWhereTheWholeSceneHasIt) {
   const Eigen::Isometry3d T_base_mount = rover.T_base_link("laser_mount").value();
   std::vector<robot::LaserReturn> out;
   int unlike = 0, self = 0;
-  for (int k = 0; k < 400; ++k) {  // two mount turns: every row twice, the second from cache
-    // The sensor 0.3 m higher on its mast from the second turn: the base's echoes change.
+  // A mount turn is 2 s, 320 steps. Two turns on the mast: the second reads every row's echo
+  // from the first while the rover moves on; then a turn with the sensor 0.3 m higher on its
+  // mast, where the base's echoes are new.
+  for (int k = 0; k < 960; ++k) {
     const Eigen::Isometry3d T_base_sensor =
-        k < 200 ? T_base_mount : Eigen::Translation3d(0, 0, 0.3) * T_base_mount;
+        k < 640 ? T_base_mount : Eigen::Translation3d(0, 0, 0.3) * T_base_mount;
     const Eigen::Isometry3d T_world_base =
         at(0.05 * k, 0.02 * k, 0.17) * Eigen::AngleAxisd(0.01 * k, Eigen::Vector3d::UnitZ());
     scene.update(k * step, T_world_base, std::vector<double>(4, 0.0));
     const Eigen::Isometry3d T = T_world_base * T_base_sensor;
+    out.clear();  // as the simulator does each step
     laser.scan(k * step, (k + 1) * step, T, T, scene, 1, out);
-    unlike += hits_unlike_whole_scene(laser, scene, &self);
+    unlike += hits_unlike_whole_scene(laser, scene, static_cast<float>(laser.config().min_range_m),
+                                      &self);
   }
-  EXPECT_GT(self, 20000);  // a quarter of the pulses end on the rover
+  EXPECT_GT(self, 50000);  // a fifth of the 259,440 pulses: the fan sweeps down over the rover
   EXPECT_EQ(unlike, 0);
 }
 
