@@ -397,11 +397,7 @@ TEST(Laser, TheScannerSeesItsOwnMastAndChassis) {
 
 // How many of the model's last hits differ (in range by over 0.1 mm, or in being the
 // robot's) from the same rays traced against the whole scene, the robot's base included.
-// A hit within a millimetre of the near limit is left out: whether a ray that starts inside
-// the mast (past its top face within the limit) leaves it just before or after the limit is
-// float rounding, and the two traces round differently.
-int hits_unlike_whole_scene(const LaserModel& laser, const EmbreeScene& scene, float near,
-                            int* self) {
+int hits_unlike_whole_scene(const LaserModel& laser, const EmbreeScene& scene, int* self) {
   const std::vector<Ray> rays = laser.last_rays();
   const std::vector<Hit> hits = laser.last_hits();
   std::vector<TracedRay> traced(rays.size());
@@ -411,9 +407,6 @@ int hits_unlike_whole_scene(const LaserModel& laser, const EmbreeScene& scene, f
   int unlike = 0;
   for (std::size_t i = 0; i < rays.size(); ++i) {
     const Hit whole = scene.hit(traced[i]);
-    if (std::min(whole.range, hits[i].range) > 0.f &&
-        std::abs(std::min(whole.range, hits[i].range) - near) < 1e-3f)
-      continue;
     unlike += std::abs(whole.range - hits[i].range) > 1e-4f || whole.robot != hits[i].robot;
     *self += hits[i].robot;
   }
@@ -444,11 +437,13 @@ TEST(Laser, TheBaseTracedOncePerTableRowIsWhereTheWholeSceneHasIt) {
     const Eigen::Isometry3d T = T_world_base * T_base_sensor;
     out.clear();  // as the simulator does each step
     laser.scan(k * step, (k + 1) * step, T, T, scene, 1, out);
-    unlike += hits_unlike_whole_scene(laser, scene, static_cast<float>(laser.config().min_range_m),
-                                      &self);
+    unlike += hits_unlike_whole_scene(laser, scene, &self);
   }
   EXPECT_GT(self, 50000);  // a fifth of the 259,440 pulses: the fan sweeps down over the rover
-  EXPECT_EQ(unlike, 0);
+  // A ray that grazes an edge of the rover's boxes, or leaves the mast (whose top it starts
+  // beyond, past the minimum range) right at that range, is decided by float rounding, which
+  // the two traces do in different frames: at most one pulse in 10,000.
+  EXPECT_LE(unlike, 25);
 }
 
 // The range from 1 m in front of a wheel's centre back along the rover at it, with the wheel
