@@ -446,6 +446,32 @@ TEST(Laser, TheBaseTracedOncePerTableRowIsWhereTheWholeSceneHasIt) {
   EXPECT_LE(unlike, 25);
 }
 
+// One model scanning two scenes from the same pose about their robots: the second robot has
+// no chassis or mast, and the model must not give it the first one's echoes.
+TEST(Laser, TheBaseEchoesOfOneSceneAreNotAnothers) {
+  const sim::World world = sim::World::build(world_with(sim::FlatTerrain{}, 20.0), 1);
+  const robot::RobotModel rover = load_rover();
+  robot::RobotModel wheels_only = rover;
+  wheels_only.bodies[0].collisions.clear();
+  EmbreeScene with_chassis(world, rover), without_chassis(world, wheels_only);
+  LaserModel laser(exact(rotating_utm30()), world.materials(), robot_material(), 1);
+  const Eigen::Isometry3d T_world_base = at(0, 0, 0.17);
+  const Eigen::Isometry3d T = T_world_base * rover.T_base_link("laser_mount").value();
+  std::vector<robot::LaserReturn> out;
+  const robot::TimeNs step = 6'250'000;
+  int unlike = 0, self_with = 0, self_without = 0;
+  for (int k = 0; k < 640; ++k) {  // a mount turn in each scene
+    EmbreeScene& scene = k < 320 ? with_chassis : without_chassis;
+    scene.update(k * step, T_world_base, std::vector<double>(4, 0.0));
+    out.clear();
+    laser.scan(k * step, (k + 1) * step, T, T, scene, 1, out);
+    unlike += hits_unlike_whole_scene(laser, scene, k < 320 ? &self_with : &self_without);
+  }
+  EXPECT_GT(self_with, 20000);
+  EXPECT_LT(self_without, self_with / 4);  // the wheels alone, seen past the missing chassis
+  EXPECT_LE(unlike, 18);                   // one pulse in 10,000 of 172,960, as above
+}
+
 // The range from 1 m in front of a wheel's centre back along the rover at it, with the wheel
 // turned to each of `angles` (the other wheels at 0), and whether the rover was what it hit.
 std::vector<std::pair<float, bool>> ranges_to_wheel(const robot::RobotModel& rover,

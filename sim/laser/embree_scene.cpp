@@ -3,6 +3,7 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <cstring>
@@ -111,6 +112,7 @@ struct EmbreeScene::Impl {
   std::vector<Eigen::Matrix3f> rotations;
   std::vector<int> materials;
   unsigned robot_hit = 0;  // the inst_id given to hits on robot_scene
+  std::uint64_t serial = 0;
 
   RTCScene make_scene(const robot::TriangleMesh& mesh, RTCBuildQuality quality) {
     RTCScene scene = rtcNewScene(device);
@@ -185,6 +187,8 @@ struct EmbreeScene::Impl {
 EmbreeScene::EmbreeScene(const World& world, const robot::RobotModel& robot)
     : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
+  static std::atomic<std::uint64_t> scenes_built{0};
+  s.serial = ++scenes_built;
   s.world = &world;
   s.robot = &robot;
   s.device = rtcNewDevice(kEmbreeDeviceConfig);
@@ -376,6 +380,8 @@ void EmbreeScene::set_base_hit(TracedRay& ray, float range, const Eigen::Vector3
 }
 
 Eigen::Isometry3d EmbreeScene::T_world_base() const { return impl_->T_world_base; }
+
+std::uint64_t EmbreeScene::serial() const { return impl_->serial; }
 
 HitLookup EmbreeScene::lookup() const {
   const Impl& s = *impl_;

@@ -125,6 +125,8 @@ class EmbreeScene {
                     unsigned primitive) const;
   // The robot's pose as of the last update().
   Eigen::Isometry3d T_world_base() const;
+  // Unique to this scene among all built in the process (an address may be reused).
+  std::uint64_t serial() const;
   HitLookup lookup() const;
   // The whole hit record of a traced ray, for ground truth.
   Hit hit(const TracedRay& ray) const;

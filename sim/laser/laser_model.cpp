@@ -77,9 +77,11 @@ std::vector<Hit> LaserModel::last_hits() const {
 void LaserModel::trace_base_echoes(const EmbreeScene& scene,
                                    const Eigen::Isometry3d& T_world_sensor) {
   const Eigen::Isometry3d T_base_sensor = scene.T_world_base().inverse() * T_world_sensor;
-  if (!(T_base_sensor.matrix() - T_base_sensor_of_echoes_.matrix()).isZero(1e-9)) {
+  if (scene.serial() != scene_of_echoes_ ||
+      !(T_base_sensor.matrix() - T_base_sensor_of_echoes_.matrix()).isZero(1e-9)) {
     base_echoes_.clear();
     echoes_traced_ = 0;
+    scene_of_echoes_ = scene.serial();
     T_base_sensor_of_echoes_ = T_base_sensor;
   }
   if (!runs_.empty() && echoes_traced_ == runs_.front().table_rows) return;  // every row known

@@ -87,11 +87,13 @@ class LaserModel {
   };
   std::vector<BaseEcho> base_echoes_;  // one per table row
   std::size_t echoes_traced_ = 0;      // rows whose echo is known
+  std::uint64_t scene_of_echoes_ = 0;  // EmbreeScene::serial(); another scene: traced afresh
   Eigen::Isometry3d T_base_sensor_of_echoes_ = Eigen::Isometry3d::Identity();
   std::vector<TracedRay> base_rays_;
   std::vector<std::size_t> base_rows_;
   // Traces the base's echo of every row in runs_ not traced yet, for the sensor at
-  // T_world_sensor and the base where the scene has it; forgets all if that pose changed.
+  // T_world_sensor and the base where the scene has it; forgets all if that pose or the
+  // scene changed.
   void trace_base_echoes(const EmbreeScene& scene, const Eigen::Isometry3d& T_world_sensor);
   // The previous scan's last ranges, so that neighbours across calls are seen too.
   std::vector<float> tail_;
