@@ -169,7 +169,7 @@ struct EmbreeScene::Impl {
     rotations[id] = m.leftCols<3>();
   }
 
-  // Rays [begin, end), already traced against the statics, against the robot's base: those
+  // Rays [begin, end), already traced against the rest, against the robot's base: those
   // that can reach its bounds go, in the base frame, as one more stream; a nearer hit there
   // replaces theirs, with its normal turned into the world frame.
   void trace_robot(std::vector<TracedRay>& rays, std::size_t begin, std::size_t end) const;
@@ -345,7 +345,7 @@ void EmbreeScene::Impl::trace_robot(std::vector<TracedRay>& rays, std::size_t be
   intersect(robot_scene, local.data(), local.size());
   for (std::size_t k = 0; k < local.size(); ++k) {
     const TracedRay& q = local[k];
-    if (!q.hit()) continue;  // nothing nearer than the statics' hit
+    if (!q.hit()) continue;  // nothing nearer than the hit it had
     set_base_hit(rays[which[k]], q.t_far, R_world_base * Eigen::Vector3f(q.ng_x, q.ng_y, q.ng_z),
                  q.prim_id);
   }
@@ -353,18 +353,17 @@ void EmbreeScene::Impl::trace_robot(std::vector<TracedRay>& rays, std::size_t be
 
 void EmbreeScene::trace(std::vector<TracedRay>& rays, std::size_t begin, std::size_t end) const {
   if (begin >= end) return;
-  const Impl& s = *impl_;
-  // The statics first, then whatever is nearer: the robot's base, then the instances. A
-  // hit on the statics keeps inst_id invalid.
-  intersect(s.statics, rays.data() + begin, end - begin);
-  if (s.robot_scene != nullptr) s.trace_robot(rays, begin, end);
-  if (s.robot_hit > 0) intersect(s.top, rays.data() + begin, end - begin);
+  // Everything but the base, then the base where it is nearer.
+  trace_except_base(rays, begin, end);
+  if (impl_->robot_scene != nullptr) impl_->trace_robot(rays, begin, end);
 }
 
 void EmbreeScene::trace_except_base(std::vector<TracedRay>& rays, std::size_t begin,
                                     std::size_t end) const {
   if (begin >= end) return;
   const Impl& s = *impl_;
+  // The statics first, then the instances where nearer. A hit on the statics keeps inst_id
+  // invalid.
   intersect(s.statics, rays.data() + begin, end - begin);
   if (s.robot_hit > 0) intersect(s.top, rays.data() + begin, end - begin);
 }
