@@ -250,6 +250,14 @@ bool Navigator::plan(const Eigen::Vector2d& goal, robot::TimeNs now) {
   }
   if (kept) {
     ++stats_.kept;
+    // A path planned while the goal lay beyond the map ends at the map's edge, up to two
+    // cells short of it (keep_current); the follower stops at its end, so carry it on to the
+    // goal, or the robot halts where the waypoint never counts as reached.
+    if (target == goal && follower_.path().back() != goal) {
+      std::vector<Eigen::Vector2d> on_to_goal = follower_.path();
+      on_to_goal.push_back(goal);
+      follower_.set_path(std::move(on_to_goal));
+    }
     plans_.back().path = follower_.path();
     return true;
   }
