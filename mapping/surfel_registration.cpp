@@ -181,6 +181,7 @@ class ModelSurfels {
 struct SceneSurfel {
   Surfel surfel;
   bool oriented = true;
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // its plane's, when oriented
 };
 std::vector<SceneSurfel> stage_surfels(const SurfelMap& scene, int stage, double floor) {
   std::vector<SceneSurfel> out;
@@ -188,7 +189,11 @@ std::vector<SceneSurfel> stage_surfels(const SurfelMap& scene, int stage, double
     for (Surfel s : scene.surfels(l, l != stage)) {
       const Shape shape = strip_aware_shape(scene, s, floor);
       s.covariance = shape.covariance;
-      out.push_back({s, shape.oriented});
+      SceneSurfel scene_surfel{s, shape.oriented};
+      if (shape.oriented)
+        scene_surfel.normal =
+            Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(shape.covariance).eigenvectors().col(0);
+      out.push_back(scene_surfel);
     }
   }
   return out;
@@ -212,6 +217,7 @@ class Registration {
       const double size = model_.cell_size(s.level);
       const Eigen::Matrix3d scene_cov = R * s.covariance * R.transpose();
       const Eigen::Vector3i centre = model_.cell_of(s.level, p);
+      if (!seen_by_model(s.level, centre, R * scene[static_cast<std::size_t>(i)].normal)) continue;
       const std::size_t first = pairings.size();
       double total = 0.0;
       for (int dz = -1; dz <= 1; ++dz)
@@ -254,6 +260,27 @@ class Registration {
         pairings[k].weight = prior * pairings[k].weight / normalizer;
     }
     return pairings;
+  }
+
+  // Whether the model holds a surfel in `centre` or either cell beside it along the normal's
+  // main axis (along every axis for a surfel without a normal). A scene surfel beyond what the
+  // model has seen has no counterpart there: paired with the model's surfels beside it, it is
+  // only drawn towards the seen side, which at the map's edge ahead of a moving robot is
+  // always backwards. Measured with it and without (sequence_bench's FromTruth, and
+  // registration_bench): the planetary field's scans 31 against 55 mm back along the track on
+  // average, the noisy lab pair 11 mm and 0.10 deg off against 25 mm and 0.16 deg.
+  bool seen_by_model(int level, const Eigen::Vector3i& centre, const Eigen::Vector3d& normal) {
+    int main_axis = -1;
+    if (normal.squaredNorm() > 0.0) normal.cwiseAbs().maxCoeff(&main_axis);
+    for (int axis = 0; axis < 3; ++axis) {
+      if (main_axis >= 0 && axis != main_axis) continue;
+      for (int k = -1; k <= 1; ++k) {
+        Eigen::Vector3i cell = centre;
+        cell[axis] += k;
+        if (cache_.get(level, cell, nullptr)) return true;
+      }
+    }
+    return false;
   }
 
   // The M-step's objective and its Gauss-Newton system under a fixed assignment.

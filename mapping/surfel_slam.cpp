@@ -261,12 +261,9 @@ void SurfelSlam::add_key_view(const Eigen::Isometry3d& T_local_base) {
     edge.from = old.node;
     edge.to = key.node;
     edge.T_from_to = old.T_local_base.inverse() * r.T_model_scene * key.T_local_base;
-    // Two views a few metres apart share only part of their ground, and the older one may
-    // hold fewer surfels: a loop edge needs the fraction matched of the smaller view. (Of the
-    // new view's, it was 31-39 % on slam_loop's return to its start, where the two
-    // candidates' corrections agreed within 3 cm.)
+    // The older view may hold fewer surfels: the fraction matched is of the smaller view.
     const std::size_t smaller = std::min<std::size_t>(r.surfels, old.view.all_surfels().size());
-    const bool good = r.surfels > 0 && r.matched >= config_.min_matched_fraction * smaller &&
+    const bool good = r.surfels > 0 && r.matched >= config_.min_loop_matched_fraction * smaller &&
                       correction.translation().norm() <= config_.max_edge_correction_m &&
                       angle_of(correction) <= config_.max_edge_correction_rad;
     if (good)

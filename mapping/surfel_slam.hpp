@@ -93,9 +93,16 @@ struct SurfelSlamConfig {
   double min_loop_travel_m = 16.0;
   double edge_prior_sigma_m = 0.5;
   double edge_prior_sigma_rad = 0.1;
-  // A registration whose final stage matched fewer scene surfels than this fraction is not
-  // trusted: the scan is placed by odometry, and a loop edge is not added.
+  // A scan's registration whose final stage matched fewer of its surfels than this fraction
+  // is not trusted: the scan is placed by odometry.
   double min_matched_fraction = 0.5;
+  // Nor is a loop registration that matched fewer than this fraction of the smaller view's
+  // surfels. Two views a few metres apart, one of them from a rover's first seconds, share
+  // only part of their ground, and a scene surfel counts as matched only where the model has
+  // seen its cell (surfel_registration.cpp): on slam_loop's return to its start 26-48 % of
+  // the smaller view (seeds 3, 4, 7; the successive candidates' corrections agreed within
+  // 2 cm on seeds 3 and 4, and grew from 0.10 to 0.27 m on seed 7).
+  double min_loop_matched_fraction = 0.35;
   // A scan's registration that moves the odometry's prediction further than this is a false
   // match; so is a loop registration that moves the graph's relative pose further than the
   // edge's limits (a loop may close on an old view after metres of drift).

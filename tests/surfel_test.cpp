@@ -630,6 +630,30 @@ TEST(SurfelRegistration, AScanInTheMapsOwnCellsStaysAtItsTruePoseOnRoughGround) 
   }
 }
 
+// A scan reaches beyond what the map has seen, as every scan of a robot driving on does: the
+// map holds level ground behind x = 0, the scan the same ground (sampled alike, so that every
+// surfel they share is the same) from x = -6 to 6 m. Nothing but the ground's edge says where
+// along x the scan lies, and the map has no edge at x = 0. Registered from the true pose
+// without a prior, it must stay there; the scan's surfels beyond the map, paired with those
+// at its edge, pulled it a metre back (two cells).
+TEST(SurfelRegistration, AScanReachingBeyondTheMapIsNotDrawnBackToItsEdge) {
+  const mapping::SurfelSlamConfig slam;
+  const auto ground = [&](double x_end) {
+    SurfelMap map(slam.local_map);
+    for (double x = -5.975; x < x_end; x += 0.05)
+      for (double y = -5.975; y < 6.0; y += 0.05) map.insert(Eigen::Vector3d(x, y, 0.1));
+    return map;
+  };
+  const SurfelMap model = ground(0.0), scene = ground(6.0);
+  const auto result =
+      mapping::register_surfels(scene, model, Eigen::Isometry3d::Identity(), slam.registration);
+  const Eigen::Vector3d t = result.T_model_scene.translation();
+  std::printf("%d surfels, %d matched: x %.2f mm, y %.2f mm, z %.2f mm\n", result.surfels,
+              result.matched, 1e3 * t.x(), 1e3 * t.y(), 1e3 * t.z());
+  EXPECT_LT(t.norm(), 0.002);
+  EXPECT_LT(Eigen::AngleAxisd(result.T_model_scene.linear()).angle() / kDeg, 0.05);
+}
+
 TEST(PclBaseline, IcpSetUpAsPclsOwnTestReproducesItsBunnyMatrix) {
   // PCL's test/registration: bun0 onto bun4, point-to-point ICP, correspondences within
   // 0.05, 50 iterations, transformation epsilon 1e-8, from the identity. Its matrix is a local
