@@ -157,13 +157,21 @@ void SurfelSlam::close_scan() {
   ++scans_since_key_;
   const Eigen::Isometry3d T_odom_sensor = deskewed->T_map_sensor;
   const Eigen::Isometry3d prediction = T_local_odom_ * T_odom_sensor;
+  const Eigen::Isometry3d T_odom_base = *odometry_.T_map_base(reference);
   Eigen::Isometry3d T_local_sensor = prediction;
   if (started_) {
     SurfelRegistrationConfig registration = config_.registration;
     // The prior keeps the prediction's position and heading, but takes the tilt from the
     // odometry's own, which the accelerometer ties to gravity (see the config).
     registration.prior_mean = levelled(prediction, T_odom_sensor);
-    registration.prior_information = prediction_information(config_);
+    SurfelSlamConfig prior = config_;
+    if (last_scan_T_odom_base_) {
+      const Eigen::Matrix3d turn = (last_scan_T_odom_base_->inverse() * T_odom_base).linear();
+      prior.prediction_sigma_m =
+          std::hypot(config_.prediction_sigma_m,
+                     config_.turn_slip_m_per_rad * std::abs(std::atan2(turn(1, 0), turn(0, 0))));
+    }
+    registration.prior_information = prediction_information(prior);
     registration.prior_horizontal_cauchy = config_.prediction_slip_sigmas;
     const SurfelRegistrationResult r =
         register_scan(deskewed->beams, local_map_, prediction, registration);
@@ -187,7 +195,8 @@ void SurfelSlam::close_scan() {
   local_map_.recentre(T_local_sensor.translation());
   local_map_.insert_scan(beams);
 
-  const Eigen::Isometry3d T_local_base = T_local_odom_ * *odometry_.T_map_base(reference);
+  last_scan_T_odom_base_ = T_odom_base;
+  const Eigen::Isometry3d T_local_base = T_local_odom_ * T_odom_base;
   if (!started_ || wants_key_view(T_local_base)) add_key_view(T_local_base);
   started_ = true;
   update_correction();

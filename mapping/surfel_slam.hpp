@@ -82,6 +82,14 @@ struct SurfelSlamConfig {
   // rubble 16 either way (with 4, seed 1 brushes a cinder block at 3 cm ATE); slam_loop
   // seeds 1-6, 5 either way, mean online ATE 13.3 against 13.8 cm.
   double prediction_slip_sigmas = 4.0;
+  // A skid-steer rover's wheels scrub and slip when it turns in place, so the horizontal
+  // sigma grows with the odometry's turn over the scan: sqrt(sigma^2 + (this x turn)^2).
+  // Off by default: on slam_loop (seeds 1-16) 0.3 m/rad brought the online ATE from 13.8 to
+  // 9.4 cm on average and every seed to its goal (15 of 16 without), but with it the SLAM
+  // suite's worlds tracked worse (median ATE 4.2 against 2.6 cm; narrow 1.1 -> 14.3, its scan
+  // drawn 28 cm onto a wall's other face at a turn): where the wheels hold at turns, the
+  // looser prior only lets the registration's own errors in.
+  double turn_slip_m_per_rad = 0.0;
   // The edge to the previous key pose is the local map's own relative pose (both views are
   // of the same local map, so registering them would only repeat it): horizontally and in
   // heading the predictions' sigmas over the scans between, vertically and in tilt these.
@@ -175,6 +183,7 @@ class SurfelSlam {
   int scans_since_key_ = 0;
   // The local frame against the odometry frame, from the last 3D scan's registration.
   Eigen::Isometry3d T_local_odom_ = Eigen::Isometry3d::Identity();
+  std::optional<Eigen::Isometry3d> last_scan_T_odom_base_;  // the odometry at the last 3D scan
   Eigen::Isometry3d T_map_odom_ = Eigen::Isometry3d::Identity();
   Eigen::Vector3d up_in_local_ = Eigen::Vector3d::UnitZ();  // gravity's, averaged
   int level_samples_ = 0;

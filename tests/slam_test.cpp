@@ -218,5 +218,101 @@ TEST(SurfelSlamInTheLoop, AStartHoldKeepsTheRoverStillUntilTheFirstScanIsIn) {
   EXPECT_LT(unheld.moved_s, 0.9);
 }
 
+// Turns in place and hands the SLAM an odometry whose wheels slipped `slip_m_per_rad` along
+// the odometry frame's x for every radian turned, as scrubbing wheels do.
+class TurningWithSlip : public robot::Autonomy {
+ public:
+  TurningWithSlip(mapping::SurfelSlam& slam, double slip_m_per_rad)
+      : slam_(slam), slip_(slip_m_per_rad) {}
+  std::string name() const override { return "turning_with_slip"; }
+  void start(const robot::MissionGoal&) override {}
+  void on_laser_scan(const robot::LaserScan& scan) override { slam_.on_laser_scan(scan); }
+  void on_odometry(const robot::Odometry& odometry) override {
+    const double yaw = yaw_of(odometry.T_odom_base);
+    if (last_yaw_) turned_ += std::abs(std::remainder(yaw - *last_yaw_, 2.0 * M_PI));
+    last_yaw_ = yaw;
+    given_ = odometry;
+    given_.T_odom_base = Eigen::Translation3d(slip_ * turned_, 0.0, 0.0) * odometry.T_odom_base;
+    slam_.on_odometry(given_);
+  }
+  robot::DriveCommand command(robot::TimeNs now) override {
+    robot::DriveCommand c;
+    c.stamp = now;
+    const double t = robot::to_seconds(now);
+    if (t > 4.0 && t < 10.0) c.angular = 0.5;
+    return c;
+  }
+  // Where the SLAM puts the robot now.
+  Eigen::Vector2d estimate() const {
+    return (slam_.T_map_odom() * given_.T_odom_base).translation().head<2>();
+  }
+  double turned() const { return turned_; }
+
+ private:
+  mapping::SurfelSlam& slam_;
+  double slip_;
+  double turned_ = 0.0;
+  std::optional<double> last_yaw_;
+  robot::Odometry given_;
+};
+
+// The rover turns in place for 3 rad on flat ground with three boxes round it, its odometry
+// slipping 0.25 m per radian (0.74 m in all, 12 cm a scan). Under the 5 cm prior per scan the
+// scans follow nearly all of that slip (96 %: no scan's correction reached 4 cm); with the
+// prior widened by 0.3 m per radian turned (turn_slip_m_per_rad) they keep 58 % of it. That
+// they keep so much is a known limit (mapping/README.md).
+TEST(SurfelSlamInTheLoop, APriorWidenedAtTurnsTakesBackTheSlipOfATurnInPlace) {
+  const fs::path dir = fs::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / "slam";
+  fs::create_directories(dir);
+  const fs::path file = dir / "turn.yaml";
+  std::ofstream(file)
+      << "name: turn\n"
+         "world:\n"
+         "  terrain: {size_x_m: 30, size_y_m: 30, generators: [{type: flat}]}\n"
+         "  objects:\n"
+         "    - {name: a, shape: box, size_m: [1, 1, 1], pose: {x: 5, y: 2}}\n"
+         "    - {name: b, shape: box, size_m: [1, 2, 1], pose: {x: -4, y: 3, yaw_deg: 30}}\n"
+         "    - {name: c, shape: box, size_m: [2, 1, 1], pose: {x: 1, y: -5, yaw_deg: 60}}\n"
+         "robot:\n"
+         "  urdf: " +
+             rover_urdf() +
+             "\n"
+             "sensors:\n"
+             "  - {preset: rotating_utm30, name: utm30}\n"
+             "mission:\n"
+             "  goal: {x: 8, y: 0}\n"
+             "  time_limit_s: 14\n";
+  const tools::Scenario scenario = tools::load_scenario(file);
+  const sim::World world = sim::World::build(scenario.world, scenario.seed);
+  const auto end_error = [&](double turn_slip, double* turned) {
+    SlamSetup setup = slam_setup(scenario);
+    setup.config.start_delay_s = 0.0;
+    setup.config.turn_slip_m_per_rad = turn_slip;
+    mapping::SurfelSlam slam(setup.config, scenario.robot, setup.mount);
+    TurningWithSlip rover(slam, 0.25);
+    Eigen::Vector2d truth = Eigen::Vector2d::Zero();
+    sim::Simulator simulator(world, scenario.robot, scenario.simulation);
+    struct Last : sim::SimulatorObserver {
+      Eigen::Vector2d* at;
+      void on_sample(const sim::TrajectorySample& s) override {
+        *at = s.T_world_base.translation().head<2>();
+      }
+    } last;
+    last.at = &truth;
+    simulator.run(rover, &last);
+    *turned = rover.turned();
+    return (rover.estimate() - truth).norm();
+  };
+  double turned = 0.0;
+  const double held = end_error(0.0, &turned);
+  const double widened = end_error(0.3, &turned);
+  std::printf("turned %.2f rad, slip %.2f m: SLAM ends %.3f m off (%.3f m with turn_slip 0.3)\n",
+              turned, 0.25 * turned, held, widened);
+  ASSERT_GT(turned, 2.5);
+  const double slip = 0.25 * turned;
+  EXPECT_GT(held, 0.85 * slip);
+  EXPECT_LT(widened, 0.7 * slip);
+}
+
 }  // namespace
 }  // namespace crossbench::test

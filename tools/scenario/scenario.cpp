@@ -625,6 +625,8 @@ class ScenarioParser {
                     Range::between(1e-3, 90.0));
     c.prediction_slip_sigmas =
         m.number("prediction_slip_sigmas", c.prediction_slip_sigmas, Range::between(0.0, 1000.0));
+    c.turn_slip_m_per_rad =
+        m.number("turn_slip_m_per_rad", c.turn_slip_m_per_rad, Range::between(0.0, 100.0));
     m.finish();
   }
 

@@ -40,6 +40,9 @@ sensors:
 
 localization:
   method: slam
+  # The rover turns in place at each waypoint, where its wheels scrub on the regolith: the
+  # odometry gained 0.17 m at one corner (seed 2), which a 5 cm prior made the scans follow.
+  turn_slip_m_per_rad: 0.3
 
 mission:
   waypoints: [{x: 13, y: -13}, {x: 13, y: 13}, {x: -13, y: 13}, {x: -13, y: -13}]
