@@ -53,6 +53,22 @@ SlamSetup slam_setup(const tools::Scenario& scenario) {
   return s;
 }
 
+// A square of flat ground `size_m` across with `objects` (YAML list items) on it, the
+// flagship's rover and its rotating UTM-30, a goal at (goal_x, 0): written to test_tmp/slam.
+tools::Scenario flat_world(const std::string& name, double size_m, const std::string& objects,
+                           double goal_x, double time_limit_s) {
+  const fs::path dir = fs::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / "slam";
+  fs::create_directories(dir);
+  const fs::path file = dir / (name + ".yaml");
+  std::ofstream(file) << "name: " << name << "\nworld:\n  terrain: {size_x_m: " << size_m
+                      << ", size_y_m: " << size_m << ", generators: [{type: flat}]}\n  objects:\n"
+                      << objects << "robot:\n  urdf: " << rover_urdf()
+                      << "\nsensors:\n  - {preset: rotating_utm30, name: utm30}\n"
+                         "mission:\n  goal: {x: "
+                      << goal_x << ", y: 0}\n  time_limit_s: " << time_limit_s << "\n";
+  return tools::load_scenario(file);
+}
+
 // The cells of `level` wholly inside the box [lo, hi] (metres, the map frame).
 std::vector<Eigen::Vector3i> cells_inside(const mapping::SurfelMap& map, int level,
                                           const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
@@ -167,25 +183,9 @@ class WatchStart : public sim::SimulatorObserver {
 };
 
 HoldTimes drive_off(double hold_s) {
-  const fs::path dir = fs::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / "slam";
-  fs::create_directories(dir);
-  const fs::path file = dir / "hold.yaml";
-  std::ofstream(file)
-      << "name: hold\n"
-         "world:\n"
-         "  terrain: {size_x_m: 20, size_y_m: 20, generators: [{type: flat}]}\n"
-         "  objects:\n"
-         "    - {name: wall, shape: box, size_m: [0.3, 10, 2], pose: {x: 6, y: 0}}\n"
-         "robot:\n"
-         "  urdf: " +
-             rover_urdf() +
-             "\n"
-             "sensors:\n"
-             "  - {preset: rotating_utm30, name: utm30}\n"
-             "mission:\n"
-             "  goal: {x: 4, y: 0}\n"
-             "  time_limit_s: 4\n";
-  const tools::Scenario scenario = tools::load_scenario(file);
+  const tools::Scenario scenario = flat_world(
+      "hold", 20, "    - {name: wall, shape: box, size_m: [0.3, 10, 2], pose: {x: 6, y: 0}}\n", 4,
+      4);
   const sim::World world = sim::World::build(scenario.world, scenario.seed);
   SlamSetup setup = slam_setup(scenario);
   setup.config.start_delay_s = 0.0;
@@ -197,7 +197,9 @@ HoldTimes drive_off(double hold_s) {
     c.linear = 0.5;
     return c;
   });
-  tools::LocalizedAutonomy localized(ahead, &slam, dir / "hold_trajectory_est.tum");
+  tools::LocalizedAutonomy localized(
+      ahead, &slam,
+      fs::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / "slam" / "hold_trajectory_est.tum");
   HoldTimes times;
   WatchStart watch(slam, times);
   sim::Simulator simulator(world, scenario.robot, scenario.simulation);
@@ -262,27 +264,12 @@ class TurningWithSlip : public robot::Autonomy {
 // prior widened by 0.3 m per radian turned (turn_slip_m_per_rad) they keep 58 % of it. That
 // they keep so much is a known limit (mapping/README.md).
 TEST(SurfelSlamInTheLoop, APriorWidenedAtTurnsTakesBackTheSlipOfATurnInPlace) {
-  const fs::path dir = fs::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / "slam";
-  fs::create_directories(dir);
-  const fs::path file = dir / "turn.yaml";
-  std::ofstream(file)
-      << "name: turn\n"
-         "world:\n"
-         "  terrain: {size_x_m: 30, size_y_m: 30, generators: [{type: flat}]}\n"
-         "  objects:\n"
-         "    - {name: a, shape: box, size_m: [1, 1, 1], pose: {x: 5, y: 2}}\n"
-         "    - {name: b, shape: box, size_m: [1, 2, 1], pose: {x: -4, y: 3, yaw_deg: 30}}\n"
-         "    - {name: c, shape: box, size_m: [2, 1, 1], pose: {x: 1, y: -5, yaw_deg: 60}}\n"
-         "robot:\n"
-         "  urdf: " +
-             rover_urdf() +
-             "\n"
-             "sensors:\n"
-             "  - {preset: rotating_utm30, name: utm30}\n"
-             "mission:\n"
-             "  goal: {x: 8, y: 0}\n"
-             "  time_limit_s: 14\n";
-  const tools::Scenario scenario = tools::load_scenario(file);
+  const tools::Scenario scenario = flat_world(
+      "turn", 30,
+      "    - {name: a, shape: box, size_m: [1, 1, 1], pose: {x: 5, y: 2}}\n"
+      "    - {name: b, shape: box, size_m: [1, 2, 1], pose: {x: -4, y: 3, yaw_deg: 30}}\n"
+      "    - {name: c, shape: box, size_m: [2, 1, 1], pose: {x: 1, y: -5, yaw_deg: 60}}\n",
+      8, 14);
   const sim::World world = sim::World::build(scenario.world, scenario.seed);
   const auto end_error = [&](double turn_slip, double* turned) {
     SlamSetup setup = slam_setup(scenario);
