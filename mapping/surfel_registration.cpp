@@ -45,13 +45,6 @@ constexpr double kAnnealingDecay = 0.6;
 // Fewer scene surfels than this in a coarse stage, and the stage is skipped.
 constexpr std::size_t kMinStageSurfels = 20;
 
-Eigen::Matrix3d plane_covariance(const Eigen::Matrix3d& covariance, double size, double floor) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(covariance);
-  const double in_plane = kInPlaneCells * kInPlaneCells * size * size;
-  const Eigen::Vector3d shape(std::max(es.eigenvalues()(0), floor * floor), in_plane, in_plane);
-  return es.eigenvectors() * shape.asDiagonal() * es.eigenvectors().transpose();
-}
-
 // A cell that one scan line crosses is a strip: its points lie in the line's fan plane, and
 // with range noise (which moves points along their beams, so within that plane) they span it
 // exactly, so its smallest eigenvector is the fan plane's normal, not the surface's. Lines of
@@ -66,7 +59,17 @@ constexpr double kParentFlatness = 0.1;  // flat: smallest eigenvalue under 0.1 
 struct Shape {
   Eigen::Matrix3d covariance;
   bool oriented = true;  // false: a strip without a normal, its covariance a point's
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // the plane's, when oriented
 };
+
+// A surfel as a plane, from its points' eigen-decomposition `es`.
+Shape plane_shape(const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>& es, double size,
+                  double floor) {
+  const double in_plane = kInPlaneCells * kInPlaneCells * size * size;
+  const Eigen::Vector3d shape(std::max(es.eigenvalues()(0), floor * floor), in_plane, in_plane);
+  return {es.eigenvectors() * shape.asDiagonal() * es.eigenvectors().transpose(), true,
+          es.eigenvectors().col(0)};
+}
 
 bool is_strip(const Eigen::Vector3d& eigenvalues, double size) {
   return eigenvalues(1) < kStripSpread * kStripSpread * size * size;
@@ -111,14 +114,12 @@ Eigen::Matrix3d neighbourhood_covariance(const SurfelMap& map, const Surfel& s) 
 Shape strip_aware_shape(const SurfelMap& map, const Surfel& s, double floor) {
   const double size = map.cell_size(s.level);
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(s.covariance);
-  if (!is_strip(es.eigenvalues(), size))
-    return {plane_covariance(s.covariance, size, floor * size)};
+  if (!is_strip(es.eigenvalues(), size)) return plane_shape(es, size, floor * size);
   const double point = floor * size * floor * size;
   // Without range noise the points lie on the surface, and a strip's own smallest
   // eigenvector is a fair guess at its normal (the bunny, noise-free scans).
-  const Shape as_point = s.range_variance > 0.0
-                             ? Shape{point * Eigen::Matrix3d::Identity(), false}
-                             : Shape{plane_covariance(s.covariance, size, floor * size)};
+  const Shape as_point = s.range_variance > 0.0 ? Shape{point * Eigen::Matrix3d::Identity(), false}
+                                                : plane_shape(es, size, floor * size);
   Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
   Surfel parent;
   const bool from_parent = s.level + 1 < map.config().levels &&
@@ -127,8 +128,9 @@ Shape strip_aware_shape(const SurfelMap& map, const Surfel& s, double floor) {
   if (!from_parent && !flat_normal(neighbourhood_covariance(map, s), size, n)) return as_point;
   const double thickness = std::max(n.dot(s.covariance * n), point);
   const double in_plane = kInPlaneCells * kInPlaneCells * size * size;
-  return {thickness * n * n.transpose() +
-          in_plane * (Eigen::Matrix3d::Identity() - n * n.transpose())};
+  return {
+      thickness * n * n.transpose() + in_plane * (Eigen::Matrix3d::Identity() - n * n.transpose()),
+      true, n};
 }
 
 // One scene-to-model pairing of the current assignment: its weight and the Gaussian it is
@@ -189,11 +191,7 @@ std::vector<SceneSurfel> stage_surfels(const SurfelMap& scene, int stage, double
     for (Surfel s : scene.surfels(l, l != stage)) {
       const Shape shape = strip_aware_shape(scene, s, floor);
       s.covariance = shape.covariance;
-      SceneSurfel scene_surfel{s, shape.oriented};
-      if (shape.oriented)
-        scene_surfel.normal =
-            Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(shape.covariance).eigenvectors().col(0);
-      out.push_back(scene_surfel);
+      out.push_back({s, shape.oriented, shape.normal});
     }
   }
   return out;

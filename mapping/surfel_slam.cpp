@@ -164,14 +164,15 @@ void SurfelSlam::close_scan() {
     // The prior keeps the prediction's position and heading, but takes the tilt from the
     // odometry's own, which the accelerometer ties to gravity (see the config).
     registration.prior_mean = levelled(prediction, T_odom_sensor);
-    SurfelSlamConfig prior = config_;
+    double horizontal_m = config_.prediction_sigma_m;
     if (last_scan_T_odom_base_) {
       const Eigen::Matrix3d turn = (last_scan_T_odom_base_->inverse() * T_odom_base).linear();
-      prior.prediction_sigma_m =
-          std::hypot(config_.prediction_sigma_m,
-                     config_.turn_slip_m_per_rad * std::abs(std::atan2(turn(1, 0), turn(0, 0))));
+      horizontal_m = std::hypot(
+          horizontal_m, config_.turn_slip_m_per_rad * std::abs(std::atan2(turn(1, 0), turn(0, 0))));
     }
-    registration.prior_information = prediction_information(prior);
+    registration.prior_information =
+        pose_information(horizontal_m, config_.prediction_sigma_vertical_m,
+                         config_.prediction_sigma_tilt_rad, config_.prediction_sigma_heading_rad);
     registration.prior_horizontal_cauchy = config_.prediction_slip_sigmas;
     const SurfelRegistrationResult r =
         register_scan(deskewed->beams, local_map_, prediction, registration);
