@@ -264,6 +264,31 @@ TEST(Cli, WithOmplTheNavigatorKeepsItsPathThroughTheNarrowPassage) {
   EXPECT_GT(s["planning"]["kept_current_path"].get<int>(), 0);
 }
 
+TEST(Cli, AnAteBoundIsJudgedOnThePoseTheRobotDroveOn) {
+  // The flat world drives on its odometry, which ends a few millimetres off over 10 m: a
+  // 5 cm bound holds, a 0.1 mm one does not, and the check quotes the summary's own ATE.
+  const std::string world = source_dir() + "/worlds/flat.yaml";
+  const fs::path loose = run_dir("ate_loose"), tight = run_dir("ate_tight");
+  EXPECT_EQ(run({"run", world, "--out", loose.string(), "--set", "expect.max_ate_m=0.05"}), 0);
+  EXPECT_EQ(run({"run", world, "--out", tight.string(), "--set", "expect.max_ate_m=0.0001"}), 0);
+  const auto check = [](const nlohmann::json& s) {
+    for (const auto& c : s["expect"]["checks"])
+      if (c["name"] == "max_ate_m") return c;
+    return nlohmann::json();
+  };
+  const auto a = summary(loose), b = summary(tight);
+  const double ate = a["localization"]["ate_m"]["rmse"].get<double>();
+  EXPECT_GT(ate, 0.0001);
+  EXPECT_LT(ate, 0.05);
+  EXPECT_TRUE(a["expect"]["passed"].get<bool>());
+  EXPECT_TRUE(check(a)["passed"].get<bool>());
+  EXPECT_FALSE(b["expect"]["passed"].get<bool>());
+  EXPECT_FALSE(check(b)["passed"].get<bool>());
+  char quoted[32];
+  std::snprintf(quoted, sizeof quoted, "%.3g m", ate);
+  EXPECT_EQ(check(b)["actual"], quoted);
+}
+
 TEST(Cli, SameSeedGivesByteIdenticalTrajectoriesWithOneOrTwoThreads) {
   const fs::path a = run_dir("det_a"), b = run_dir("det_b"), c = run_dir("det_c");
   ASSERT_EQ(run({"run", kWorld, "--out", a.string(), "--threads", "1"}), 0);

@@ -8,7 +8,8 @@ std::vector<ExpectationCheck> check_expectations(const Expectations& expect,
                                                  const std::string& result,
                                                  const sim::RunOutcome& outcome,
                                                  std::optional<double> optimal_path_m,
-                                                 const std::vector<FaultRecord>& faults) {
+                                                 const std::vector<FaultRecord>& faults,
+                                                 std::optional<double> ate_m) {
   std::vector<ExpectationCheck> checks;
   const std::string reason = sim::to_string(outcome.reason);
   const auto add = [&](std::string name, std::string expected, std::string actual, bool passed) {
@@ -48,6 +49,12 @@ std::vector<ExpectationCheck> check_expectations(const Expectations& expect,
       add("max_detection_latency_s[" + std::to_string(i) + "] (" + f.type + ")", want, got,
           f.detection_latency_s && *f.detection_latency_s <= *expect.max_detection_latency_s);
     }
+  }
+  if (expect.max_ate_m) {
+    char want[32], got[48] = "no trajectory evaluated";
+    std::snprintf(want, sizeof want, "<= %.3g m", *expect.max_ate_m);
+    if (ate_m) std::snprintf(got, sizeof got, "%.3g m", *ate_m);
+    add("max_ate_m", want, got, ate_m && *ate_m <= *expect.max_ate_m);
   }
   if (expect.no_collision) {
     const bool collided =

@@ -18,13 +18,14 @@ struct ExpectationCheck {
 };
 
 // `result`: success, failure or error; `optimal_path_m`: the true map's optimal path, if
-// known; `faults`: what the scenario's faults did. Without an expect block: the run must
-// succeed.
+// known; `faults`: what the scenario's faults did; `ate_m`: the localization's ATE (RMSE),
+// if it was evaluated. Without an expect block: the run must succeed.
 std::vector<ExpectationCheck> check_expectations(const Expectations& expect,
                                                  const std::string& result,
                                                  const sim::RunOutcome& outcome,
                                                  std::optional<double> optimal_path_m = {},
-                                                 const std::vector<FaultRecord>& faults = {});
+                                                 const std::vector<FaultRecord>& faults = {},
+                                                 std::optional<double> ate_m = {});
 
 bool all_passed(const std::vector<ExpectationCheck>& checks);
 

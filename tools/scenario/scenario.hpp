@@ -31,6 +31,9 @@ struct Expectations {
   bool no_tip_over = true;
   // Every scheduled fault noticed by the navigator within this long of its start.
   std::optional<double> max_detection_latency_s;
+  // The localization the robot drove on (trajectory_est.tum) against the truth: ATE, the
+  // RMS position error after SE(3) alignment [m].
+  std::optional<double> max_ate_m;
 };
 
 // What the autonomy may know of a scanner besides its pose: the rotating mount's geometry
