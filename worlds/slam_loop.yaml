@@ -31,7 +31,7 @@ world:
     - {name: lander_leg, shape: cylinder, radius_m: 0.15, length_m: 1.5, pose: {x: -9, y: -3}, material: basalt}
 
 robot:
-  urdf: ../../robot/models/field_rover.urdf
+  urdf: ../robot/models/field_rover.urdf
   start: {x: -13, y: -13, yaw_deg: 0}
   laser_mount: laser_mount
 
@@ -50,9 +50,13 @@ mission:
   time_limit_s: 600
 
 # 104 m of waypoint legs, a path of up to 1.5 times the optimal one, at an average of at
-# least 0.4 m/s of the 0.6 m/s limit: 390 s.
+# least 0.4 m/s of the 0.6 m/s limit: 390 s. The pose the navigator drives on must stay
+# within half the waypoints' 0.5 m tolerance (ATE after SE(3) alignment): a SLAM that lost
+# its place would pass waypoints it never reached. (Issue 6 asks 5 cm of the smoothed path;
+# see worlds/wip/README.md for what it gets.)
 expect:
   result: success
   reason: goal_reached
   max_path_ratio: 1.5
   max_time_s: 390
+  max_ate_m: 0.25
