@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -168,6 +169,25 @@ TEST(Suite, IndexLinksEveryRunsReport) {
   }
   EXPECT_NE(index.str().find("narrow/elevation.png"), std::string::npos)
       << "a thumbnail of the run that mapped";
+}
+
+// The table gives each run's localization error: the flat world's odometry ATE from its
+// summary, in centimetres, on its row.
+TEST(Suite, TheTableGivesEachRunsAte) {
+  const fs::path dir = scratch("suite_ate");
+  const Result r = crossbench({"suite", source_dir() + "/worlds/flat.yaml", "--out", dir.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(dir / "flat" / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  const double ate = summary["localization"]["ate_m"]["rmse"].get<double>();
+  ASSERT_GT(ate, 0.0);
+  char cell[32];
+  std::snprintf(cell, sizeof cell, "%.1f  met", 100.0 * ate);
+  EXPECT_NE(r.output.find("ATE [cm]"), std::string::npos) << r.output;
+  const std::size_t row = r.output.find("\nflat ", r.output.find("ATE [cm]"));
+  ASSERT_NE(row, std::string::npos) << r.output;
+  const std::string line = r.output.substr(row + 1, r.output.find('\n', row + 1) - row - 1);
+  EXPECT_NE(line.find(cell), std::string::npos) << line;
 }
 
 // Every --set reaches every run: the same two scenarios that pass above, with a time limit

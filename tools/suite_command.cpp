@@ -7,6 +7,7 @@
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -24,7 +25,16 @@ struct Row {
   bool passed = false;
   std::string result, reason, why;
   double sim_s = 0.0, wall_s = 0.0;
+  std::optional<double> ate_m;  // the localization the robot drove on, if evaluated
 };
+
+// The ATE column's cell: centimetres, or "-" for a run without a localization figure.
+std::string ate_cell(const Row& r) {
+  if (!r.ate_m) return "-";
+  char cell[32];
+  std::snprintf(cell, sizeof cell, "%.1f", 100.0 * *r.ate_m);
+  return cell;
+}
 
 std::string xml(const std::string& s) {
   std::string out;
@@ -74,6 +84,8 @@ Row run_one(const SuiteOptions& options, const fs::path& scenario) {
     row.reason = s.value("reason", "");
     row.sim_s = s.value("sim_time_s", 0.0);
     row.wall_s = s.value("wall_time_s", 0.0);
+    if (s.contains("localization") && s["localization"].contains("ate_m"))
+      row.ate_m = s["localization"]["ate_m"].value("rmse", 0.0);
     if (s.contains("expect")) {
       row.passed = s["expect"].value("passed", false);
       for (const auto& c : s["expect"]["checks"]) {
@@ -125,7 +137,8 @@ void write_index(const fs::path& dir, const std::vector<Row>& rows) {
          "img{height:56px;border-radius:3px}</style></head><body>\n<h1>crossbench suite</h1>\n<p>"
       << rows.size() << " scenarios, " << missed
       << " missed their expectations.</p>\n<table>\n<tr><th>scenario</th><th>map</th><th>result"
-         "</th><th>reason</th><th>sim [s]</th><th>wall [s]</th><th>expectations</th></tr>\n";
+         "</th><th>reason</th><th>sim [s]</th><th>wall [s]</th><th>ATE [cm]</th>"
+         "<th>expectations</th></tr>\n";
   char times[64];
   for (const auto& r : rows) {
     const std::string name = xml(r.name);
@@ -135,7 +148,8 @@ void write_index(const fs::path& dir, const std::vector<Row>& rows) {
     if (fs::exists(dir / r.name / "elevation.png"))
       out << "<img src=\"" << name << "/elevation.png\" alt=\"elevation map of " << name << "\">";
     std::snprintf(times, sizeof times, "</td><td>%.1f</td><td>%.2f</td>", r.sim_s, r.wall_s);
-    out << "</td><td>" << xml(r.result) << "</td><td>" << xml(r.reason) << times << "<td class=\""
+    out << "</td><td>" << xml(r.result) << "</td><td>" << xml(r.reason) << times << "<td>"
+        << ate_cell(r) << "</td><td class=\""
         << (r.passed ? "met\">met" : "missed\">MISSED: " + xml(r.why)) << "</td></tr>\n";
   }
   out << "</table>\n</body></html>\n";
@@ -170,13 +184,15 @@ int suite_command(const SuiteOptions& options) {
   for (int j = 0; j < std::max(1, options.jobs); ++j) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
 
-  std::printf("\n%-20s %-8s %-14s %8s %8s  %s\n", "scenario", "result", "reason", "sim [s]",
-              "wall [s]", "expectations");
+  // ATE: the pose the autonomy drove on (trajectory_est.tum) against the truth, after SE(3)
+  // alignment; with `--set localization.method=slam` the SLAM's, world by world.
+  std::printf("\n%-20s %-8s %-14s %8s %8s %8s  %s\n", "scenario", "result", "reason", "sim [s]",
+              "wall [s]", "ATE [cm]", "expectations");
   int missed = 0;
   for (const auto& r : rows) {
     missed += !r.passed;
-    std::printf("%-20s %-8s %-14s %8.1f %8.2f  %s\n", r.name.c_str(), r.result.c_str(),
-                r.reason.c_str(), r.sim_s, r.wall_s,
+    std::printf("%-20s %-8s %-14s %8.1f %8.2f %8s  %s\n", r.name.c_str(), r.result.c_str(),
+                r.reason.c_str(), r.sim_s, r.wall_s, ate_cell(r).c_str(),
                 r.passed ? "met" : ("MISSED: " + r.why).c_str());
   }
   std::printf("\n%zu scenarios, %d missed their expectations\n", rows.size(), missed);
