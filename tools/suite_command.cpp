@@ -2,6 +2,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <fstream>
@@ -186,12 +187,14 @@ int suite_command(const SuiteOptions& options) {
 
   // ATE: the pose the autonomy drove on (trajectory_est.tum) against the truth, after SE(3)
   // alignment; with `--set localization.method=slam` the SLAM's, world by world.
-  std::printf("\n%-20s %-8s %-14s %8s %8s %8s  %s\n", "scenario", "result", "reason", "sim [s]",
-              "wall [s]", "ATE [cm]", "expectations");
+  int width = 20;  // the name column, as wide as the longest name
+  for (const auto& r : rows) width = std::max(width, static_cast<int>(r.name.size()));
+  std::printf("\n%-*s %-8s %-14s %8s %8s %8s  %s\n", width, "scenario", "result", "reason",
+              "sim [s]", "wall [s]", "ATE [cm]", "expectations");
   int missed = 0;
   for (const auto& r : rows) {
     missed += !r.passed;
-    std::printf("%-20s %-8s %-14s %8.1f %8.2f %8s  %s\n", r.name.c_str(), r.result.c_str(),
+    std::printf("%-*s %-8s %-14s %8.1f %8.2f %8s  %s\n", width, r.name.c_str(), r.result.c_str(),
                 r.reason.c_str(), r.sim_s, r.wall_s, ate_cell(r).c_str(),
                 r.passed ? "met" : ("MISSED: " + r.why).c_str());
   }
