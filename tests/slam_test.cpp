@@ -53,13 +53,18 @@ SlamSetup slam_setup(const tools::Scenario& scenario) {
   return s;
 }
 
-// A square of flat ground `size_m` across with `objects` (YAML list items) on it, the
-// flagship's rover and its rotating UTM-30, a goal at (goal_x, 0): written to test_tmp/slam.
-tools::Scenario flat_world(const std::string& name, double size_m, const std::string& objects,
-                           double goal_x, double time_limit_s) {
+// Where these tests write their scenarios and trajectories.
+fs::path slam_dir() {
   const fs::path dir = fs::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / "slam";
   fs::create_directories(dir);
-  const fs::path file = dir / (name + ".yaml");
+  return dir;
+}
+
+// A square of flat ground `size_m` across with `objects` (YAML list items) on it, the
+// flagship's rover and its rotating UTM-30, a goal at (goal_x, 0): written to slam_dir().
+tools::Scenario flat_world(const std::string& name, double size_m, const std::string& objects,
+                           double goal_x, double time_limit_s) {
+  const fs::path file = slam_dir() / (name + ".yaml");
   std::ofstream(file) << "name: " << name << "\nworld:\n  terrain: {size_x_m: " << size_m
                       << ", size_y_m: " << size_m << ", generators: [{type: flat}]}\n  objects:\n"
                       << objects << "robot:\n  urdf: " << rover_urdf()
@@ -90,9 +95,7 @@ std::vector<Eigen::Vector3i> cells_inside(const mapping::SurfelMap& map, int lev
 // Cells above 0.5 m only: lower ones hold the floor. (Without the misses, as a mutation,
 // their cells keep their points and stay occupied: the test fails.)
 TEST(SurfelSlamInTheLoop, APersonWalkingAcrossTheFieldLeavesNoGhost) {
-  const fs::path dir = fs::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / "slam";
-  fs::create_directories(dir);
-  const fs::path file = dir / "walker.yaml";
+  const fs::path file = slam_dir() / "walker.yaml";
   std::ofstream(file)
       << "name: walker\n"
          "world:\n"
@@ -197,9 +200,7 @@ HoldTimes drive_off(double hold_s) {
     c.linear = 0.5;
     return c;
   });
-  tools::LocalizedAutonomy localized(
-      ahead, &slam,
-      fs::path(CROSSBENCH_BINARY_DIR) / "test_tmp" / "slam" / "hold_trajectory_est.tum");
+  tools::LocalizedAutonomy localized(ahead, &slam, slam_dir() / "hold_trajectory_est.tum");
   HoldTimes times;
   WatchStart watch(slam, times);
   sim::Simulator simulator(world, scenario.robot, scenario.simulation);
