@@ -261,6 +261,11 @@ EndReason Simulator::step(robot::Autonomy& autonomy) {
                             : s.state.wheel_angles);
     });
     if (s.config.oracle_pose) s.last_odometry.T_odom_base = s.state.T_world_base;
+    s.metrics.max_odometry_error_m =
+        std::max(s.metrics.max_odometry_error_m,
+                 (s.last_odometry.T_odom_base.translation() - s.state.T_world_base.translation())
+                     .head<2>()
+                     .norm());
     Impl::timed(s.compute.autonomy_s, [&] { autonomy.on_odometry(s.last_odometry); });
     s.next_odometry += period_ns(s.config.odometry.rate_hz);
   }

@@ -10,9 +10,9 @@
 
 #include "robot/autonomy.hpp"
 #include "robot/robot_model.hpp"
+#include "sim/faults.hpp"
 #include "sim/imu_model.hpp"
 #include "sim/laser/laser_model.hpp"
-#include "sim/faults.hpp"
 #include "sim/physics_world.hpp"
 #include "sim/verdicts.hpp"
 #include "sim/wheel_odometry.hpp"
@@ -62,7 +62,10 @@ struct RunMetrics {
   double distance_m = 0.0;        // planar path length of the ground truth
   double odometry_error_m = 0.0;  // planar odometry error at the end
   double odometry_drift = 0.0;    // that error over the distance
-  double max_tilt_rad = 0.0;      // largest angle between base z and world z
+  // The largest planar odometry error on the way: on a loop, errors of scale and of heading
+  // partly cancel by the end.
+  double max_odometry_error_m = 0.0;
+  double max_tilt_rad = 0.0;  // largest angle between base z and world z
   double mean_speed_mps = 0.0;
   double final_goal_distance_m = 0.0;
   std::uint64_t laser_pulses = 0;

@@ -3,6 +3,7 @@
 // the IMU gives it, on a cross-slope and up a ramp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -13,7 +14,8 @@
 namespace crossbench::test {
 namespace {
 
-sim::RunOutcome drive_square(const sim::WorldConfig& world_config) {
+sim::RunOutcome drive_square(const sim::WorldConfig& world_config,
+                             sim::SimulatorObserver* observer = nullptr) {
   const robot::RobotModel rover = load_rover();
   const sim::World world = sim::World::build(world_config, 5);
   sim::SimulatorConfig config;
@@ -23,7 +25,17 @@ sim::RunOutcome drive_square(const sim::WorldConfig& world_config) {
   config.mission.time_limit_s = 70.0;  // the square takes about 45 s
   sim::Simulator sim(world, rover, config);
   tools::GoToGoal controller(tools::GoToGoalConfig{});
-  return sim.run(controller);
+  return sim.run(controller, observer);
+}
+
+sim::WorldConfig rough_ground() {
+  // Loose stony ground: 8 cm rms roughness, 120 rocks of up to 0.3 m, friction 0.8 and a
+  // soft soil's rolling resistance. (With the IMU's attitude in the odometry, 6 cm and 80
+  // rocks of 0.25 m drifted only 0.7 %: the slip there was small.)
+  sim::WorldConfig rough = world_with(sim::FractalTerrain{0.08, 0.7, 0.3, 8.0}, 16.0);
+  rough.terrain.generators.push_back(sim::RockTerrain{120, 0.08, 0.3, 0.7});
+  rough.materials[0].rolling_resistance = 0.08;
+  return rough;
 }
 
 TEST(Odometry, DriftOnFlatGroundIsUnderOnePercent) {
@@ -36,12 +48,7 @@ TEST(Odometry, DriftOnFlatGroundIsUnderOnePercent) {
 }
 
 TEST(Odometry, DriftOnRoughGroundIsLargerButUnderTenPercent) {
-  // Loose stony ground: 8 cm rms roughness, 120 rocks of up to 0.3 m, friction 0.8 and a
-  // soft soil's rolling resistance. (With the IMU's attitude in the odometry, 6 cm and 80
-  // rocks of 0.25 m drifted only 0.7 %: the slip there was small.)
-  sim::WorldConfig rough = world_with(sim::FractalTerrain{0.08, 0.7, 0.3, 8.0}, 16.0);
-  rough.terrain.generators.push_back(sim::RockTerrain{120, 0.08, 0.3, 0.7});
-  rough.materials[0].rolling_resistance = 0.08;
+  const sim::WorldConfig rough = rough_ground();
   const sim::RunOutcome flat = drive_square(world_with(sim::FlatTerrain{}, 16.0));
   const sim::RunOutcome out = drive_square(rough);
   // The controller ends the square where its odometry says the start is; the true position
@@ -62,6 +69,25 @@ class Samples : public sim::SimulatorObserver {
   void on_sample(const sim::TrajectorySample& s) override { samples.push_back(s); }
   std::vector<sim::TrajectorySample> samples;
 };
+
+// A loop's end error hides what scale and heading errors undo on the way back; the run
+// also reports the largest error on the way, which every sample's pair bounds from below.
+TEST(Odometry, TheLargestErrorOnTheWayIsReportedBesideTheEndsError) {
+  Samples samples;
+  const sim::RunOutcome out = drive_square(rough_ground(), &samples);
+  ASSERT_FALSE(samples.samples.empty());
+  double largest = 0.0;
+  for (const auto& s : samples.samples)
+    largest = std::max(
+        largest, (s.T_odom_base.translation() - s.T_world_base.translation()).head<2>().norm());
+  std::printf("odometry error: at the end %.3f m, largest %.3f m (samples %.3f m)\n",
+              out.metrics.odometry_error_m, out.metrics.max_odometry_error_m, largest);
+  EXPECT_GE(out.metrics.max_odometry_error_m, out.metrics.odometry_error_m);
+  // The samples are taken at the odometry's own updates or between them: within a step's
+  // travel (0.6 m/s at 40 Hz) of the metric.
+  EXPECT_NEAR(out.metrics.max_odometry_error_m, largest, 0.02);
+  EXPECT_GT(largest, 0.0);
+}
 
 // Gravity's up in the base frame, as the tilt the pose gives: x is sin(nose-up pitch).
 Eigen::Vector3d up_in_base(const Eigen::Isometry3d& T) {

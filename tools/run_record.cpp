@@ -83,6 +83,7 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
       {"distance_m", m.distance_m},
       {"odometry_error_m", m.odometry_error_m},
       {"odometry_drift", m.odometry_drift},
+      {"max_odometry_error_m", m.max_odometry_error_m},
       {"max_tilt_deg", m.max_tilt_rad * 180.0 / M_PI},
       {"mean_speed_mps", m.mean_speed_mps},
       {"final_goal_distance_m", m.final_goal_distance_m},
