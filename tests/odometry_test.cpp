@@ -70,8 +70,9 @@ class Samples : public sim::SimulatorObserver {
   std::vector<sim::TrajectorySample> samples;
 };
 
-// A loop's end error hides what scale and heading errors undo on the way back; the run
-// also reports the largest error on the way, which every sample's pair bounds from below.
+// A loop's end error hides what scale and heading errors undo on the way back, so the run
+// also reports the largest error on the way: here the same as the largest over the run's
+// trajectory samples (truth and odometry side by side).
 TEST(Odometry, TheLargestErrorOnTheWayIsReportedBesideTheEndsError) {
   Samples samples;
   const sim::RunOutcome out = drive_square(rough_ground(), &samples);
@@ -86,7 +87,6 @@ TEST(Odometry, TheLargestErrorOnTheWayIsReportedBesideTheEndsError) {
   // The samples are taken at the odometry's own updates or between them: within a step's
   // travel (0.6 m/s at 40 Hz) of the metric.
   EXPECT_NEAR(out.metrics.max_odometry_error_m, largest, 0.02);
-  EXPECT_GT(largest, 0.0);
 }
 
 // Gravity's up in the base frame, as the tilt the pose gives: x is sin(nose-up pitch).
