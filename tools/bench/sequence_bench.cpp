@@ -10,7 +10,8 @@
 // the final error, and the odometry's own. The *FromTruth variants take drift out: every scan is
 // registered from its true pose, without a prior, to a map of the earlier scans at their true
 // poses, so that what remains is where each method's optimum lies: its mean error along the
-// track (a bias that a chain of registrations accumulates), across it, and in heading.
+// track (a bias that a chain of registrations accumulates), across it, and in heading;
+// SurfelFromTruthBothSides does the same against a map of every other scan, ahead and behind.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -140,44 +141,55 @@ std::vector<Eigen::Isometry3d> scan_to_map(Insert insert, Align align, double& s
   return estimate;
 }
 
+// Errors of registrations from the true pose, in the sensor's frame (x along the track); those
+// over 0.5 m counted apart as run away.
+struct TruthErrors {
+  double along = 0.0, along2 = 0.0, across2 = 0.0, yaw2 = 0.0;
+  int n = 0, run_away = 0;
+  void add(const Eigen::Isometry3d& truth, const Eigen::Isometry3d& T) {
+    const Eigen::Isometry3d e = truth.inverse() * T;
+    if (e.translation().head<2>().norm() > 0.5) {
+      ++run_away;
+      return;
+    }
+    ++n;
+    along += e.translation().x();
+    along2 += e.translation().x() * e.translation().x();
+    across2 += e.translation().y() * e.translation().y();
+    const double yaw = std::atan2(e.linear()(1, 0), e.linear()(0, 0));
+    yaw2 += yaw * yaw;
+  }
+  void report(benchmark::State& state) const {
+    const double count = std::max(n, 1);
+    state.counters["bias_mm"] = 1e3 * along / count;
+    state.counters["along_rms_mm"] = 1e3 * std::sqrt(along2 / count);
+    state.counters["across_rms_mm"] = 1e3 * std::sqrt(across2 / count);
+    state.counters["yaw_rms_deg"] = std::sqrt(yaw2 / count) * 180.0 / M_PI;
+    state.counters["run_away"] = run_away;
+  }
+};
+
 // Each scan from the second on registered from its true pose (`align(k, truth)`) to a map of
-// the earlier scans inserted at theirs (`insert(k, truth)`); counters of the errors in the
-// sensor's frame (x along the track), those over 0.5 m counted apart as run away, and the
-// time per scan of the registration alone.
+// the earlier scans inserted at theirs (`insert(k, truth)`): the errors, and the time per scan
+// of the registration alone.
 template <typename Insert, typename Align>
 void from_truth(benchmark::State& state, Insert insert, Align align) {
   const auto& truth = sequence().truth;
-  double along = 0.0, along2 = 0.0, across2 = 0.0, yaw2 = 0.0, seconds = 0.0;
-  int n = 0, run_away = 0;
+  TruthErrors errors;
+  double seconds = 0.0;
   for (auto _ : state) {
-    along = along2 = across2 = yaw2 = seconds = 0.0;
-    n = run_away = 0;
+    errors = {};
+    seconds = 0.0;
     insert(0, truth.front());
     for (int k = 1; k < kScans; ++k) {
       const auto K = static_cast<std::size_t>(k);
       Eigen::Isometry3d T;
       seconds += timed([&] { T = align(k, truth[K]); });
       insert(k, truth[K]);
-      if (k < 2) continue;  // a map of one scan
-      const Eigen::Isometry3d e = truth[K].inverse() * T;
-      if (e.translation().head<2>().norm() > 0.5) {
-        ++run_away;
-        continue;
-      }
-      ++n;
-      along += e.translation().x();
-      along2 += e.translation().x() * e.translation().x();
-      across2 += e.translation().y() * e.translation().y();
-      const double yaw = std::atan2(e.linear()(1, 0), e.linear()(0, 0));
-      yaw2 += yaw * yaw;
+      if (k >= 2) errors.add(truth[K], T);  // not against a map of one scan
     }
   }
-  const double count = std::max(n, 1);
-  state.counters["bias_mm"] = 1e3 * along / count;
-  state.counters["along_rms_mm"] = 1e3 * std::sqrt(along2 / count);
-  state.counters["across_rms_mm"] = 1e3 * std::sqrt(across2 / count);
-  state.counters["yaw_rms_deg"] = std::sqrt(yaw2 / count) * 180.0 / M_PI;
-  state.counters["run_away"] = run_away;
+  errors.report(state);
   state.counters["ms_per_scan"] = 1e3 * seconds / (kScans - 1);
 }
 
@@ -242,6 +254,28 @@ void BM_SurfelFromTruth(benchmark::State& state) {
         .T_model_scene;
   };
   from_truth(state, insert, align);
+}
+
+// As FromTruth, but each scan (the third to the third last) against a map of every other scan
+// at its true pose, ahead as well as behind. A map of the past alone has seen what lies ahead
+// only from farther back, and draws a scan back along the track (mapping/README.md): this is
+// what the registration's bias comes down to when the map has both sides.
+void BM_SurfelFromTruthBothSides(benchmark::State& state) {
+  const auto& truth = sequence().truth;
+  TruthErrors errors;
+  for (auto _ : state) {
+    errors = {};
+    for (int k = 2; k < kScans - 2; ++k) {
+      const auto K = static_cast<std::size_t>(k);
+      mapping::SurfelMap model(mapping::SurfelMapConfig{}, truth[K].translation());
+      for (int j = 0; j < kScans; ++j)
+        if (j != k) model.insert_scan(scan_beams(j, truth[static_cast<std::size_t>(j)], 0.0));
+      errors.add(truth[K], mapping::register_scan(scan_beams(k, Eigen::Isometry3d::Identity(), 0.0),
+                                                  model, truth[K])
+                               .T_model_scene);
+    }
+  }
+  errors.report(state);
 }
 
 // Points merged per 0.1 m voxel (the first one kept), as a PCL user would downsample.
@@ -327,6 +361,7 @@ BENCHMARK_CAPTURE(BM_Pcl, ndt, mapping::PclMethod::ndt)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 BENCHMARK(BM_SurfelFromTruth)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_SurfelFromTruthBothSides)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_CAPTURE(BM_PclFromTruth, gicp, mapping::PclMethod::gicp)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
