@@ -350,6 +350,15 @@ Eigen::Isometry3d apply(const Vector6& delta, const Eigen::Isometry3d& T) {
 
 }  // namespace
 
+Eigen::Matrix<double, 6, 6> information_about(const Eigen::Matrix<double, 6, 6>& information,
+                                              const Eigen::Vector3d& shift) {
+  // About the new point, d(translation) becomes d(translation) - [shift]x d(rotation); the
+  // information is carried through that map's inverse.
+  Matrix6 S_inverse = Matrix6::Identity();
+  S_inverse.topRightCorner<3, 3>() = skew(shift);
+  return S_inverse.transpose() * information * S_inverse;
+}
+
 SurfelRegistrationResult register_surfels(const SurfelMap& scene, const SurfelMap& model,
                                           const Eigen::Isometry3d& initial_T_model_scene,
                                           const SurfelRegistrationConfig& config) {
@@ -376,10 +385,12 @@ SurfelRegistrationResult register_surfels(const SurfelMap& scene, const SurfelMa
           registration.assign(surfels, result.T_model_scene, annealing, result.matched);
       if (pairings.empty()) break;
       Vector6 g;
-      const double before =
-          Registration::cost(surfels, pairings, result.T_model_scene, &H, &g) +
-          prior_cost(result.T_model_scene * offset, prior_mean, config.prior_information,
-                     config.prior_horizontal_cauchy, &H, &g);
+      // Two statements: cost() clears H and g, so it must come before the prior adds to them
+      // (the operands of + are not sequenced).
+      double before = Registration::cost(surfels, pairings, result.T_model_scene, &H, &g);
+      result.scene_information = H;
+      before += prior_cost(result.T_model_scene * offset, prior_mean, config.prior_information,
+                           config.prior_horizontal_cauchy, &H, &g);
       // Levenberg-Marquardt on the fixed assignment: damp until the step lowers the cost.
       for (int attempt = 0; attempt < 10; ++attempt) {
         Matrix6 A = H;

@@ -47,11 +47,22 @@ struct SurfelRegistrationResult {
   // Of the pose, in a left perturbation (translation, rotation), from the inverse Hessian of
   // the last assignment's objective.
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
+  // The same assignment's information from the surfels alone, without the prior: what the
+  // scene fixes of the pose as the fit weighs it against the prior. Each plane's Gaussian is
+  // spread in-plane by a few cells, not infinitely, so even a level floor counts as fixing
+  // the horizontal position a little (0.16 m on tests/slam_test's).
+  Eigen::Matrix<double, 6, 6> scene_information = Eigen::Matrix<double, 6, 6>::Zero();
   int iterations = 0;
   int matched = 0;  // scene surfels with a model surfel in their neighbourhood, at the end
   int surfels = 0;  // scene surfels used at the end
   bool converged = false;
 };
+
+// An information over a left perturbation (translation, rotation) about one point, carried
+// to the same perturbation about the point `shift` away: the rotation is the same, the
+// translation becomes that of the new point.
+Eigen::Matrix<double, 6, 6> information_about(const Eigen::Matrix<double, 6, 6>& information,
+                                              const Eigen::Vector3d& shift);
 
 SurfelRegistrationResult register_surfels(const SurfelMap& scene, const SurfelMap& model,
                                           const Eigen::Isometry3d& initial_T_model_scene,

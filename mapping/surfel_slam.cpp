@@ -1,8 +1,11 @@
 #include "mapping/surfel_slam.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <utility>
 
 #include "mapping/scan_deskew.hpp"
 
@@ -64,6 +67,25 @@ Eigen::Isometry3d levelled(const Eigen::Isometry3d& pose, const Eigen::Isometry3
                   Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
                      .toRotationMatrix();
   return out;
+}
+
+// What a registration's surfels fix of the sensor's pose (see SurfelSlamStats): the sigma of
+// the weakest horizontal direction and of the heading, from their information about the map's
+// origin carried to the sensor.
+std::pair<double, double> scene_fix(const Matrix6& scene_information,
+                                    const Eigen::Vector3d& sensor) {
+  constexpr double kRegularization = 1.0 / (kUnfixedSigma * kUnfixedSigma);
+  Matrix6 information = information_about(scene_information, sensor);
+  information.diagonal().array() += kRegularization;
+  const Matrix6 covariance = information.ldlt().solve(Matrix6::Identity());
+  const Eigen::Matrix2d horizontal =
+      0.5 * (covariance.topLeftCorner<2, 2>() + covariance.topLeftCorner<2, 2>().transpose());
+  const double weakest =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(horizontal).eigenvalues().maxCoeff();
+  const auto sigma = [](double variance) {
+    return std::min(kUnfixedSigma, std::sqrt(std::max(variance, 0.0)));
+  };
+  return {sigma(weakest), sigma(covariance(5, 5))};
 }
 
 bool positive_definite(const Matrix6& m) {
@@ -177,6 +199,12 @@ void SurfelSlam::close_scan() {
     const SurfelRegistrationResult r =
         register_scan(deskewed->beams, local_map_, prediction, registration);
     const Eigen::Isometry3d correction = prediction.inverse() * r.T_model_scene;
+    if (r.surfels > 0) {
+      const auto [horizontal_sigma, heading_sigma] =
+          scene_fix(r.scene_information, r.T_model_scene.translation());
+      stats_.scan_horizontal_sigma_m.push_back(horizontal_sigma);
+      stats_.scan_heading_sigma_rad.push_back(heading_sigma);
+    }
     if (r.surfels > 0 && r.matched >= config_.min_matched_fraction * r.surfels &&
         correction.translation().norm() <= config_.max_correction_m &&
         angle_of(correction) <= config_.max_correction_rad) {

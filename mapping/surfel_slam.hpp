@@ -130,7 +130,16 @@ struct SurfelSlamStats {
   int rejected_edges = 0;  // loop registrations not trusted
   int optimizations = 0;
   double cpu_s = 0.0;  // wall time in on_laser_scan (figures only)
+  // What each scan's surfels fixed of its pose by themselves in its registration (trusted
+  // or not), without the prior (the inverse of their information, about the sensor): one
+  // sigma of its position along the weakest horizontal direction, and of its heading. Level
+  // ground fixes little of either; kUnfixedSigma stands for a direction not fixed at all.
+  std::vector<double> scan_horizontal_sigma_m;
+  std::vector<double> scan_heading_sigma_rad;
 };
+
+// One sigma the scan fixes nothing along (the scene's information regularized by 1e-6).
+inline constexpr double kUnfixedSigma = 1000.0;
 
 // The prior on a scan's registration from the config's prediction sigmas: its information
 // over (x y z roll pitch yaw) about the level.

@@ -2,12 +2,14 @@
 // local map (the mapping paper's beam-based occupancy).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <optional>
+#include <utility>
 
 #include "mapping/surfel_slam.hpp"
 #include "sim/simulator.hpp"
@@ -61,13 +63,15 @@ fs::path slam_dir() {
 }
 
 // A square of flat ground `size_m` across with `objects` (YAML list items) on it, the
-// flagship's rover and its rotating UTM-30, a goal at (goal_x, 0): written to slam_dir().
+// flagship's rover at (start_x, 0) and its rotating UTM-30, a goal at (goal_x, 0): written
+// to slam_dir().
 tools::Scenario flat_world(const std::string& name, double size_m, const std::string& objects,
-                           double goal_x, double time_limit_s) {
+                           double goal_x, double time_limit_s, double start_x = 0.0) {
   const fs::path file = slam_dir() / (name + ".yaml");
   std::ofstream(file) << "name: " << name << "\nworld:\n  terrain: {size_x_m: " << size_m
                       << ", size_y_m: " << size_m << ", generators: [{type: flat}]}\n  objects:\n"
                       << objects << "robot:\n  urdf: " << rover_urdf()
+                      << "\n  start: {x: " << start_x << ", y: 0}"
                       << "\nsensors:\n  - {preset: rotating_utm30, name: utm30}\n"
                          "mission:\n  goal: {x: "
                       << goal_x << ", y: 0}\n  time_limit_s: " << time_limit_s << "\n";
@@ -300,6 +304,47 @@ TEST(SurfelSlamInTheLoop, APriorWidenedAtTurnsTakesBackTheSlipOfATurnInPlace) {
   const double slip = 0.25 * turned;
   EXPECT_GT(held, 0.85 * slip);
   EXPECT_LT(widened, 0.7 * slip);
+}
+
+// What a scan's surfels fix of its pose by themselves (SurfelSlamStats::scan_*_sigma), with
+// the rover standing 12 m from the map's origin (so that the figures must be taken about the
+// sensor, not the origin, where the heading's sigma would read as metres). With three boxes
+// round it, a scan fixes its heading to 1.2 deg and its position to 9 cm (median); on flat
+// ground to 4.5 deg and 18 cm, which is only what the planes' in-plane spread gives (see
+// SurfelRegistrationResult::scene_information). Taken about the origin, the boxes' figure
+// reads 0.30 m.
+TEST(SurfelSlamInTheLoop, ItsStatsSayWhatEachScanFixesOfItsPose) {
+  const auto median_fix = [](const tools::Scenario& scenario) {
+    const sim::World world = sim::World::build(scenario.world, scenario.seed);
+    SlamSetup setup = slam_setup(scenario);
+    setup.config.start_delay_s = 0.0;
+    mapping::SurfelSlam slam(setup.config, scenario.robot, setup.mount);
+    StandingSlam autonomy(slam);
+    sim::Simulator simulator(world, scenario.robot, scenario.simulation);
+    simulator.run(autonomy);
+    const auto median = [](std::vector<double> v) {
+      std::sort(v.begin(), v.end());
+      return v.empty() ? std::nan("") : v[v.size() / 2];
+    };
+    const auto& stats = slam.stats();
+    EXPECT_EQ(stats.scan_horizontal_sigma_m.size(), stats.scan_heading_sigma_rad.size());
+    EXPECT_GE(stats.scan_horizontal_sigma_m.size(), 3u);
+    return std::make_pair(median(stats.scan_horizontal_sigma_m),
+                          median(stats.scan_heading_sigma_rad) * 180.0 / M_PI);
+  };
+  const auto [flat_m, flat_deg] = median_fix(flat_world("fix_flat", 40, "    []\n", 20, 5, 12));
+  const auto [boxes_m, boxes_deg] = median_fix(flat_world(
+      "fix_boxes", 40,
+      "    - {name: a, shape: box, size_m: [1, 1, 1], pose: {x: 17, y: 2}}\n"
+      "    - {name: b, shape: box, size_m: [1, 2, 1], pose: {x: 8, y: 3, yaw_deg: 30}}\n"
+      "    - {name: c, shape: box, size_m: [2, 1, 1], pose: {x: 13, y: -5, yaw_deg: 60}}\n",
+      20, 5, 12));
+  std::printf("a scan fixes, median: flat %.3g m / %.3g deg, with boxes %.3g m / %.3g deg\n",
+              flat_m, flat_deg, boxes_m, boxes_deg);
+  EXPECT_LT(boxes_m, 0.12);
+  EXPECT_LT(boxes_deg, 2.0);
+  EXPECT_GT(flat_m, 1.5 * boxes_m);
+  EXPECT_GT(flat_deg, 2.5 * boxes_deg);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iomanip>
 #include <sstream>
+#include <utility>
 
 #include "tools/provenance.hpp"
 
@@ -114,6 +115,15 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
                  {"loop_edges", k.loop_edges},
                  {"rejected_edges", k.rejected_edges},
                  {"optimizations", k.optimizations}};
+    // What each scan's surfels fixed of its pose by themselves (SurfelSlamStats).
+    const auto spread = [](std::vector<double> values, double scale) {
+      for (double& v : values) v *= scale;
+      const ErrorStats e = error_stats(std::move(values));
+      return json{{"median", e.median}, {"mean", e.mean}, {"min", e.min}, {"max", e.max}};
+    };
+    j["slam"]["scan_fix"] = {{"registrations", k.scan_horizontal_sigma_m.size()},
+                             {"weakest_horizontal_sigma_m", spread(k.scan_horizontal_sigma_m, 1.0)},
+                             {"heading_sigma_deg", spread(k.scan_heading_sigma_rad, 180.0 / M_PI)}};
     if (s.slam_smoothed) j["slam"]["smoothed"] = localization(*s.slam_smoothed);
   }
   if (!s.health_events.empty()) {
