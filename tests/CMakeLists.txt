@@ -64,3 +64,9 @@ add_test(NAME ReportInBrowser
                  $<TARGET_FILE:crossbench> ${PROJECT_SOURCE_DIR}/worlds/narrow.yaml
                  ${PROJECT_BINARY_DIR}/test_tmp/browser)
 set_tests_properties(ReportInBrowser PROPERTIES LABELS closed_loop TIMEOUT 300)
+# The same on a run with SLAM, whose report draws the SLAM's path beside the odometry.
+add_test(NAME ReportInBrowserWithSlam
+         COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_test.js
+                 $<TARGET_FILE:crossbench> ${PROJECT_SOURCE_DIR}/worlds/rubble.yaml
+                 ${PROJECT_BINARY_DIR}/test_tmp/browser_slam)
+set_tests_properties(ReportInBrowserWithSlam PROPERTIES LABELS closed_loop TIMEOUT 300)

@@ -239,6 +239,7 @@ int run_command(const RunOptions& options) {
     write_summary(dir, summary);
   }
   report.samples = observer.samples();
+  if (slam) report.estimate = read_tum(dir / "trajectory_est.tum");
   if (navigator) report.plans = navigator->plans();
   report.waypoints = scenario.simulation.mission.waypoints;
   report.terrain = &world->terrain();

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -26,16 +27,28 @@ json pose(const Eigen::Isometry3d& T) {
   return {cm(p.x()), cm(p.y()), cm(p.z()), std::round(yaw_of(T) * 1000.0) / 1000.0};
 }
 
+// The latest of `poses` (in time order) at or before `t`; the first before that.
+const Eigen::Isometry3d& pose_at(const std::vector<StampedPose>& poses, double t) {
+  const auto after = std::upper_bound(poses.begin(), poses.end(), t,
+                                      [](double v, const StampedPose& p) { return v < p.t; });
+  return after == poses.begin() ? after->T : std::prev(after)->T;
+}
+
 json trajectory(const ReportInputs& in) {
   json t = json::array(), gt = json::array(), est = json::array(), cost = json::array();
-  json speed = json::array(), command = json::array();
+  json odometry = json::array(), speed = json::array(), command = json::array();
   // At most about 2000 samples: enough for every plot and path at screen resolution.
   const std::size_t stride = std::max<std::size_t>(1, in.samples.size() / 2000);
   for (std::size_t k = 0; k < in.samples.size(); k += stride) {
     const auto& s = in.samples[k];
     t.push_back(std::round(robot::to_seconds(s.stamp) * 1000.0) / 1000.0);
     gt.push_back(pose(s.T_world_base));
-    est.push_back(pose(s.T_odom_base));
+    if (in.estimate.empty()) {
+      est.push_back(pose(s.T_odom_base));
+    } else {
+      est.push_back(pose(pose_at(in.estimate, robot::to_seconds(s.stamp))));
+      odometry.push_back(pose(s.T_odom_base));
+    }
     speed.push_back(cm(s.velocity_world.head<2>().norm()));
     command.push_back(cm(std::abs(s.command.linear)));
     if (in.cost) {
@@ -44,8 +57,10 @@ json trajectory(const ReportInputs& in) {
       cost.push_back(std::isfinite(c) ? json(std::round(c * 1000.0) / 1000.0) : json(nullptr));
     }
   }
-  return {{"t", t},         {"gt", gt},           {"est", est},
-          {"speed", speed}, {"command", command}, {"cost", cost}};
+  json out = {{"t", t},         {"gt", gt},           {"est", est},
+              {"speed", speed}, {"command", command}, {"cost", cost}};
+  if (!in.estimate.empty()) out["odometry"] = odometry;
+  return out;
 }
 
 // The true terrain at most 200 nodes a side.

@@ -14,11 +14,15 @@
 #include "sim/simulator.hpp"
 #include "sim/world.hpp"
 #include "tools/map_pictures.hpp"
+#include "tools/trajectory_eval.hpp"
 
 namespace crossbench::tools {
 
 struct ReportInputs {
   std::vector<sim::TrajectorySample> samples;  // the whole run, in order
+  // The pose the autonomy drove on (trajectory_est.tum) where it is not the odometry's (with
+  // localization.method: slam); empty otherwise. The page draws it beside the odometry.
+  std::vector<StampedPose> estimate;
   std::vector<navigation::PlanRecord> plans;
   std::vector<Eigen::Vector2d> waypoints;
   const sim::Heightfield* terrain = nullptr;  // the world's true terrain

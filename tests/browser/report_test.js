@@ -1,8 +1,9 @@
 // Browser test of the run report: a real run's report.html opened from file:// in Debian's
 // Chromium (WebGL through SwiftShader), driven by playwright-core.
 //   node report_test.js CROSSBENCH_BINARY SCENARIO OUT_DIR
-// Checks: no console errors, a WebGL context, the terrain shows where it projects, and the
-// picture changes when the camera is dragged. Screenshots are kept in OUT_DIR.
+// Checks: no console errors, which path is drawn as the estimate, a WebGL context, the terrain
+// shows where it projects, and the picture changes when the camera is dragged. Screenshots are
+// kept in OUT_DIR.
 "use strict";
 const { execFileSync } = require("child_process");
 const fs = require("fs");
@@ -44,6 +45,23 @@ function check(ok, what) {
     await page.screenshot({ path: path.join(out, "report_page.png"), fullPage: true });
     check(await page.$$eval("#expectations tr", (rows) => rows.length) > 1, "the verdicts table has rows");
     check(await page.$$eval("#maps canvas", (c) => c.length) === 4, "four maps are drawn");
+    // The path drawn as the estimate is the pose the autonomy drove on: with SLAM the SLAM's,
+    // named so, with the odometry beside it in its own legend entry and error curve.
+    const paths = await page.evaluate(() => {
+      const R = window.CROSSBENCH_REPORT, T = R.trajectory;
+      const plotted = Array.from(document.querySelectorAll("figcaption")).map((c) => c.textContent).join(" | ");
+      return { slam: !!R.summary.slam, name: document.getElementById("estimate-name").textContent,
+               odometry_shown: !document.getElementById("odometry-legend").hidden,
+               odometry: T.odometry ? T.odometry.length : 0, est: T.est.length, plotted };
+    });
+    if (paths.slam) {
+      check(paths.name === "estimated path (SLAM)" && paths.odometry_shown && paths.odometry === paths.est,
+            `the SLAM's path is drawn as the estimate, the odometry beside it (${paths.odometry} of ${paths.est} samples)`);
+      check(paths.plotted.includes("position (odometry)"), "the localization error is plotted for the odometry too");
+    } else {
+      check(paths.name === "estimated path (odometry)" && !paths.odometry_shown && paths.odometry === 0,
+            "the odometry's path is drawn as the estimate");
+    }
 
     // Then the 3D view alone, filling the window.
     await page.goto(page_url + "#only3d");

@@ -63,6 +63,16 @@
     metric("ATE rmse (" + loc.estimate + ")", loc.ate_m.rmse, "m");
     metric("RPE per metre", fmt(loc.rpe_per_m.translation_m.rmse, 3) + " m, " + fmt(loc.rpe_per_m.rotation_deg.rmse) + " deg");
   }
+  var slam = S.slam;
+  if (slam) {
+    if (slam.smoothed) metric("ATE rmse (SLAM, smoothed by the pose graph)", slam.smoothed.ate_m.rmse, "m");
+    metric("SLAM scans registered", slam.registered + " of " + slam.scans + ", " + slam.loop_edges + " loop edges");
+    // What a scan's surfels fix of its pose without the odometry's prior (summary.json's
+    // slam.scan_fix): where it is much looser than the prior, the prior carries the pose.
+    var fix = slam.scan_fix;
+    if (fix && fix.registrations)
+      metric("a scan fixes by itself (median)", fmt(fix.weakest_horizontal_sigma_m.median, 3) + " m, " + fmt(fix.heading_sigma_deg.median) + " deg");
+  }
   var maps = S.maps;
   if (maps) {
     metric("elevation rmse", maps.elevation_rmse_m, "m");
@@ -79,6 +89,12 @@
 
   // ---- Maps with the paths over them ----
   var T = R.trajectory || { t: [], gt: [], est: [], cost: [] };
+  // With SLAM the estimate is the SLAM's, and the odometry is drawn beside it.
+  if (T.odometry) {
+    document.getElementById("estimate-name").textContent = "estimated path (SLAM)";
+    document.getElementById("odometry-legend").hidden = false;
+    document.getElementById("odometry-legend-3d").hidden = false;
+  }
   var mapsDiv = document.getElementById("maps");
   var extent = R.maps && R.maps.extent;
   var captions = { occupancy: "occupancy (free, occupied, occluded, unknown)",
@@ -122,6 +138,7 @@
       });
       if (R.plans && R.plans.length) drawPolyline(ctx, R.plans[R.plans.length - 1].path, toPx, "#1fd3e6", w);
       drawPolyline(ctx, T.gt, toPx, "#ffffff", w, "rgba(0,0,0,0.7)");
+      if (T.odometry) drawPolyline(ctx, T.odometry, toPx, "#ffd400", w * 0.7);
       drawPolyline(ctx, T.est, toPx, "#e6301e", w);
       (R.waypoints || []).forEach(function (q, i, all) {
         var a = toPx(q[0], q[1]);
@@ -219,9 +236,12 @@
     plot("speed", "m/s", [{ name: "true", t: T.t, y: T.speed, colour: "#1d2330" },
                           { name: "commanded", t: T.t, y: T.command, colour: "#2e86c1" }],
          { min: 0, bands: faultBands });
-    plot("localization error, estimate minus truth", "m", [{ name: "position", t: T.t,
-      y: T.gt.map(function (g, k) { var e = T.est[k]; return Math.hypot(e[0] - g[0], e[1] - g[1], e[2] - g[2]); }),
-      colour: "#e6301e" }], { min: 0 });
+    var error_of = function (path) {
+      return T.gt.map(function (g, k) { var e = path[k]; return Math.hypot(e[0] - g[0], e[1] - g[1], e[2] - g[2]); });
+    };
+    var errors = [{ name: T.odometry ? "position (SLAM)" : "position", t: T.t, y: error_of(T.est), colour: "#e6301e" }];
+    if (T.odometry) errors.push({ name: "position (odometry)", t: T.t, y: error_of(T.odometry), colour: "#d4ac0d" });
+    plot("localization error, estimate minus truth", "m", errors, { min: 0 });
     if (T.cost && T.cost.length) {
       plot("cost under the robot (final cost map; lethal and unknown left out)", "", [{ name: "cost", t: T.t,
         y: T.cost.map(function (v) { return v === null ? NaN : v; }), colour: "#b9770e" }], { min: 0 });
@@ -386,6 +406,7 @@
         return G.z[j * nx + i];
       }
       line(T.gt, 0xffffff, 0.05);
+      if (T.odometry) line(T.odometry, 0xffd400, 0.04);
       line(T.est, 0xe6301e, 0.05);
       if (R.plans && R.plans.length) line(R.plans[R.plans.length - 1].path, 0x1fd3e6, 0.08);
 
