@@ -27,7 +27,7 @@ json pose(const Eigen::Isometry3d& T) {
   return {cm(p.x()), cm(p.y()), cm(p.z()), std::round(yaw_of(T) * 1000.0) / 1000.0};
 }
 
-// The latest of `poses` (in time order) at or before `t`; the first before that.
+// The latest of `poses` (in time order) at or before `t`, or the first if `t` precedes them.
 const Eigen::Isometry3d& pose_at(const std::vector<StampedPose>& poses, double t) {
   const auto after = std::upper_bound(poses.begin(), poses.end(), t,
                                       [](double v, const StampedPose& p) { return v < p.t; });
