@@ -50,7 +50,7 @@ struct SurfelRegistrationResult {
   // The same assignment's information from the surfels alone, without the prior: what the
   // scene fixes of the pose as the fit weighs it against the prior. Each plane's Gaussian is
   // spread in-plane by a few cells, not infinitely, so even a level floor counts as fixing
-  // the horizontal position a little (0.16 m on tests/slam_test's).
+  // the horizontal position a little (0.18 m on tests/slam_test's).
   Eigen::Matrix<double, 6, 6> scene_information = Eigen::Matrix<double, 6, 6>::Zero();
   int iterations = 0;
   int matched = 0;  // scene surfels with a model surfel in their neighbourhood, at the end

@@ -236,11 +236,11 @@
     plot("speed", "m/s", [{ name: "true", t: T.t, y: T.speed, colour: "#1d2330" },
                           { name: "commanded", t: T.t, y: T.command, colour: "#2e86c1" }],
          { min: 0, bands: faultBands });
-    var error_of = function (path) {
+    var errorOf = function (path) {
       return T.gt.map(function (g, k) { var e = path[k]; return Math.hypot(e[0] - g[0], e[1] - g[1], e[2] - g[2]); });
     };
-    var errors = [{ name: T.odometry ? "position (SLAM)" : "position", t: T.t, y: error_of(T.est), colour: "#e6301e" }];
-    if (T.odometry) errors.push({ name: "position (odometry)", t: T.t, y: error_of(T.odometry), colour: "#d4ac0d" });
+    var errors = [{ name: T.odometry ? "position (SLAM)" : "position", t: T.t, y: errorOf(T.est), colour: "#e6301e" }];
+    if (T.odometry) errors.push({ name: "position (odometry)", t: T.t, y: errorOf(T.odometry), colour: "#d4ac0d" });
     plot("localization error, estimate minus truth", "m", errors, { min: 0 });
     if (T.cost && T.cost.length) {
       plot("cost under the robot (final cost map; lethal and unknown left out)", "", [{ name: "cost", t: T.t,
