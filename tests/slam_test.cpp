@@ -312,7 +312,8 @@ TEST(SurfelSlamInTheLoop, APriorWidenedAtTurnsTakesBackTheSlipOfATurnInPlace) {
 // round it, a scan fixes its heading to 1.2 deg and its position to 9 cm (median); on flat
 // ground to 4.5 deg and 18 cm, which is only what the planes' in-plane spread gives (see
 // SurfelRegistrationResult::scene_information). Taken about the origin, the boxes' figure
-// reads 0.30 m.
+// reads 0.30 m: the 0.12 m bound lies between the two. The walls must fix both clearly
+// better than the floor alone; the ratios asked (1.5 and 2.5) are under the measured 2 and 3.8.
 TEST(SurfelSlamInTheLoop, ItsStatsSayWhatEachScanFixesOfItsPose) {
   const auto median_fix = [](const tools::Scenario& scenario) {
     const sim::World world = sim::World::build(scenario.world, scenario.seed);
