@@ -10,6 +10,8 @@ add_library(crossbench_mapping
   drivability.cpp
   elevation_map.cpp
   grid_window.cpp
+  ground_grid.cpp
+  ground_refinement.cpp
   map_builder.cpp
   occupancy_map.cpp
   occupancy_table.cpp

@@ -105,7 +105,8 @@ SurfelSlam::SurfelSlam(const SurfelSlamConfig& config, const robot::RobotModel& 
       mount_(mount),
       self_filter_(robot, config.self_filter_margin_m,
                    config.self_filter_margin_m + 3.0 * mount.range_sigma_m),
-      local_map_(config.local_map) {
+      local_map_(config.local_map),
+      ground_(config.ground) {
   if (!(config.scan_period_s > 0.0) || !(config.key_pose_distance_m > 0.0) ||
       !(config.edge_radius_m >= 0.0) || !(config.max_range_m > 0.0))
     throw std::invalid_argument(
@@ -210,6 +211,7 @@ void SurfelSlam::close_scan() {
         angle_of(correction) <= config_.max_correction_rad) {
       T_local_sensor = r.T_model_scene;
       ++stats_.registered;
+      if (config_.ground_refinement) T_local_sensor = refined_on_ground(deskewed->beams, r);
     } else {
       ++stats_.rejected;
     }
@@ -223,12 +225,37 @@ void SurfelSlam::close_scan() {
   }
   local_map_.recentre(T_local_sensor.translation());
   local_map_.insert_scan(beams);
+  if (config_.ground_refinement) {
+    std::vector<Eigen::Vector3d> points;
+    points.reserve(beams.size());
+    for (const ScanBeam& b : beams) points.push_back(b.point);
+    ground_.recentre(T_local_sensor.translation().head<2>());
+    ground_.insert(points);
+  }
 
   last_scan_T_odom_base_ = T_odom_base;
   const Eigen::Isometry3d T_local_base = T_local_odom_ * T_odom_base;
   if (!started_ || wants_key_view(T_local_base)) add_key_view(T_local_base);
   started_ = true;
   update_correction();
+}
+
+Eigen::Isometry3d SurfelSlam::refined_on_ground(const std::vector<ScanBeam>& beams,
+                                                const SurfelRegistrationResult& registered) {
+  Matrix6 covariance = 0.5 * (registered.covariance + registered.covariance.transpose());
+  if (!positive_definite(covariance)) return registered.T_model_scene;
+  Matrix6 information = covariance.inverse();
+  information = 0.5 * (information + information.transpose());
+  GroundRefinementConfig fit = config_.ground_fit;
+  fit.range_sigma_m = mount_.range_sigma_m;
+  const GroundRefinementResult g =
+      refine_on_ground(beams, ground_, registered.T_model_scene, information, fit);
+  const Eigen::Isometry3d correction = registered.T_model_scene.inverse() * g.T_local_sensor;
+  if (g.points == 0 || correction.translation().norm() > config_.max_ground_correction_m ||
+      angle_of(correction) > config_.max_ground_correction_rad)
+    return registered.T_model_scene;
+  ++stats_.ground_refined;
+  return g.T_local_sensor;
 }
 
 // A key view every key_pose_distance_m of travel, and sooner (after a metre) where the robot

@@ -18,6 +18,8 @@
 #include <optional>
 #include <vector>
 
+#include "mapping/ground_grid.hpp"
+#include "mapping/ground_refinement.hpp"
 #include "mapping/pose_buffer.hpp"
 #include "mapping/pose_graph.hpp"
 #include "mapping/scan_projection.hpp"
@@ -118,12 +120,21 @@ struct SurfelSlamConfig {
   double max_correction_rad = 0.1;
   double max_edge_correction_m = 1.5;
   double max_edge_correction_rad = 0.2;
+  // Each registered scan refined on a fine ground grid (ground_refinement.hpp) under the
+  // registration's result and information; a refinement that moves it further than these is
+  // not taken.
+  bool ground_refinement = false;
+  GroundGridConfig ground;
+  GroundRefinementConfig ground_fit;
+  double max_ground_correction_m = 0.2;
+  double max_ground_correction_rad = 0.02;
 };
 
 struct SurfelSlamStats {
-  int scans = 0;       // 3D scans closed
-  int registered = 0;  // of them, placed by registration
-  int rejected = 0;    // registrations not trusted (the scan placed by odometry)
+  int scans = 0;           // 3D scans closed
+  int registered = 0;      // of them, placed by registration
+  int ground_refined = 0;  // of those, refined on the ground grid
+  int rejected = 0;        // registrations not trusted (the scan placed by odometry)
   int key_poses = 0;
   int edges = 0;  // to the previous key pose and loop edges
   int loop_edges = 0;
@@ -176,6 +187,8 @@ class SurfelSlam {
     bool closed = false;       // it has a loop edge
   };
   void close_scan();
+  Eigen::Isometry3d refined_on_ground(const std::vector<ScanBeam>& beams,
+                                      const SurfelRegistrationResult& registered);
   bool wants_key_view(const Eigen::Isometry3d& T_local_base) const;
   void add_key_view(const Eigen::Isometry3d& T_local_base);
   void update_correction();
@@ -188,6 +201,7 @@ class SurfelSlam {
   robot::TimeNs scan_start_ = -1;
   robot::TimeNs first_odometry_ = -1;
   SurfelMap local_map_;
+  GroundGrid ground_;
   bool started_ = false;
   int scans_since_key_ = 0;
   // The local frame against the odometry frame, from the last 3D scan's registration.

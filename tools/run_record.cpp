@@ -114,6 +114,7 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
                  {"edges", k.edges},
                  {"loop_edges", k.loop_edges},
                  {"rejected_edges", k.rejected_edges},
+                 {"ground_refined", k.ground_refined},
                  {"optimizations", k.optimizations}};
     // What each scan's surfels fixed of its pose by themselves (SurfelSlamStats).
     const auto spread = [](std::vector<double> values, double scale) {

@@ -43,6 +43,11 @@ localization:
   # The rover turns in place at each waypoint, where its wheels scrub on the regolith: the
   # odometry gained 0.17 m at one corner (seed 2), which a 5 cm prior made the scans follow.
   turn_slip_m_per_rad: 0.3
+  # Each scan refined on a 0.2 m ground grid after its surfel registration: on this open
+  # field a scan's surfels fix its position to about 15 cm (summary.json's slam.scan_fix),
+  # the ground's slopes to about 2 cm. Seeds 1-16: online ATE 6.6 cm on average, smoothed
+  # 5.8 (without: 9.4 and 7.1). See mapping/README.md.
+  ground_refinement: true
 
 mission:
   waypoints: [{x: 13, y: -13}, {x: 13, y: 13}, {x: -13, y: 13}, {x: -13, y: -13}]

@@ -21,6 +21,7 @@
 #include <memory>
 #include <unordered_map>
 
+#include "mapping/ground_refinement.hpp"
 #include "mapping/pcl_registration.hpp"
 #include "mapping/surfel_map.hpp"
 #include "mapping/surfel_registration.hpp"
@@ -256,6 +257,30 @@ void BM_SurfelFromTruth(benchmark::State& state) {
   from_truth(state, insert, align);
 }
 
+// The ground refinement alone from the true pose, under a weak prior (1 m, 0.1 rad), onto a
+// ground grid of the earlier scans at their true poses.
+void BM_GroundFromTruth(benchmark::State& state) {
+  std::unique_ptr<mapping::GroundGrid> grid;
+  const auto insert = [&](int k, const Eigen::Isometry3d& T) {
+    if (k == 0) grid = std::make_unique<mapping::GroundGrid>();
+    grid->recentre(T.translation().head<2>());
+    std::vector<Eigen::Vector3d> points;
+    for (const auto& b : scan_beams(k, T, 0.0)) points.push_back(b.point);
+    grid->insert(points);
+  };
+  Eigen::Matrix<double, 6, 1> sigma;
+  sigma << 1, 1, 1, 0.1, 0.1, 0.1;
+  const Eigen::Matrix<double, 6, 6> weak = sigma.cwiseProduct(sigma).cwiseInverse().asDiagonal();
+  const auto align = [&](int k, const Eigen::Isometry3d& T) {
+    mapping::GroundRefinementConfig config;
+    config.range_sigma_m = sequence().sigma_m;
+    return mapping::refine_on_ground(scan_beams(k, Eigen::Isometry3d::Identity(), 0.0), *grid, T,
+                                     mapping::information_about(weak, -T.translation()), config)
+        .T_local_sensor;
+  };
+  from_truth(state, insert, align);
+}
+
 // As FromTruth, but each scan (the third to the third last) against a map of every other scan
 // at its true pose, ahead as well as behind. A map of the past alone has seen what lies ahead
 // only from farther back, and draws a scan back along the track (mapping/README.md): this is
@@ -361,6 +386,7 @@ BENCHMARK_CAPTURE(BM_Pcl, ndt, mapping::PclMethod::ndt)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 BENCHMARK(BM_SurfelFromTruth)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_GroundFromTruth)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_SurfelFromTruthBothSides)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_CAPTURE(BM_PclFromTruth, gicp, mapping::PclMethod::gicp)
     ->Unit(benchmark::kMillisecond)

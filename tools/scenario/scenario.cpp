@@ -627,6 +627,9 @@ class ScenarioParser {
         m.number("prediction_slip_sigmas", c.prediction_slip_sigmas, Range::between(0.0, 1000.0));
     c.turn_slip_m_per_rad =
         m.number("turn_slip_m_per_rad", c.turn_slip_m_per_rad, Range::between(0.0, 100.0));
+    c.ground_refinement = m.boolean("ground_refinement", c.ground_refinement);
+    c.ground.resolution_m =
+        m.number("ground_resolution_m", c.ground.resolution_m, Range::between(0.05, 1.0));
     m.finish();
   }
 

@@ -1,0 +1,91 @@
+#include "mapping/ground_refinement.hpp"
+
+#include <Eigen/Cholesky>
+
+#include <algorithm>
+#include <cmath>
+
+#include "mapping/surfel_registration.hpp"
+
+namespace crossbench::mapping {
+
+namespace {
+
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
+using Vector6 = Eigen::Matrix<double, 6, 1>;
+
+}  // namespace
+
+GroundRefinementResult refine_on_ground(const std::vector<ScanBeam>& beams, const GroundGrid& grid,
+                                        const Eigen::Isometry3d& initial,
+                                        const Matrix6& prior_information,
+                                        const GroundRefinementConfig& config) {
+  GroundRefinementResult result;
+  result.T_local_sensor = initial;
+  if (beams.empty()) return result;
+  const Eigen::Vector3d s = initial.translation();
+  const Matrix6 prior = information_about(prior_information, s);
+  const std::size_t stride =
+      std::max<std::size_t>(1, beams.size() / std::max(1, config.max_points));
+  const double range_variance = config.range_sigma_m * config.range_sigma_m;
+  const double floor_variance = config.floor_sigma_m * config.floor_sigma_m;
+  const double cauchy = config.cauchy_sigmas * config.cauchy_sigmas;
+  const double max_slope2 = config.max_slope * config.max_slope;
+  const double max_variance = config.max_residual_sigma_m * config.max_residual_sigma_m;
+  Eigen::Isometry3d T = initial;
+  Vector6 total = Vector6::Zero();  // the perturbation from `initial`, to first order
+  Matrix6 ground = Matrix6::Zero();
+  for (int iteration = 0; iteration < config.max_iterations; ++iteration) {
+    ground.setZero();
+    Vector6 gradient = Vector6::Zero();
+    int points = 0;
+    for (std::size_t k = 0; k < beams.size(); k += stride) {
+      const ScanBeam& b = beams[k];
+      const Eigen::Vector3d ray = b.point - b.origin;
+      if (b.point.norm() > config.max_range_m) continue;
+      const Eigen::Vector3d p = T * b.point;
+      GroundPlane plane;
+      if (!grid.plane_at(p.x(), p.y(), plane)) continue;
+      // Not ground: a wall's or a box's face, or a cell that mixes a top with a side.
+      if (plane.slope.squaredNorm() > max_slope2 || plane.residual_variance > max_variance)
+        continue;
+      const double height = plane.height + plane.slope.dot(p.head<2>() - plane.centre);
+      const double r = p.z() - height;
+      const Eigen::Vector3d g(-plane.slope.x(), -plane.slope.y(), 1.0);
+      // Range noise moves a return along its beam, and its height above the plane by g.u.
+      const double along = g.dot(T.linear() * ray.normalized());
+      const double variance =
+          range_variance * along * along + plane.residual_variance + floor_variance;
+      double w = 1.0 / variance;
+      w /= 1.0 + r * r * w / cauchy;
+      w *= config.information_scale;
+      Vector6 J;
+      J.head<3>() = g;
+      J.tail<3>() = (p - s).cross(g);
+      ground.noalias() += w * J * J.transpose();
+      gradient.noalias() += w * r * J;
+      ++points;
+    }
+    result.points = points;
+    result.iterations = iteration + 1;
+    if (points == 0) break;
+    const Matrix6 H = ground + prior;
+    const Vector6 step = -H.ldlt().solve(gradient + prior * total);
+    if (!step.allFinite()) break;
+    const Eigen::Vector3d w = step.tail<3>();
+    const double angle = w.norm();
+    const Eigen::Matrix3d R = angle > 0 ? Eigen::AngleAxisd(angle, w / angle).toRotationMatrix()
+                                        : Eigen::Matrix3d::Identity();
+    Eigen::Isometry3d perturbation = Eigen::Isometry3d::Identity();
+    perturbation.linear() = R;
+    perturbation.translation() = s + step.head<3>() - R * s;
+    T = perturbation * T;
+    total += step;
+    if (step.head<3>().norm() < config.converged_m && angle < config.converged_rad) break;
+  }
+  result.T_local_sensor = T;
+  result.information = information_about(0.5 * (ground + ground.transpose()), -s);
+  return result;
+}
+
+}  // namespace crossbench::mapping

@@ -1,0 +1,157 @@
+// The fine ground grid and a scan's pose refined on it, on surfaces with known answers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "mapping/ground_grid.hpp"
+#include "mapping/ground_refinement.hpp"
+#include "mapping/surfel_registration.hpp"
+
+namespace crossbench::test {
+namespace {
+
+using mapping::GroundGrid;
+using mapping::GroundPlane;
+using mapping::ScanBeam;
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// Rough ground: slopes every way at 1-2 m, a few centimetres high.
+double bumpy(double x, double y) {
+  return 0.06 * std::sin(2 * std::numbers::pi * x / 1.3) +
+         0.05 * std::sin(2 * std::numbers::pi * (0.6 * x + 0.8 * y) / 1.7) +
+         0.04 * std::cos(2 * std::numbers::pi * y / 2.1);
+}
+
+// Points of z = surface(x, y) scattered over a square of half-side `half` round (cx, cy).
+template <typename Surface>
+std::vector<Eigen::Vector3d> sample(Surface surface, double cx, double cy, double half, int n,
+                                    unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-half, half);
+  std::vector<Eigen::Vector3d> out;
+  for (int i = 0; i < n; ++i) {
+    const double x = cx + u(rng), y = cy + u(rng);
+    out.emplace_back(x, y, surface(x, y));
+  }
+  return out;
+}
+
+// The points as a scan from `T_local_sensor`: beams in the sensor's frame.
+std::vector<ScanBeam> as_scan(const std::vector<Eigen::Vector3d>& points,
+                              const Eigen::Isometry3d& T_local_sensor) {
+  const Eigen::Isometry3d T_sensor_local = T_local_sensor.inverse();
+  std::vector<ScanBeam> beams;
+  for (const Eigen::Vector3d& p : points)
+    beams.push_back({Eigen::Vector3d::Zero(), T_sensor_local * p, 0.0});
+  return beams;
+}
+
+// A weak prior about the sensor at `s`, carried to the local frame's origin.
+Matrix6 weak_prior(const Eigen::Vector3d& s) {
+  Eigen::Matrix<double, 6, 1> sigma;
+  sigma << 1, 1, 1, 0.1, 0.1, 0.1;
+  return mapping::information_about(sigma.cwiseProduct(sigma).cwiseInverse().asDiagonal(), -s);
+}
+
+Eigen::Isometry3d sensor_at(double x, double y, double z, double yaw) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translate(Eigen::Vector3d(x, y, z));
+  T.rotate(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+  return T;
+}
+
+TEST(GroundGrid, ACellsPlaneIsItsPointsHeightAndItsNeighbourhoodsSlope) {
+  GroundGrid grid;
+  const auto plane = [](double x, double y) { return 0.3 + 0.2 * x - 0.1 * y; };
+  grid.insert(sample(plane, 1.0, -2.0, 2.0, 20000, 1));
+  for (const auto& [x, y] : {std::pair{1.03, -2.11}, std::pair{-0.5, -3.3}, std::pair{2.4, -0.6}}) {
+    GroundPlane p;
+    ASSERT_TRUE(grid.plane_at(x, y, p)) << x << ", " << y;
+    EXPECT_NEAR(p.slope.x(), 0.2, 1e-9);
+    EXPECT_NEAR(p.slope.y(), -0.1, 1e-9);
+    EXPECT_NEAR(p.height + p.slope.dot(Eigen::Vector2d(x, y) - p.centre), plane(x, y), 1e-9);
+    EXPECT_NEAR(p.residual_variance, 0.0, 1e-12);
+  }
+  GroundPlane p;
+  EXPECT_FALSE(grid.plane_at(5.0, 5.0, p)) << "a cell with no points has no plane";
+  // Recentred far off, the window forgets what it held there.
+  grid.recentre(Eigen::Vector2d(100.0, 0.0));
+  grid.recentre(Eigen::Vector2d(0.0, 0.0));
+  EXPECT_FALSE(grid.plane_at(1.03, -2.11, p));
+}
+
+TEST(GroundGrid, ACellForgetsPastItsPointLimit) {
+  mapping::GroundGridConfig config;
+  config.max_points = 50;
+  GroundGrid grid(config);
+  const auto at = [](double h) { return [h](double, double) { return h; }; };
+  grid.insert(sample(at(0.0), 0.0, 0.0, 1.0, 20000, 2));
+  grid.insert(sample(at(1.0), 0.0, 0.0, 1.0, 20000, 3));
+  GroundPlane p;
+  ASSERT_TRUE(grid.plane_at(0.05, 0.05, p));
+  // 20,000 points over 100 cells, 200 a cell: the old ones weigh (49/50)^200 = 2 % at the end.
+  EXPECT_NEAR(p.height, 1.0, 0.05);
+}
+
+TEST(GroundRefinement, RecoversAKnownOffsetOnRoughGround) {
+  GroundGrid grid;
+  grid.insert(sample(bumpy, 0.0, 0.0, 8.0, 200000, 4));
+  const Eigen::Isometry3d truth = sensor_at(0.5, -0.3, 0.8, 20 * kDeg);
+  const auto scan = as_scan(sample(bumpy, 0.5, -0.3, 6.0, 20000, 5), truth);
+  Eigen::Isometry3d offset = sensor_at(0.05, -0.03, 0.02, 0.5 * kDeg);
+  const Eigen::Isometry3d start = offset * truth;
+  mapping::GroundRefinementConfig config;
+  config.range_sigma_m = 0.0;
+  const auto r =
+      mapping::refine_on_ground(scan, grid, start, weak_prior(start.translation()), config);
+  const Eigen::Isometry3d error = truth.inverse() * r.T_local_sensor;
+  EXPECT_LT(error.translation().norm(), 0.003) << error.translation().transpose();
+  EXPECT_LT(Eigen::AngleAxisd(error.linear()).angle(), 0.05 * kDeg);
+  EXPECT_GT(r.points, 5000);
+}
+
+TEST(GroundRefinement, OnAFlatFloorFixesTheHeightAndLeavesTheRestToThePrior) {
+  GroundGrid grid;
+  const auto floor = [](double, double) { return 0.0; };
+  grid.insert(sample(floor, 0.0, 0.0, 8.0, 200000, 6));
+  const Eigen::Isometry3d truth = sensor_at(0.0, 0.0, 0.8, 0.0);
+  const auto scan = as_scan(sample(floor, 0.0, 0.0, 6.0, 20000, 7), truth);
+  const Eigen::Isometry3d start = sensor_at(0.07, 0.04, 0.83, 0.3 * kDeg);
+  const auto r = mapping::refine_on_ground(scan, grid, start, weak_prior(start.translation()));
+  EXPECT_NEAR(r.T_local_sensor.translation().z(), 0.8, 0.001);
+  EXPECT_NEAR(r.T_local_sensor.translation().x(), 0.07, 1e-4) << "a floor says nothing of x";
+  EXPECT_NEAR(r.T_local_sensor.translation().y(), 0.04, 1e-4);
+  const Eigen::Matrix3d R = r.T_local_sensor.linear();
+  EXPECT_NEAR(std::atan2(R(1, 0), R(0, 0)), 0.3 * kDeg, 1e-6) << "nor of the heading";
+}
+
+TEST(GroundRefinement, ASteepFaceIsNotGround) {
+  GroundGrid grid;
+  // A 56 deg face (a boulder's or a wall's, rising 1.5 m a metre): its slope would pull the
+  // scan across it by whatever its planes are off, and no wheel drives on it.
+  const auto face = [](double x, double) { return 1.5 * x; };
+  grid.insert(sample(face, 2.0, 0.0, 0.5, 20000, 8));
+  const Eigen::Isometry3d truth = sensor_at(0.0, 0.0, 0.8, 0.0);
+  const auto scan = as_scan(sample(face, 2.0, 0.0, 0.5, 5000, 9), truth);
+  const Eigen::Isometry3d start = sensor_at(0.05, 0.0, 0.8, 0.0);
+  const auto r = mapping::refine_on_ground(scan, grid, start, weak_prior(start.translation()));
+  EXPECT_EQ(r.points, 0);
+  EXPECT_TRUE(r.T_local_sensor.isApprox(start));
+  // The same face at a drivable slope is ground: it fixes the distance along its normal.
+  const auto slope = [](double x, double) { return 0.4 * x; };
+  GroundGrid drivable;
+  drivable.insert(sample(slope, 2.0, 0.0, 0.5, 20000, 8));
+  const auto on_slope =
+      mapping::refine_on_ground(as_scan(sample(slope, 2.0, 0.0, 0.5, 5000, 9), truth), drivable,
+                                start, weak_prior(start.translation()));
+  EXPECT_GT(on_slope.points, 4000);
+  const Eigen::Vector3d normal = Eigen::Vector3d(-0.4, 0.0, 1.0).normalized();
+  EXPECT_NEAR(normal.dot(start.translation() - truth.translation()), -0.0186, 1e-4);
+  EXPECT_NEAR(normal.dot(on_slope.T_local_sensor.translation() - truth.translation()), 0.0, 0.001);
+}
+
+}  // namespace
+}  // namespace crossbench::test
