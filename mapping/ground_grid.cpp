@@ -30,9 +30,11 @@ void GroundGrid::recentre(const Eigen::Vector2d& centre) {
   if (window_.move_to(centre, [this](std::size_t i) { cells_[i] = Moments{}; })) ++version_;
 }
 
-void GroundGrid::insert(const std::vector<Eigen::Vector3d>& points) {
+void GroundGrid::insert(const std::vector<ScanBeam>& beams, double range_sigma_m) {
+  const double variance = range_sigma_m * range_sigma_m;
   const double keep = (config_.max_points - 1.0) / config_.max_points;
-  for (const Eigen::Vector3d& p : points) {
+  for (const ScanBeam& b : beams) {
+    const Eigen::Vector3d& p = b.point;
     const CellIndex c = window_.cell_of(p.x(), p.y());
     if (!window_.contains(c)) continue;
     Moments& m = cells_[window_.index(c)];
@@ -40,6 +42,7 @@ void GroundGrid::insert(const std::vector<Eigen::Vector3d>& points) {
       m.n *= keep;
       m.sum *= keep;
       m.second *= keep;
+      m.noise *= keep;
     }
     const Eigen::Vector2d centre = window_.centre_of(c);
     const double x = p.x() - centre.x(), y = p.y() - centre.y(), z = p.z();
@@ -47,6 +50,12 @@ void GroundGrid::insert(const std::vector<Eigen::Vector3d>& points) {
     m.sum += Eigen::Vector3d(x, y, z);
     m.second +=
         (Eigen::Matrix<double, 6, 1>() << x * x, x * y, y * y, x * z, y * z, z * z).finished();
+    if (variance > 0.0) {
+      const Eigen::Vector3d u = (b.point - b.origin).normalized();
+      m.noise += variance * (Eigen::Matrix<double, 6, 1>() << u.x() * u.x(), u.x() * u.y(),
+                             u.y() * u.y(), u.x() * u.z(), u.y() * u.z(), u.z() * u.z())
+                                .finished();
+    }
   }
   ++version_;
 }
@@ -80,12 +89,13 @@ bool GroundGrid::fit(CellIndex cell, GroundPlane& out) const {
       sx += m.sum.x() + m.n * dx;
       sy += m.sum.y() + m.n * dy;
       sz += m.sum.z();
-      xx += m.second[0] + 2 * dx * m.sum.x() + m.n * dx * dx;
-      xy += m.second[1] + dx * m.sum.y() + dy * m.sum.x() + m.n * dx * dy;
-      yy += m.second[2] + 2 * dy * m.sum.y() + m.n * dy * dy;
-      xz += m.second[3] + dx * m.sum.z();
-      yz += m.second[4] + dy * m.sum.z();
-      zz += m.second[5];
+      // Less the noise's own second moments: the fit is of the surface, not of its noise.
+      xx += m.second[0] - m.noise[0] + 2 * dx * m.sum.x() + m.n * dx * dx;
+      xy += m.second[1] - m.noise[1] + dx * m.sum.y() + dy * m.sum.x() + m.n * dx * dy;
+      yy += m.second[2] - m.noise[2] + 2 * dy * m.sum.y() + m.n * dy * dy;
+      xz += m.second[3] - m.noise[3] + dx * m.sum.z();
+      yz += m.second[4] - m.noise[4] + dy * m.sum.z();
+      zz += m.second[5] - m.noise[5];
     }
   }
   if (n < kMinFitPoints) return false;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "mapping/grid_window.hpp"
+#include "mapping/surfel_map.hpp"
 
 namespace crossbench::mapping {
 
@@ -44,8 +45,11 @@ class GroundGrid {
   const GroundGridConfig& config() const { return config_; }
   // Moves the window so that `centre` (local frame, metres) is in its middle.
   void recentre(const Eigen::Vector2d& centre);
-  // Points in the local frame; those outside the window are skipped.
-  void insert(const std::vector<Eigen::Vector3d>& points);
+  // Returns in the local frame, with the scanner's range noise (one sigma); those outside the
+  // window are skipped. The noise moves a return along its beam, and a grazing beam's point
+  // lower as it moves out: fitted as it is, a cell seen from one place would slope down away
+  // from it. So each cell also sums its returns' noise covariance, which the fit takes out.
+  void insert(const std::vector<ScanBeam>& beams, double range_sigma_m);
   // The plane of the cell under (x, y): false where the cell holds fewer than 2 points or
   // its 3x3 neighbourhood too few to fit a slope. Fitted planes are cached until the next
   // insert.
@@ -57,6 +61,7 @@ class GroundGrid {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();  // of (x, y, z) less the cell centre's xy
     // xx, xy, yy, xz, yz, zz of the same
     Eigen::Matrix<double, 6, 1> second = Eigen::Matrix<double, 6, 1>::Zero();
+    Eigen::Matrix<double, 6, 1> noise = Eigen::Matrix<double, 6, 1>::Zero();  // sigma^2 u u'
   };
   struct CachedPlane {
     unsigned version = 0;  // of the grid when fitted; 0 never

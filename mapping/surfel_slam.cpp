@@ -226,11 +226,8 @@ void SurfelSlam::close_scan() {
   local_map_.recentre(T_local_sensor.translation());
   local_map_.insert_scan(beams);
   if (config_.ground_refinement) {
-    std::vector<Eigen::Vector3d> points;
-    points.reserve(beams.size());
-    for (const ScanBeam& b : beams) points.push_back(b.point);
     ground_.recentre(T_local_sensor.translation().head<2>());
-    ground_.insert(points);
+    ground_.insert(beams, mount_.range_sigma_m);
   }
 
   last_scan_T_odom_base_ = T_odom_base;

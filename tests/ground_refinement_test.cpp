@@ -39,6 +39,13 @@ std::vector<Eigen::Vector3d> sample(Surface surface, double cx, double cy, doubl
   return out;
 }
 
+// The points as a noise-free scan from above the origin, for a grid.
+std::vector<ScanBeam> beams_of(const std::vector<Eigen::Vector3d>& points) {
+  std::vector<ScanBeam> beams;
+  for (const Eigen::Vector3d& p : points) beams.push_back({Eigen::Vector3d(0, 0, 1), p, 0.0});
+  return beams;
+}
+
 // The points as a scan from `T_local_sensor`: beams in the sensor's frame.
 std::vector<ScanBeam> as_scan(const std::vector<Eigen::Vector3d>& points,
                               const Eigen::Isometry3d& T_local_sensor) {
@@ -66,7 +73,7 @@ Eigen::Isometry3d sensor_at(double x, double y, double z, double yaw) {
 TEST(GroundGrid, ACellsPlaneIsItsPointsHeightAndItsNeighbourhoodsSlope) {
   GroundGrid grid;
   const auto plane = [](double x, double y) { return 0.3 + 0.2 * x - 0.1 * y; };
-  grid.insert(sample(plane, 1.0, -2.0, 2.0, 20000, 1));
+  grid.insert(beams_of(sample(plane, 1.0, -2.0, 2.0, 20000, 1)), 0.0);
   for (const auto& [x, y] : {std::pair{1.03, -2.11}, std::pair{-0.5, -3.3}, std::pair{2.4, -0.6}}) {
     GroundPlane p;
     ASSERT_TRUE(grid.plane_at(x, y, p)) << x << ", " << y;
@@ -88,17 +95,40 @@ TEST(GroundGrid, ACellForgetsPastItsPointLimit) {
   config.max_points = 50;
   GroundGrid grid(config);
   const auto at = [](double h) { return [h](double, double) { return h; }; };
-  grid.insert(sample(at(0.0), 0.0, 0.0, 1.0, 20000, 2));
-  grid.insert(sample(at(1.0), 0.0, 0.0, 1.0, 20000, 3));
+  grid.insert(beams_of(sample(at(0.0), 0.0, 0.0, 1.0, 20000, 2)), 0.0);
+  grid.insert(beams_of(sample(at(1.0), 0.0, 0.0, 1.0, 20000, 3)), 0.0);
   GroundPlane p;
   ASSERT_TRUE(grid.plane_at(0.05, 0.05, p));
   // 20,000 points over 100 cells, 200 a cell: the old ones weigh (49/50)^200 = 2 % at the end.
   EXPECT_NEAR(p.height, 1.0, 0.05);
 }
 
+TEST(GroundGrid, RangeNoiseAlongGrazingBeamsDoesNotTiltTheFloor) {
+  // A floor 4 m off a sensor 0.8 m up: each return moved along its beam by the range noise,
+  // out and down together.
+  const Eigen::Vector3d sensor(0.0, 0.0, 0.8);
+  std::mt19937 rng(10);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  std::normal_distribution<double> noise(0.0, 0.03);
+  std::vector<ScanBeam> beams;
+  for (int i = 0; i < 50000; ++i) {
+    const Eigen::Vector3d truth(4.0 + u(rng), u(rng), 0.0);
+    const Eigen::Vector3d along = (truth - sensor).normalized();
+    beams.push_back({sensor, truth + noise(rng) * along, 0.03});
+  }
+  GroundGrid corrected, uncorrected;
+  corrected.insert(beams, 0.03);
+  uncorrected.insert(beams, 0.0);
+  GroundPlane p, q;
+  ASSERT_TRUE(corrected.plane_at(4.05, 0.05, p));
+  ASSERT_TRUE(uncorrected.plane_at(4.05, 0.05, q));
+  EXPECT_NEAR(p.slope.x(), 0.0, 0.0015);
+  EXPECT_LT(q.slope.x(), -0.004) << "taken as it is, the floor slopes down away from the sensor";
+}
+
 TEST(GroundRefinement, RecoversAKnownOffsetOnRoughGround) {
   GroundGrid grid;
-  grid.insert(sample(bumpy, 0.0, 0.0, 8.0, 200000, 4));
+  grid.insert(beams_of(sample(bumpy, 0.0, 0.0, 8.0, 200000, 4)), 0.0);
   const Eigen::Isometry3d truth = sensor_at(0.5, -0.3, 0.8, 20 * kDeg);
   const auto scan = as_scan(sample(bumpy, 0.5, -0.3, 6.0, 20000, 5), truth);
   Eigen::Isometry3d offset = sensor_at(0.05, -0.03, 0.02, 0.5 * kDeg);
@@ -116,7 +146,7 @@ TEST(GroundRefinement, RecoversAKnownOffsetOnRoughGround) {
 TEST(GroundRefinement, OnAFlatFloorFixesTheHeightAndLeavesTheRestToThePrior) {
   GroundGrid grid;
   const auto floor = [](double, double) { return 0.0; };
-  grid.insert(sample(floor, 0.0, 0.0, 8.0, 200000, 6));
+  grid.insert(beams_of(sample(floor, 0.0, 0.0, 8.0, 200000, 6)), 0.0);
   const Eigen::Isometry3d truth = sensor_at(0.0, 0.0, 0.8, 0.0);
   const auto scan = as_scan(sample(floor, 0.0, 0.0, 6.0, 20000, 7), truth);
   const Eigen::Isometry3d start = sensor_at(0.07, 0.04, 0.83, 0.3 * kDeg);
@@ -133,7 +163,7 @@ TEST(GroundRefinement, ASteepFaceIsNotGround) {
   // A 56 deg face (a boulder's or a wall's, rising 1.5 m a metre): its slope would pull the
   // scan across it by whatever its planes are off, and no wheel drives on it.
   const auto face = [](double x, double) { return 1.5 * x; };
-  grid.insert(sample(face, 2.0, 0.0, 0.5, 20000, 8));
+  grid.insert(beams_of(sample(face, 2.0, 0.0, 0.5, 20000, 8)), 0.0);
   const Eigen::Isometry3d truth = sensor_at(0.0, 0.0, 0.8, 0.0);
   const auto scan = as_scan(sample(face, 2.0, 0.0, 0.5, 5000, 9), truth);
   const Eigen::Isometry3d start = sensor_at(0.05, 0.0, 0.8, 0.0);
@@ -143,7 +173,7 @@ TEST(GroundRefinement, ASteepFaceIsNotGround) {
   // The same face at a drivable slope is ground: it fixes the distance along its normal.
   const auto slope = [](double x, double) { return 0.4 * x; };
   GroundGrid drivable;
-  drivable.insert(sample(slope, 2.0, 0.0, 0.5, 20000, 8));
+  drivable.insert(beams_of(sample(slope, 2.0, 0.0, 0.5, 20000, 8)), 0.0);
   const auto on_slope =
       mapping::refine_on_ground(as_scan(sample(slope, 2.0, 0.0, 0.5, 5000, 9), truth), drivable,
                                 start, weak_prior(start.translation()));

@@ -264,9 +264,7 @@ void BM_GroundFromTruth(benchmark::State& state) {
   const auto insert = [&](int k, const Eigen::Isometry3d& T) {
     if (k == 0) grid = std::make_unique<mapping::GroundGrid>();
     grid->recentre(T.translation().head<2>());
-    std::vector<Eigen::Vector3d> points;
-    for (const auto& b : scan_beams(k, T, 0.0)) points.push_back(b.point);
-    grid->insert(points);
+    grid->insert(scan_beams(k, T, 0.0), sequence().sigma_m);
   };
   Eigen::Matrix<double, 6, 1> sigma;
   sigma << 1, 1, 1, 0.1, 0.1, 0.1;
