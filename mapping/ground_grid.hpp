@@ -6,7 +6,7 @@
 // about it, is what a scan's points are registered against (ground_refinement.hpp): the
 // 0.5 m surfels keep a cell's mean and spread only, which on rough open ground fixes the
 // horizontal position to 15 cm a scan (summary.json's slam.scan_fix), while the slopes
-// inside a cell fix it to millimetres, point by point.
+// inside the cells, point by point, fix it to about 2 cm (GroundFromTruth, below).
 #include <Eigen/Core>
 
 #include <vector>
@@ -17,8 +17,9 @@
 namespace crossbench::mapping {
 
 struct GroundGridConfig {
-  // Registered from their true poses (tools/bench/sequence_bench's GroundFromTruth), the
-  // sequence's scans end along the track, on average / RMS, at 0.05 m cells -38 / 48 mm,
+  // Registered from their true poses (tools/bench/sequence_bench's GroundFromTruth), before
+  // the fit took the range noise out, the sequence's scans ended along the track, on
+  // average / RMS, at 0.05 m cells -38 / 48 mm,
   // 0.1 m -20 / 34, 0.2 m -6 / 16, 0.3 m -3 / 17, 0.5 m -1 / 29 (heading 0.23 deg RMS at
   // 0.2 m; the surfel registration's -31 / 48 mm, 1.04 deg). Finer cells hold too few points
   // for a slope against the range noise, which moves grazing returns along their beams.
