@@ -120,23 +120,27 @@ void SurfelSlam::on_odometry(const robot::Odometry& odometry) {
   pose.T_map_base = odometry.T_odom_base;
   odometry_.add(pose);
   if (keys_.empty()) {
-    path_.push_back({odometry.stamp, -1, level_, odometry.T_odom_base});
+    path_.push_back({odometry.stamp, -1, odometry.T_odom_base});
   } else {
     const KeyView& key = keys_.back();
-    path_.push_back({odometry.stamp, static_cast<int>(keys_.size()) - 1, level_,
+    path_.push_back({odometry.stamp, static_cast<int>(keys_.size()) - 1,
                      key.T_local_base.inverse() * T_local_odom_ * odometry.T_odom_base});
   }
 }
 
 std::vector<StampedPose> SurfelSlam::smoothed_trajectory() const {
+  // In hindsight, one level for the whole path: the latest. Each sample's own, which moves
+  // over the run, turned the path piece by piece about the odometry's origin (18 m off on
+  // slam_loop, whose seed 11 came out 17 cm low at 12 s). Before the first scan the local
+  // frame is the odometry's.
+  const Eigen::Isometry3d level(level_);
   std::vector<StampedPose> out;
   out.reserve(path_.size());
   for (const PathSample& p : path_) {
     StampedPose pose;
     pose.stamp = p.stamp;
     pose.T_map_base =
-        p.key < 0 ? p.T_key_base
-                  : Eigen::Isometry3d(p.level) * graph_.pose(keys_[p.key].node) * p.T_key_base;
+        p.key < 0 ? level * p.T_key_base : level * graph_.pose(keys_[p.key].node) * p.T_key_base;
     out.push_back(pose);
   }
   return out;

@@ -217,7 +217,6 @@ class SurfelSlam {
   struct PathSample {
     robot::TimeNs stamp;
     int key;
-    Eigen::Quaterniond level;
     Eigen::Isometry3d T_key_base;
   };
   std::vector<PathSample> path_;

@@ -366,10 +366,13 @@ TEST(Cli, EveryWorldWithAScannerMeetsItsExpectationsWithSlam) {
     EXPECT_TRUE(s["expect"]["passed"].get<bool>()) << worlds[i].filename();
     EXPECT_TRUE(s.contains("slam")) << worlds[i].filename();
     // Without a loop edge the optimized graph is the chain as built: the smoothed path is
-    // the online one.
+    // the online one but for its level, one in hindsight rather than each time's. The two
+    // differ by the level's changes over the run (22 mm of ATE on fast, for the better, at
+    // the commit that made it so); the hindsight one may be worse by no more than 5 mm (it
+    // was by 0.1 and 0.5 mm on fault_breakdown and fault_fog).
     if (s["slam"]["loop_edges"] == 0 && s["slam"].contains("smoothed")) {
-      EXPECT_NEAR(s["slam"]["smoothed"]["ate_m"]["rmse"].get<double>(),
-                  s["localization"]["ate_m"]["rmse"].get<double>(), 1e-6)
+      EXPECT_LE(s["slam"]["smoothed"]["ate_m"]["rmse"].get<double>(),
+                s["localization"]["ate_m"]["rmse"].get<double>() + 0.005)
           << worlds[i].filename();
     }
   }

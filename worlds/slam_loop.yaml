@@ -46,7 +46,7 @@ localization:
   # Each scan refined on a 0.2 m ground grid after its surfel registration: on this open
   # field a scan's surfels fix its position to about 15 cm (summary.json's slam.scan_fix),
   # the ground's slopes to about 2 cm. Seeds 1-16: online ATE 6.2 cm on average, smoothed
-  # 5.7 (without: 9.4 and 7.1). See mapping/README.md.
+  # 4.9 (without: 9.4 and 6.6). See mapping/README.md.
   ground_refinement: true
 
 mission:
