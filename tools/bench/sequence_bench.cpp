@@ -5,13 +5,15 @@
 // odometry (2 % long, 0.3 deg of heading per scan) and registers it to its own map of the
 // scans it placed so far: surfel registration to the local multiresolution map (with and
 // without the SLAM's prior on the prediction, and with or without the range noise taken out of
-// the surfels), PCL's ICP, GICP and NDT to a 0.1 m voxel map of the registered points. Counters:
+// the surfels; and followed by the ground refinement, SurfelThenGround), PCL's ICP, GICP and
+// NDT to a 0.1 m voxel map of the registered points. Counters:
 // time per scan (registration and map update), ATE (RMS position error, the first pose anchored),
 // the final error, and the odometry's own. The *FromTruth variants take drift out: every scan is
 // registered from its true pose, without a prior, to a map of the earlier scans at their true
 // poses, so that what remains is where each method's optimum lies: its mean error along the
 // track (a bias that a chain of registrations accumulates), across it, and in heading;
 // SurfelFromTruthBothSides does the same against a map of every other scan, ahead and behind.
+// GroundFromTruth is the ground refinement alone, from the true pose under a weak prior.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -242,6 +244,40 @@ void BM_Surfel(benchmark::State& state) {
   report(state, estimate, seconds);
 }
 
+// As the SLAM does with `ground_refinement`: the surfel registration under its prior, then
+// the scan refined on the ground grid of the scans placed so far, under the registration's
+// result and information.
+void BM_SurfelThenGround(benchmark::State& state) {
+  const Sequence& seq = sequence();
+  mapping::SurfelRegistrationConfig registration;
+  registration.prior_information = mapping::prediction_information({});
+  registration.prior_horizontal_cauchy = mapping::SurfelSlamConfig{}.prediction_slip_sigmas;
+  mapping::GroundRefinementConfig ground_fit;
+  ground_fit.range_sigma_m = seq.sigma_m;
+  std::vector<Eigen::Isometry3d> estimate;
+  double seconds = 0.0;
+  for (auto _ : state) {
+    mapping::SurfelMap model(mapping::SurfelMapConfig{}, seq.truth.front().translation());
+    mapping::GroundGrid ground;
+    const auto insert = [&](int k, const Eigen::Isometry3d& T) {
+      model.recentre(T.translation());
+      model.insert_scan(scan_beams(k, T, 0.0));
+      ground.recentre(T.translation().head<2>());
+      ground.insert(scan_beams(k, T, 0.0), seq.sigma_m);
+    };
+    const auto align = [&](int k, const Eigen::Isometry3d& guess) {
+      const auto beams = scan_beams(k, Eigen::Isometry3d::Identity(), 0.0);
+      const auto r = mapping::register_scan(beams, model, guess, registration);
+      const Eigen::Matrix<double, 6, 6> information = r.covariance.inverse();
+      return mapping::refine_on_ground(beams, ground, r.T_model_scene,
+                                       0.5 * (information + information.transpose()), ground_fit)
+          .T_local_sensor;
+    };
+    estimate = scan_to_map(insert, align, seconds);
+  }
+  report(state, estimate, seconds);
+}
+
 void BM_SurfelFromTruth(benchmark::State& state) {
   mapping::SurfelMapConfig config;  // the SLAM's
   std::unique_ptr<mapping::SurfelMap> model;
@@ -374,6 +410,7 @@ BENCHMARK(BM_Surfel)
     ->Args({1, 0})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
+BENCHMARK(BM_SurfelThenGround)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_CAPTURE(BM_Pcl, icp, mapping::PclMethod::icp)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
