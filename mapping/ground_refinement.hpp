@@ -34,8 +34,9 @@ struct GroundRefinementConfig {
   // cell shares that cell's plane, fitted from a few earlier returns, and neighbouring planes
   // share points. Taken as independent (1.0), the ground outweighed the gyro's heading and
   // turned it by 0.7 deg in slam_loop's first scans (seed 1). slam_loop seeds 1-4, online /
-  // smoothed ATE in cm: 1.0: 10.2 / 6.2; 0.3: 6.2 / 5.0; 0.1: 5.8 / 4.6; 0.03: 6.7 / 5.2;
-  // 0.01: 6.2 / 5.4 (without the refinement 8.1 / 5.9).
+  // smoothed ATE in cm, before the grid took the range noise out: 1.0: 10.2 / 6.2; 0.3:
+  // 6.2 / 5.0; 0.1: 5.8 / 4.6; 0.03: 6.7 / 5.2; 0.01: 6.2 / 5.4 (without the refinement
+  // 8.1 / 5.9). After it, smoothed: 0.1 seeds 1-16 5.7, seeds 17-32 5.8; 0.05 5.0 and 6.1.
   double information_scale = 0.1;
 };
 
