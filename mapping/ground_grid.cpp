@@ -118,7 +118,6 @@ bool GroundGrid::fit(CellIndex cell, GroundPlane& out) const {
   // The height through the cell's own points, at their centroid, carried along the slope.
   out.height = (own.sum.z() - out.slope.dot(own.sum.head<2>())) / own.n;
   out.residual_variance = std::max(sse, 0.0) / std::max(n - 3.0, 1.0);
-  out.points = n;
   return true;
 }
 

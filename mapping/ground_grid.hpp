@@ -36,7 +36,6 @@ struct GroundPlane {
   double height = 0.0;
   Eigen::Vector2d slope = Eigen::Vector2d::Zero();
   double residual_variance = 0.0;
-  double points = 0.0;  // in the 3x3 fit
 };
 
 class GroundGrid {

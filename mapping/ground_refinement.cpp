@@ -32,18 +32,27 @@ GroundRefinementResult refine_on_ground(const std::vector<ScanBeam>& beams, cons
   const double cauchy = config.cauchy_sigmas * config.cauchy_sigmas;
   const double max_slope2 = config.max_slope * config.max_slope;
   const double max_variance = config.max_residual_sigma_m * config.max_residual_sigma_m;
+  // The returns used and their beams' directions, once: only the pose changes between
+  // iterations.
+  struct Sample {
+    Eigen::Vector3d point;  // sensor frame
+    Eigen::Vector3d direction;
+  };
+  std::vector<Sample> samples;
+  samples.reserve(beams.size() / stride + 1);
+  for (std::size_t k = 0; k < beams.size(); k += stride) {
+    const ScanBeam& b = beams[k];
+    if (b.point.norm() > config.max_range_m) continue;
+    samples.push_back({b.point, (b.point - b.origin).normalized()});
+  }
   Eigen::Isometry3d T = initial;
   Vector6 total = Vector6::Zero();  // the perturbation from `initial`, to first order
-  Matrix6 ground = Matrix6::Zero();
   for (int iteration = 0; iteration < config.max_iterations; ++iteration) {
-    ground.setZero();
+    Matrix6 ground = Matrix6::Zero();
     Vector6 gradient = Vector6::Zero();
     int points = 0;
-    for (std::size_t k = 0; k < beams.size(); k += stride) {
-      const ScanBeam& b = beams[k];
-      const Eigen::Vector3d ray = b.point - b.origin;
-      if (b.point.norm() > config.max_range_m) continue;
-      const Eigen::Vector3d p = T * b.point;
+    for (const Sample& sample : samples) {
+      const Eigen::Vector3d p = T * sample.point;
       GroundPlane plane;
       if (!grid.plane_at(p.x(), p.y(), plane)) continue;
       // Not ground: a wall's or a box's face, or a cell that mixes a top with a side.
@@ -53,7 +62,7 @@ GroundRefinementResult refine_on_ground(const std::vector<ScanBeam>& beams, cons
       const double r = p.z() - height;
       const Eigen::Vector3d g(-plane.slope.x(), -plane.slope.y(), 1.0);
       // Range noise moves a return along its beam, and its height above the plane by g.u.
-      const double along = g.dot(T.linear() * ray.normalized());
+      const double along = g.dot(T.linear() * sample.direction);
       const double variance =
           range_variance * along * along + plane.residual_variance + floor_variance;
       double w = 1.0 / variance;
@@ -67,7 +76,6 @@ GroundRefinementResult refine_on_ground(const std::vector<ScanBeam>& beams, cons
       ++points;
     }
     result.points = points;
-    result.iterations = iteration + 1;
     if (points == 0) break;
     const Matrix6 H = ground + prior;
     const Vector6 step = -H.ldlt().solve(gradient + prior * total);
@@ -84,7 +92,6 @@ GroundRefinementResult refine_on_ground(const std::vector<ScanBeam>& beams, cons
     if (step.head<3>().norm() < config.converged_m && angle < config.converged_rad) break;
   }
   result.T_local_sensor = T;
-  result.information = information_about(0.5 * (ground + ground.transpose()), -s);
   return result;
 }
 

@@ -42,11 +42,7 @@ struct GroundRefinementConfig {
 
 struct GroundRefinementResult {
   Eigen::Isometry3d T_local_sensor = Eigen::Isometry3d::Identity();
-  // The ground's own information (without the prior) over a left perturbation about the
-  // local frame's origin, at the end.
-  Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
   int points = 0;  // on a plane at the end
-  int iterations = 0;
 };
 
 // `beams` in the sensor's frame; `prior_information` over a left perturbation of `initial`
