@@ -11,6 +11,7 @@ add_library(crossbench_mapping
   elevation_map.cpp
   grid_window.cpp
   ground_grid.cpp
+  ground_patch.cpp
   ground_refinement.cpp
   map_builder.cpp
   occupancy_map.cpp

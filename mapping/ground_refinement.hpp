@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "mapping/ground_grid.hpp"
+#include "mapping/ground_patch.hpp"
 #include "mapping/surfel_map.hpp"
 
 namespace crossbench::mapping {
@@ -43,6 +44,9 @@ struct GroundRefinementConfig {
 struct GroundRefinementResult {
   Eigen::Isometry3d T_local_sensor = Eigen::Isometry3d::Identity();
   int points = 0;  // on a plane at the end
+  // The ground's information with the prior's, over a left perturbation of the result about
+  // the frame's origin (as the prior).
+  Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
 };
 
 // `beams` in the sensor's frame; `prior_information` over a left perturbation of `initial`
@@ -51,5 +55,14 @@ GroundRefinementResult refine_on_ground(const std::vector<ScanBeam>& beams, cons
                                         const Eigen::Isometry3d& initial,
                                         const Eigen::Matrix<double, 6, 6>& prior_information,
                                         const GroundRefinementConfig& config = {});
+
+// A key view's ground against an older one's: each of `scene`'s planes, at its cell's centre
+// and height, as a point (its scatter its own variance) above `model`'s plane under it, from
+// `initial_T_model_scene` under the prior (about the model frame's origin). The result's
+// T_local_sensor is T_model_scene.
+GroundRefinementResult align_ground(const GroundPatch& scene, const GroundPatch& model,
+                                    const Eigen::Isometry3d& initial_T_model_scene,
+                                    const Eigen::Matrix<double, 6, 6>& prior_information,
+                                    const GroundRefinementConfig& config = {});
 
 }  // namespace crossbench::mapping

@@ -259,6 +259,26 @@ Eigen::Isometry3d SurfelSlam::refined_on_ground(const std::vector<ScanBeam>& bea
   return g.T_local_sensor;
 }
 
+std::optional<std::pair<Eigen::Isometry3d, Matrix6>> SurfelSlam::aligned_on_ground(
+    const KeyView& key, const KeyView& old, const SurfelRegistrationResult& registered) {
+  if (key.ground.empty() || old.ground.empty()) return std::nullopt;
+  Matrix6 covariance = 0.5 * (registered.covariance + registered.covariance.transpose());
+  if (!positive_definite(covariance)) return std::nullopt;
+  Matrix6 information = covariance.inverse();
+  information = 0.5 * (information + information.transpose());
+  const GroundRefinementResult g = align_ground(key.ground, old.ground, registered.T_model_scene,
+                                                information, config_.loop_ground);
+  const Eigen::Isometry3d correction = registered.T_model_scene.inverse() * g.T_local_sensor;
+  const Matrix6 result_information = 0.5 * (g.information + g.information.transpose());
+  if (g.points < config_.min_loop_ground_planes ||
+      correction.translation().norm() > config_.max_loop_ground_correction_m ||
+      angle_of(correction) > config_.max_loop_ground_correction_rad ||
+      !positive_definite(result_information))
+    return std::nullopt;
+  ++stats_.loop_ground_aligned;
+  return std::make_pair(g.T_local_sensor, Matrix6(result_information.inverse()));
+}
+
 // A key view every key_pose_distance_m of travel, and sooner (after a metre) where the robot
 // comes within edge_radius_m of an old view that no loop edge ties the latest key to yet:
 // a loop that ends short of the next key pose would otherwise never close (the slam_loop
@@ -289,11 +309,17 @@ void SurfelSlam::add_key_view(const Eigen::Isometry3d& T_local_base) {
           ? 0.0
           : keys_.back().travelled_m +
                 (T_local_base.translation() - keys_.back().T_local_base.translation()).norm();
-  KeyView key{T_local_base, local_map_.statistics_copy(), graph_.add_node(T_map_key), travelled};
+  KeyView key{
+      T_local_base, local_map_.statistics_copy(), {}, graph_.add_node(T_map_key), travelled};
+  if (config_.ground_refinement)
+    key.ground =
+        GroundPatch(ground_, T_local_base.translation().head<2>(), config_.loop_ground_radius_m);
   // The previous key's view becomes the local map as it is now, in the same local frame: the
   // scans since fill it out. The first key's view was otherwise its one scan (122 surfels on
-  // slam_loop, against 447 now), too thin for the loop back to it to register.
+  // slam_loop, against 447 now), too thin for the loop back to it to register. So with its
+  // ground.
   if (!keys_.empty()) keys_.back().view = key.view;
+  if (!keys_.empty() && config_.ground_refinement) keys_.back().ground.update(ground_);
   ++stats_.key_poses;
   if (!keys_.empty()) {
     const KeyView& previous = keys_.back();
@@ -332,8 +358,17 @@ void SurfelSlam::add_key_view(const Eigen::Isometry3d& T_local_base) {
     const bool good = r.surfels > 0 && r.matched >= config_.min_loop_matched_fraction * smaller &&
                       correction.translation().norm() <= config_.max_edge_correction_m &&
                       angle_of(correction) <= config_.max_edge_correction_rad;
-    if (good)
-      edge.information = edge_information(r.covariance, old.T_local_base.inverse(), edge.T_from_to);
+    if (good) {
+      Matrix6 covariance = r.covariance;
+      if (config_.ground_refinement) {
+        const auto ground = aligned_on_ground(key, old, r);
+        if (ground) {
+          covariance = ground->second;
+          edge.T_from_to = old.T_local_base.inverse() * ground->first * key.T_local_base;
+        }
+      }
+      edge.information = edge_information(covariance, old.T_local_base.inverse(), edge.T_from_to);
+    }
     if (!good || !positive_definite(edge.information)) {
       ++stats_.rejected_edges;
       continue;

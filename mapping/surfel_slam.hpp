@@ -16,9 +16,11 @@
 #include <Eigen/Geometry>
 
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "mapping/ground_grid.hpp"
+#include "mapping/ground_patch.hpp"
 #include "mapping/ground_refinement.hpp"
 #include "mapping/pose_buffer.hpp"
 #include "mapping/pose_graph.hpp"
@@ -128,6 +130,22 @@ struct SurfelSlamConfig {
   GroundRefinementConfig ground_fit;
   double max_ground_correction_m = 0.2;
   double max_ground_correction_rad = 0.02;
+  // With the refinement, each loop edge's surfel registration is refined too: the new key
+  // view's ground planes within this radius aligned on the old one's (align_ground), taken
+  // if that moves it less than these and the ground planes overlap in at least this many.
+  // Each key view keeps its ground (GroundPatch, 100 kB at 8 m), taken again at the next key
+  // as its surfel view is. The surfels of slam_loop's return to its start fix the loop
+  // edge's heading to about 1.3 deg and its position to 26 cm (seed 15), less than the
+  // drift they are to take out (1.2 deg there). Smoothed ATE on slam_loop, seeds 1-32: 4.4 cm
+  // on average (26 of 32 under 5 cm) against 5.0 (16 of 32) without; radius 10 or 12 m, or the
+  // last four keys' patches taken again, gave 4.3-4.4. Tried and not kept: the fit started
+  // from headings 2 deg either way and carried on from the least loss (the planes round the
+  // start hold two minima a degree apart of nearly one loss: seeds 1-32 4.4 cm either way).
+  double loop_ground_radius_m = 8.0;
+  GroundRefinementConfig loop_ground;
+  double max_loop_ground_correction_m = 0.3;
+  double max_loop_ground_correction_rad = 0.05;
+  int min_loop_ground_planes = 300;
 };
 
 struct SurfelSlamStats {
@@ -138,7 +156,8 @@ struct SurfelSlamStats {
   int key_poses = 0;
   int edges = 0;  // to the previous key pose and loop edges
   int loop_edges = 0;
-  int rejected_edges = 0;  // loop registrations not trusted
+  int rejected_edges = 0;       // loop registrations not trusted
+  int loop_ground_aligned = 0;  // loop edges refined on the ground
   int optimizations = 0;
   double cpu_s = 0.0;  // wall time in on_laser_scan (figures only)
   // What each scan's surfels fixed of its pose by themselves in its registration (trusted
@@ -182,6 +201,7 @@ class SurfelSlam {
   struct KeyView {
     Eigen::Isometry3d T_local_base;  // the key pose in the local frame when it was taken
     SurfelMap view;                  // the local map's statistics then, in the local frame
+    GroundPatch ground;              // the ground grid's planes round it then (if refining)
     int node = 0;
     double travelled_m = 0.0;  // from the first key pose, key to key
     bool closed = false;       // it has a loop edge
@@ -189,6 +209,10 @@ class SurfelSlam {
   void close_scan();
   Eigen::Isometry3d refined_on_ground(const std::vector<ScanBeam>& beams,
                                       const SurfelRegistrationResult& registered);
+  // A loop registration `registered` of `key`'s view onto `old`'s, refined on their ground
+  // patches: its T_model_scene and covariance, or nothing where not taken.
+  std::optional<std::pair<Eigen::Isometry3d, Eigen::Matrix<double, 6, 6>>> aligned_on_ground(
+      const KeyView& key, const KeyView& old, const SurfelRegistrationResult& registered);
   bool wants_key_view(const Eigen::Isometry3d& T_local_base) const;
   void add_key_view(const Eigen::Isometry3d& T_local_base);
   void update_correction();

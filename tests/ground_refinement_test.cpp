@@ -6,6 +6,7 @@
 #include <random>
 
 #include "mapping/ground_grid.hpp"
+#include "mapping/ground_patch.hpp"
 #include "mapping/ground_refinement.hpp"
 #include "mapping/surfel_registration.hpp"
 
@@ -13,6 +14,7 @@ namespace crossbench::test {
 namespace {
 
 using mapping::GroundGrid;
+using mapping::GroundPatch;
 using mapping::GroundPlane;
 using mapping::ScanBeam;
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
@@ -181,6 +183,103 @@ TEST(GroundRefinement, ASteepFaceIsNotGround) {
   const Eigen::Vector3d normal = Eigen::Vector3d(-0.4, 0.0, 1.0).normalized();
   EXPECT_NEAR(normal.dot(start.translation() - truth.translation()), -0.0186, 1e-4);
   EXPECT_NEAR(normal.dot(on_slope.T_local_sensor.translation() - truth.translation()), 0.0, 0.001);
+}
+
+TEST(GroundPatch, KeepsTheGridsPlanesWithinItsRadius) {
+  GroundGrid grid;
+  grid.insert(beams_of(sample(bumpy, 0.0, 0.0, 8.0, 200000, 11)), 0.0);
+  const GroundPatch patch(grid, Eigen::Vector2d(1.0, -1.0), 4.0);
+  std::size_t inside = 0;
+  for (double y = -5.9; y < 6.0; y += 0.2) {
+    for (double x = -5.9; x < 6.0; x += 0.2) {
+      GroundPlane from_grid, kept;
+      const bool within = (Eigen::Vector2d(x, y) - Eigen::Vector2d(1.0, -1.0)).norm() <= 4.0;
+      const bool in_grid = grid.plane_at(x, y, from_grid);
+      ASSERT_EQ(patch.plane_at(x, y, kept), within && in_grid) << x << ", " << y;
+      if (!(within && in_grid)) continue;
+      ++inside;
+      EXPECT_NEAR(kept.height, from_grid.height, 1e-6);
+      EXPECT_NEAR((kept.slope - from_grid.slope).norm(), 0.0, 1e-6);
+      EXPECT_TRUE(kept.centre.isApprox(from_grid.centre));
+    }
+  }
+  // A 4 m radius at 0.2 m holds pi 20^2 cells, about 1257.
+  EXPECT_NEAR(static_cast<double>(inside), 1257.0, 40.0);
+  EXPECT_EQ(patch.size(), inside);
+  EXPECT_EQ(patch.planes().size(), inside);
+}
+
+TEST(GroundPatch, AnUpdateTakesNewPlanesAndKeepsThoseTheGridLost) {
+  GroundGrid grid;
+  const auto level = [](double h) { return [h](double, double) { return h; }; };
+  // The west half first; the patch is taken.
+  grid.insert(beams_of(sample(level(0.0), -2.0, 0.0, 2.0, 40000, 12)), 0.0);
+  GroundPatch patch(grid, Eigen::Vector2d::Zero(), 3.5);
+  GroundPlane p;
+  ASSERT_TRUE(patch.plane_at(-1.0, 0.5, p));
+  EXPECT_FALSE(patch.plane_at(1.0, 0.5, p));
+  const std::size_t before = patch.size();
+  // The window moves away (the west half leaves it), then comes back over a new east half.
+  grid.recentre(Eigen::Vector2d(100.0, 0.0));
+  grid.recentre(Eigen::Vector2d(0.0, 0.0));
+  grid.insert(beams_of(sample(level(0.5), 2.0, 0.0, 2.0, 40000, 13)), 0.0);
+  patch.update(grid);
+  ASSERT_TRUE(patch.plane_at(-1.0, 0.5, p)) << "kept where the grid has nothing now";
+  EXPECT_NEAR(p.height, 0.0, 1e-6);
+  ASSERT_TRUE(patch.plane_at(1.0, 0.5, p)) << "taken where the grid has a plane";
+  EXPECT_NEAR(p.height, 0.5, 1e-6);
+  EXPECT_GT(patch.size(), before + before / 2);
+}
+
+// The ground of one frame seen again from another: the same surface, its points in a frame
+// `T_model_scene` away, as a later key view's local frame is from an older one's.
+struct TwoViews {
+  GroundPatch model, scene;
+};
+template <typename Surface>
+TwoViews two_views(Surface surface, const Eigen::Isometry3d& T_model_scene) {
+  const auto points = sample(surface, 0.0, 0.0, 9.0, 400000, 14);
+  std::vector<Eigen::Vector3d> in_scene;
+  for (const Eigen::Vector3d& p : sample(surface, 0.0, 0.0, 9.0, 400000, 15))
+    in_scene.push_back(T_model_scene.inverse() * p);
+  GroundGrid model, scene;
+  model.insert(beams_of(points), 0.0);
+  scene.insert(beams_of(in_scene), 0.0);
+  const Eigen::Vector2d scene_centre =
+      (T_model_scene.inverse() * Eigen::Vector3d(1, 0, 0)).head<2>();
+  return {GroundPatch(model, Eigen::Vector2d(-1.0, 0.0), 7.0),
+          GroundPatch(scene, scene_centre, 7.0)};
+}
+
+TEST(GroundAlignment, RecoversAKnownOffsetBetweenTwoViewsOfRoughGround) {
+  const Eigen::Isometry3d truth = sensor_at(0.3, -0.2, 0.03, 2.0 * kDeg);
+  const TwoViews views = two_views(bumpy, truth);
+  // From 5 cm, 3 cm and half a degree off, as a loop's surfel registration leaves it.
+  const Eigen::Isometry3d start = sensor_at(0.05, 0.03, 0.0, 0.5 * kDeg) * truth;
+  const auto r =
+      mapping::align_ground(views.scene, views.model, start, weak_prior(Eigen::Vector3d::Zero()));
+  const Eigen::Isometry3d error = truth.inverse() * r.T_local_sensor;
+  EXPECT_LT(error.translation().norm(), 0.005) << error.translation().transpose();
+  EXPECT_LT(Eigen::AngleAxisd(error.linear()).angle(), 0.05 * kDeg);
+  EXPECT_GT(r.points, 3000);
+  // Its information fixes the heading and the position, to well under the offset.
+  const Matrix6 covariance = r.information.inverse();
+  EXPECT_LT(std::sqrt(covariance(5, 5)), 0.1 * kDeg);
+  EXPECT_LT(std::sqrt(covariance(0, 0)), 0.01);
+}
+
+TEST(GroundAlignment, OnAFlatFloorLeavesThePositionAndHeadingToThePrior) {
+  const auto floor = [](double, double) { return 0.0; };
+  const Eigen::Isometry3d truth = sensor_at(0.3, -0.2, 0.03, 2.0 * kDeg);
+  const TwoViews views = two_views(floor, truth);
+  const Eigen::Isometry3d start = sensor_at(0.05, 0.03, 0.0, 0.5 * kDeg) * truth;
+  const auto r =
+      mapping::align_ground(views.scene, views.model, start, weak_prior(Eigen::Vector3d::Zero()));
+  EXPECT_NEAR(r.T_local_sensor.translation().z(), 0.0 + truth.translation().z(), 0.002);
+  EXPECT_NEAR(r.T_local_sensor.translation().x(), start.translation().x(), 1e-3);
+  EXPECT_NEAR(r.T_local_sensor.translation().y(), start.translation().y(), 1e-3);
+  const Eigen::Matrix3d R = r.T_local_sensor.linear();
+  EXPECT_NEAR(std::atan2(R(1, 0), R(0, 0)), 2.5 * kDeg, 1e-5);
 }
 
 }  // namespace

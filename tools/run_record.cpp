@@ -115,6 +115,7 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s) {
                  {"loop_edges", k.loop_edges},
                  {"rejected_edges", k.rejected_edges},
                  {"ground_refined", k.ground_refined},
+                 {"loop_ground_aligned", k.loop_ground_aligned},
                  {"optimizations", k.optimizations}};
     // What each scan's surfels fixed of its pose by themselves (SurfelSlamStats).
     const auto spread = [](std::vector<double> values, double scale) {

@@ -45,8 +45,9 @@ localization:
   turn_slip_m_per_rad: 0.3
   # Each scan refined on a 0.2 m ground grid after its surfel registration: on this open
   # field a scan's surfels fix its position to about 15 cm (summary.json's slam.scan_fix),
-  # the ground's slopes to about 2 cm. Seeds 1-16: online ATE 6.2 cm on average, smoothed
-  # 4.9 (without: 9.4 and 6.6). See mapping/README.md.
+  # the ground's slopes to about 2 cm; the loop edge back at the start is refined on the key
+  # views' ground too. Seeds 1-32: online ATE 6.7 cm on average, smoothed 4.4 (seeds 1-16
+  # without: 9.4 and 6.6). See mapping/README.md.
   ground_refinement: true
 
 mission:
