@@ -135,7 +135,7 @@ struct SurfelSlamConfig {
   // if that moves it less than these and the ground planes overlap in at least this many.
   // Each key view keeps its ground (GroundPatch, 100 kB at 8 m), taken again at the next key
   // as its surfel view is. The surfels of slam_loop's return to its start fix the loop
-  // edge's heading to about 1.3 deg and its position to 26 cm (seed 15), less than the
+  // edge's heading to about 1.3 deg and its position to 26 cm (seed 15), no finer than the
   // drift they are to take out (1.2 deg there). Smoothed ATE on slam_loop, seeds 1-32: 4.4 cm
   // on average (26 of 32 under 5 cm) against 5.0 (16 of 32) without; radius 10 or 12 m, or the
   // last four keys' patches taken again, gave 4.3-4.4. Tried and not kept: the fit started
