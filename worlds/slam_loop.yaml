@@ -43,11 +43,18 @@ localization:
   # The rover turns in place at each waypoint, where its wheels scrub on the regolith: the
   # odometry gained 0.17 m at one corner (seed 2), which a 5 cm prior made the scans follow.
   turn_slip_m_per_rad: 0.3
+  # With the ground refinement a scan's position is fixed to about 2 cm, and the odometry's
+  # prior on it (one sigma per scan, Cauchy past 4) can be tighter than the default 5 cm: on
+  # the straight legs the wheels are good to a few millimetres a scan. Seeds 1-16 / 17-32,
+  # online ATE 5.7 / 6.7 cm and smoothed 3.9 / 4.0 against 6.2 / 7.3 and 4.3 / 4.5 with 5 cm;
+  # 2 cm gave 6.1 / 4.1 and 4 cm 5.9 / 4.3 on seeds 1-16.
+  prediction_sigma_m: 0.03
   # Each scan refined on a 0.2 m ground grid after its surfel registration: on this open
   # field a scan's surfels fix its position to about 15 cm (summary.json's slam.scan_fix),
   # the ground's slopes to about 2 cm; the loop edge back at the start is refined on the key
-  # views' ground too. Seeds 1-32: online ATE 6.7 cm on average, smoothed 4.4 (seeds 1-16
-  # without: 9.4 and 6.6). See mapping/README.md.
+  # views' ground too. Seeds 1-32 with the 3 cm prior above: online ATE 6.2 cm on average,
+  # smoothed 4.0 (seeds 1-16 without the refinement, 5 cm prior: 9.4 and 6.6). See
+  # mapping/README.md.
   ground_refinement: true
 
 mission:
