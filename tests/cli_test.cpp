@@ -289,6 +289,25 @@ TEST(Cli, AnAteBoundIsJudgedOnThePoseTheRobotDroveOn) {
   EXPECT_EQ(check(b)["actual"], quoted);
 }
 
+TEST(Cli, ASmoothedAteBoundFailsWithoutSlam) {
+  // The flat world drives on its odometry: there is no smoothed path to judge, however loose
+  // the bound (the flagship's SLAM test below judges one).
+  const fs::path dir = run_dir("smoothed_ate_no_slam");
+  EXPECT_EQ(run({"run", source_dir() + "/worlds/flat.yaml", "--out", dir.string(), "--set",
+                 "expect.max_smoothed_ate_m=10"}),
+            0);
+  const auto s = summary(dir);
+  EXPECT_FALSE(s["expect"]["passed"].get<bool>());
+  bool found = false;
+  for (const auto& c : s["expect"]["checks"]) {
+    if (c["name"] != "max_smoothed_ate_m") continue;
+    found = true;
+    EXPECT_FALSE(c["passed"].get<bool>());
+    EXPECT_EQ(c["actual"], "no smoothed path (not localized by SLAM)");
+  }
+  EXPECT_TRUE(found);
+}
+
 TEST(Cli, SameSeedGivesByteIdenticalTrajectoriesWithOneOrTwoThreads) {
   const fs::path a = run_dir("det_a"), b = run_dir("det_b"), c = run_dir("det_c");
   ASSERT_EQ(run({"run", kWorld, "--out", a.string(), "--threads", "1"}), 0);
@@ -317,7 +336,7 @@ TEST(Cli, SameSeedGivesByteIdenticalTrajectoriesWithOneOrTwoThreads) {
 TEST(Cli, TheFlagshipWithSlamPassesDeterministicallyAndKeepsItsEstimateClose) {
   const fs::path a = run_dir("slam_a"), b = run_dir("slam_b");
   ASSERT_EQ(run({"run", kWorld, "--out", a.string(), "--threads", "1", "--set",
-                 "localization.method=slam"}),
+                 "localization.method=slam", "--set", "expect.max_smoothed_ate_m=0.1"}),
             0);
   ASSERT_EQ(run({"run", kWorld, "--out", b.string(), "--threads", "2", "--set",
                  "localization.method=slam"}),
@@ -333,6 +352,16 @@ TEST(Cli, TheFlagshipWithSlamPassesDeterministicallyAndKeepsItsEstimateClose) {
   EXPECT_GE(scans, static_cast<int>(s["sim_time_s"].get<double>()) - 3 - 2);
   EXPECT_GE(s["slam"]["registered"].get<int>(), scans - 2);
   EXPECT_GE(s["slam"]["key_poses"].get<int>(), 5);  // 16 m at one per 2.5 m
+  // The smoothed path is judged on its own ATE, quoted from the summary.
+  const double smoothed = s["slam"]["smoothed"]["ate_m"]["rmse"].get<double>();
+  EXPECT_LT(smoothed, 0.1);
+  char quoted[32];
+  std::snprintf(quoted, sizeof quoted, "%.3g m", smoothed);
+  bool judged = false;
+  for (const auto& c : s["expect"]["checks"])
+    if (c["name"] == "max_smoothed_ate_m")
+      judged = c["passed"].get<bool>() && c["actual"] == quoted;
+  EXPECT_TRUE(judged);
 }
 
 // The mission suite with the surfel SLAM as the localization: every shipped world that has a

@@ -4,12 +4,10 @@
 
 namespace crossbench::tools {
 
-std::vector<ExpectationCheck> check_expectations(const Expectations& expect,
-                                                 const std::string& result,
-                                                 const sim::RunOutcome& outcome,
-                                                 std::optional<double> optimal_path_m,
-                                                 const std::vector<FaultRecord>& faults,
-                                                 std::optional<double> ate_m) {
+std::vector<ExpectationCheck> check_expectations(
+    const Expectations& expect, const std::string& result, const sim::RunOutcome& outcome,
+    std::optional<double> optimal_path_m, const std::vector<FaultRecord>& faults,
+    std::optional<double> ate_m, std::optional<double> smoothed_ate_m) {
   std::vector<ExpectationCheck> checks;
   const std::string reason = sim::to_string(outcome.reason);
   const auto add = [&](std::string name, std::string expected, std::string actual, bool passed) {
@@ -50,12 +48,17 @@ std::vector<ExpectationCheck> check_expectations(const Expectations& expect,
           f.detection_latency_s && *f.detection_latency_s <= *expect.max_detection_latency_s);
     }
   }
-  if (expect.max_ate_m) {
-    char want[32], got[48] = "no trajectory evaluated";
-    std::snprintf(want, sizeof want, "<= %.3g m", *expect.max_ate_m);
-    if (ate_m) std::snprintf(got, sizeof got, "%.3g m", *ate_m);
-    add("max_ate_m", want, got, ate_m && *ate_m <= *expect.max_ate_m);
-  }
+  const auto ate_check = [&](const char* name, double bound, std::optional<double> ate,
+                             const char* missing) {
+    char want[32], got[32] = "";
+    std::snprintf(want, sizeof want, "<= %.3g m", bound);
+    if (ate) std::snprintf(got, sizeof got, "%.3g m", *ate);
+    add(name, want, ate ? got : missing, ate && *ate <= bound);
+  };
+  if (expect.max_ate_m) ate_check("max_ate_m", *expect.max_ate_m, ate_m, "no trajectory evaluated");
+  if (expect.max_smoothed_ate_m)
+    ate_check("max_smoothed_ate_m", *expect.max_smoothed_ate_m, smoothed_ate_m,
+              "no smoothed path (not localized by SLAM)");
   if (expect.no_collision) {
     const bool collided =
         outcome.reason == sim::EndReason::kCollision || outcome.collided_object >= 0;

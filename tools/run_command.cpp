@@ -209,10 +209,12 @@ int run_command(const RunOptions& options) {
     }
     summary.slam_smoothed = evaluate_localization(dir, "trajectory_slam.tum");
   }
-  std::optional<double> ate_m;
+  std::optional<double> ate_m, smoothed_ate_m;
   if (summary.localization) ate_m = summary.localization->ate.translation_m.rmse;
-  summary.expect = check_expectations(scenario.expect, summary.result, outcome,
-                                      summary.optimal_path_m, summary.faults, ate_m);
+  if (summary.slam_smoothed) smoothed_ate_m = summary.slam_smoothed->ate.translation_m.rmse;
+  summary.expect =
+      check_expectations(scenario.expect, summary.result, outcome, summary.optimal_path_m,
+                         summary.faults, ate_m, smoothed_ate_m);
   write_summary(dir, summary);  // first without the maps: an error below still leaves a record
   ReportInputs report;
   std::optional<navigation::CostMap> cost_map;

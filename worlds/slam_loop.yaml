@@ -65,11 +65,14 @@ mission:
 # 104 m of waypoint legs, a path of up to 1.5 times the optimal one, at an average of at
 # least 0.4 m/s of the 0.6 m/s limit: 390 s. The pose the navigator drives on must stay
 # within half the waypoints' 0.5 m tolerance (ATE after SE(3) alignment): a SLAM that lost
-# its place would pass waypoints it never reached. (Issue 6 asks 5 cm of the smoothed path;
-# see worlds/wip/README.md for what it gets.)
+# its place would pass waypoints it never reached. The smoothed path (the final pose graph's,
+# after the loop closes) within 8 cm: seeds 1-32 gave 2.8-6.9 cm, so a loop that fails to
+# close, or closes wrong, shows here. (Issue 6 asks 5 cm; 28 of those 32 seeds are under it,
+# see worlds/wip/README.md.)
 expect:
   result: success
   reason: goal_reached
   max_path_ratio: 1.5
   max_time_s: 390
   max_ate_m: 0.25
+  max_smoothed_ate_m: 0.08

@@ -735,6 +735,7 @@ class ScenarioParser {
     e.no_tip_over = m.boolean("no_tip_over", e.no_tip_over);
     e.max_detection_latency_s = m.optional_number("max_detection_latency_s", Range::positive());
     e.max_ate_m = m.optional_number("max_ate_m", Range::positive());
+    e.max_smoothed_ate_m = m.optional_number("max_smoothed_ate_m", Range::positive());
     m.finish();
   }
 

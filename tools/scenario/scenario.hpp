@@ -34,6 +34,9 @@ struct Expectations {
   // The localization the robot drove on (trajectory_est.tum) against the truth: ATE, the
   // RMS position error after SE(3) alignment [m].
   std::optional<double> max_ate_m;
+  // The SLAM's smoothed path (trajectory_slam.tum, the final pose graph's) against the truth:
+  // ATE as above [m]; fails without SLAM.
+  std::optional<double> max_smoothed_ate_m;
 };
 
 // What the autonomy may know of a scanner besides its pose: the rotating mount's geometry
