@@ -59,7 +59,8 @@ GroundRefinementResult refine_on_ground(const std::vector<ScanBeam>& beams, cons
 // A key view's ground against an older one's: each of `scene`'s planes, at its cell's centre
 // and height, as a point (its scatter its own variance) above `model`'s plane under it, from
 // `initial_T_model_scene` under the prior (about the model frame's origin). The result's
-// T_local_sensor is T_model_scene.
+// T_local_sensor is T_model_scene. Of the config, what is about returns (range noise, range,
+// thinning) does not apply.
 GroundRefinementResult align_ground(const GroundPatch& scene, const GroundPatch& model,
                                     const Eigen::Isometry3d& initial_T_model_scene,
                                     const Eigen::Matrix<double, 6, 6>& prior_information,
