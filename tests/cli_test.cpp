@@ -54,6 +54,13 @@ nlohmann::json summary(const fs::path& dir) {
   return nlohmann::json::parse(read(dir / "summary.json"));
 }
 
+// The expect: check of that name in a summary; null if it was not made.
+nlohmann::json expect_check(const nlohmann::json& summary, const std::string& name) {
+  for (const auto& c : summary["expect"]["checks"])
+    if (c["name"] == name) return c;
+  return nlohmann::json();
+}
+
 TEST(Cli, DefaultMissionSucceedsAndWritesTheRunDirectory) {
   const fs::path dir = run_dir("default");
   ASSERT_EQ(run({"run", kWorld, "--out", dir.string()}), 0);
@@ -271,11 +278,7 @@ TEST(Cli, AnAteBoundIsJudgedOnThePoseTheRobotDroveOn) {
   const fs::path loose = run_dir("ate_loose"), tight = run_dir("ate_tight");
   EXPECT_EQ(run({"run", world, "--out", loose.string(), "--set", "expect.max_ate_m=0.05"}), 0);
   EXPECT_EQ(run({"run", world, "--out", tight.string(), "--set", "expect.max_ate_m=0.0001"}), 0);
-  const auto check = [](const nlohmann::json& s) {
-    for (const auto& c : s["expect"]["checks"])
-      if (c["name"] == "max_ate_m") return c;
-    return nlohmann::json();
-  };
+  const auto check = [](const nlohmann::json& s) { return expect_check(s, "max_ate_m"); };
   const auto a = summary(loose), b = summary(tight);
   const double ate = a["localization"]["ate_m"]["rmse"].get<double>();
   EXPECT_GT(ate, 0.0001);
@@ -298,14 +301,10 @@ TEST(Cli, ASmoothedAteBoundFailsWithoutSlam) {
             0);
   const auto s = summary(dir);
   EXPECT_FALSE(s["expect"]["passed"].get<bool>());
-  bool found = false;
-  for (const auto& c : s["expect"]["checks"]) {
-    if (c["name"] != "max_smoothed_ate_m") continue;
-    found = true;
-    EXPECT_FALSE(c["passed"].get<bool>());
-    EXPECT_EQ(c["actual"], "no smoothed path (not localized by SLAM)");
-  }
-  EXPECT_TRUE(found);
+  const auto c = expect_check(s, "max_smoothed_ate_m");
+  ASSERT_FALSE(c.is_null());
+  EXPECT_FALSE(c["passed"].get<bool>());
+  EXPECT_EQ(c["actual"], "no smoothed path (not localized by SLAM)");
 }
 
 TEST(Cli, SameSeedGivesByteIdenticalTrajectoriesWithOneOrTwoThreads) {
@@ -357,11 +356,10 @@ TEST(Cli, TheFlagshipWithSlamPassesDeterministicallyAndKeepsItsEstimateClose) {
   EXPECT_LT(smoothed, 0.1);
   char quoted[32];
   std::snprintf(quoted, sizeof quoted, "%.3g m", smoothed);
-  bool judged = false;
-  for (const auto& c : s["expect"]["checks"])
-    if (c["name"] == "max_smoothed_ate_m")
-      judged = c["passed"].get<bool>() && c["actual"] == quoted;
-  EXPECT_TRUE(judged);
+  const auto c = expect_check(s, "max_smoothed_ate_m");
+  ASSERT_FALSE(c.is_null());
+  EXPECT_TRUE(c["passed"].get<bool>());
+  EXPECT_EQ(c["actual"], quoted);
 }
 
 // The mission suite with the surfel SLAM as the localization: every shipped world that has a
